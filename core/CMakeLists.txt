@@ -1,0 +1,16 @@
+# The routing core: pure C++20, standard library only (no Boost, GDAL, PROJ, SQLite, JSON).
+add_library(sunroute_core STATIC
+  plan.cpp
+  graph.cpp
+  charging.cpp
+  schedule.cpp
+  validator.cpp
+  generator.cpp
+  algorithms/registry.cpp
+  algorithms/shortest_path.cpp
+  algorithms/baselines.cpp
+  algorithms/goa.cpp
+  algorithms/exact.cpp
+)
+target_include_directories(sunroute_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sunroute_core PRIVATE sunroute_warnings)

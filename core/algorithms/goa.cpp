@@ -1,0 +1,177 @@
+// Algorithm 2 (GOA with pruning) and the unpruned DFS baseline of Section 4.2: depth-first
+// enumeration of simple paths, Algorithm 1 on each, and, for goa, the paper's two pruning rules.
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <sstream>
+
+#include "core/algorithms/algorithms.hpp"
+#include "core/algorithms/common.hpp"
+
+namespace sunroute {
+namespace {
+
+struct DfsRules {
+  bool lemma_pruning;  // Lemma 4.1, as Algorithms 1 and 2 state it
+  bool meft_bound;     // prune prefixes slower than the best known mission (initially W-Dij)
+};
+
+class DepthFirstSearch {
+ public:
+  DepthFirstSearch(const Graph& graph, const StaticCharging& charging, DfsRules rules)
+      : graph_(graph),
+        instance_(graph.instance()),
+        charging_(charging),
+        rules_(rules),
+        on_path_(graph.size(), false),
+        children_(graph.size()),
+        children_ready_(graph.size(), false) {}
+
+  void set_incumbent(std::vector<PlaceIndex> path, Minutes total) {
+    best_path_ = std::move(path);
+    best_total_ = total;
+  }
+
+  // Runs until every path is enumerated or the budget ends; returns false if the budget ended.
+  bool run() {
+    const auto started = std::chrono::steady_clock::now();
+    const SearchBudget& budget = instance_.budget;
+    std::vector<std::size_t> next_child{0};
+    path_.assign(1, instance_.source);
+    on_path_[instance_.source] = true;
+    while (!path_.empty()) {
+      const PlaceIndex at = path_.back();
+      const auto& children = children_of(at);
+      if (next_child.back() == children.size()) {
+        on_path_[at] = false;
+        path_.pop_back();
+        next_child.pop_back();
+        continue;
+      }
+      const PlaceIndex child = children[next_child.back()++];
+      if (on_path_[child]) continue;
+      if (++stats_.expansions > budget.max_expansions) return false;
+      if ((stats_.expansions & 4095) == 0 &&
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+                  .count() > budget.time_limit_ms)
+        return false;
+      path_.push_back(child);
+      if (child == instance_.target) {
+        consider_complete_path();
+        path_.pop_back();
+      } else if (pruned()) {
+        path_.pop_back();
+      } else {
+        on_path_[child] = true;
+        next_child.push_back(0);
+      }
+    }
+    return true;
+  }
+
+  const std::vector<PlaceIndex>& best_path() const { return best_path_; }
+  const SearchStats& stats() const { return stats_; }
+
+ private:
+  // Out-neighbours in the order the DFS tries them: nearest to the target first, so that good
+  // complete paths (and a tight bound) come early.
+  const std::vector<PlaceIndex>& children_of(PlaceIndex place) {
+    if (!children_ready_[place]) {
+      for (const Edge& edge : graph_.out_edges(place)) children_[place].push_back(edge.to);
+      std::sort(children_[place].begin(), children_[place].end(), [&](PlaceIndex a, PlaceIndex b) {
+        return graph_.distance(a, instance_.target) < graph_.distance(b, instance_.target);
+      });
+      children_ready_[place] = true;
+    }
+    return children_[place];
+  }
+
+  Minutes cta_minutes(std::span<const PlaceIndex> path) const {
+    const std::vector<Energy> levels = cta_levels(graph_, path);
+    return static_route_minutes(graph_, charging_, path, levels);
+  }
+
+  void consider_complete_path() {
+    const Minutes total = cta_minutes(path_);
+    // Algorithm 2 step 11 keeps a path whose time equals the bound; the unpruned search keeps
+    // only strict improvements. Either way the best time is the same.
+    const bool better = rules_.meft_bound ? total <= best_total_ : total < best_total_;
+    if (better && total < std::numeric_limits<Minutes>::infinity()) set_incumbent(path_, total);
+  }
+
+  // Lemma 4.1 as Algorithms 1 and 2 state it: the new place N = path[j] is pruned when an earlier
+  // place path[v], v <= j - 2, reaches N directly and N is more efficient than every place on
+  // path[v..j-1]. Then the MEFT bound: the prefix's best time (N as its destination) may not
+  // exceed the best mission known.
+  bool pruned() const {
+    const std::size_t j = path_.size() - 1;
+    const PlaceIndex added = path_[j];
+    if (rules_.lemma_pruning && j >= 2) {
+      const Efficiency rho = instance_.places[added].rho;
+      Efficiency best_between = instance_.places[path_[j - 1]].rho;
+      for (std::size_t v = j - 1; v-- > 0;) {
+        best_between = std::max(best_between, instance_.places[path_[v]].rho);
+        if (rho <= best_between) break;  // the maximum only grows further back
+        if (graph_.is_edge(path_[v], added)) return true;
+      }
+    }
+    return rules_.meft_bound && cta_minutes(path_) > best_total_;
+  }
+
+  const Graph& graph_;
+  const Instance& instance_;
+  const StaticCharging& charging_;
+  DfsRules rules_;
+  std::vector<PlaceIndex> path_;
+  std::vector<bool> on_path_;
+  std::vector<std::vector<PlaceIndex>> children_;
+  std::vector<bool> children_ready_;
+  std::vector<PlaceIndex> best_path_;
+  Minutes best_total_ = std::numeric_limits<Minutes>::infinity();
+  SearchStats stats_;
+};
+
+Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rules) {
+  const auto& static_charging = dynamic_cast<const StaticCharging&>(charging);
+  DepthFirstSearch search(graph, static_charging, rules);
+  if (rules.meft_bound) {
+    // MEFT = T_total(Dijkstra): the W-Dij plan, which is also the answer if nothing beats it.
+    const Plan dijkstra = solve_w_dij(graph, charging);
+    if (dijkstra.status != Status::ok) return dijkstra;
+    std::vector<PlaceIndex> path;
+    for (const Stop& stop : dijkstra.stops) path.push_back(stop.place);
+    search.set_incumbent(std::move(path), dijkstra.total_min);
+  }
+  const bool complete = search.run();
+  if (search.best_path().empty()) {
+    if (complete) return unreachable_plan(graph);
+    Plan plan;
+    plan.status = Status::budget_exceeded;
+    plan.reason = "the search budget ran out before any route was found";
+    plan.stats = search.stats();
+    return plan;
+  }
+  std::vector<PlaceIndex> path = search.best_path();
+  std::vector<Energy> levels = cta_levels(graph, path);
+  Plan plan = finish(graph, charging, std::move(path), std::move(levels), search.stats());
+  if (!complete) {
+    std::ostringstream why;
+    why << "the search budget (" << graph.instance().budget.max_expansions << " expansions, "
+        << graph.instance().budget.time_limit_ms << " ms) ran out; this is the best plan found";
+    plan.status = Status::budget_exceeded;
+    plan.reason = why.str();
+  }
+  return plan;
+}
+
+}  // namespace
+
+Plan solve_goa_unpruned(const Graph& graph, const ChargingModel& charging) {
+  return depth_first(graph, charging, {.lemma_pruning = false, .meft_bound = false});
+}
+
+Plan solve_goa(const Graph& graph, const ChargingModel& charging) {
+  return depth_first(graph, charging, {.lemma_pruning = true, .meft_bound = true});
+}
+
+}  // namespace sunroute

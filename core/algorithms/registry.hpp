@@ -1,0 +1,28 @@
+#pragma once
+// Every routing algorithm behind one signature and one table, selectable by name (as Valhalla's
+// cost-model factory). Each returns the same Plan shape, timed by schedule_route.
+#include <span>
+#include <string_view>
+
+#include "core/charging.hpp"
+#include "core/graph.hpp"
+#include "core/plan.hpp"
+
+namespace sunroute {
+
+using SolveFunction = Plan (*)(const Graph& graph, const ChargingModel& charging);
+
+struct AlgorithmInfo {
+  std::string_view name;
+  std::string_view summary;
+  SolveFunction solve;
+};
+
+std::span<const AlgorithmInfo> algorithms();
+const AlgorithmInfo* find_algorithm(std::string_view name);  // nullptr when unknown
+
+// Convenience for callers holding only an instance: builds the graph and charging model, runs
+// the named algorithm (which must exist). The instance must be valid (see the JSON reader).
+Plan solve(const Instance& instance, std::string_view algorithm);
+
+}  // namespace sunroute

@@ -1,0 +1,52 @@
+#pragma once
+// The reachability graph G = (V_local, E_reachable) of Section 3.2: an edge i->j exists when
+// the straight distance is at most the usable range (max_range_km less the reserve), and, when
+// the instance is monotone, j is not behind i along the source->target axis.
+//
+// Out-edges are found on demand with a uniform grid whose cells are one range wide, so a query
+// looks at the 3x3 cells around a place: expected O(1 + k) for k neighbours on maps of bounded
+// density, never a scan of the whole map. A place's edges are computed once and cached, sorted by
+// distance (the exact solver's energy ladder needs that order).
+#include <span>
+#include <vector>
+
+#include "core/model.hpp"
+
+namespace sunroute {
+
+struct Edge {
+  PlaceIndex to;
+  Km km;
+};
+
+class Graph {
+ public:
+  explicit Graph(const Instance& instance);
+
+  const Instance& instance() const { return instance_; }
+  std::size_t size() const { return instance_.places.size(); }
+  Km distance(PlaceIndex a, PlaceIndex b) const;
+  // Out-edges of `from`, sorted by distance, ties by index. Not thread-safe (lazy cache).
+  std::span<const Edge> out_edges(PlaceIndex from) const;
+  // True when a leg a->b is allowed: within usable range and, if monotone, not backwards.
+  bool is_edge(PlaceIndex a, PlaceIndex b) const;
+
+ private:
+  struct Cell {
+    std::int64_t cx, cy;
+    auto operator<=>(const Cell&) const = default;
+  };
+  Cell cell_of(PlaceIndex p) const;
+  double axis_position(PlaceIndex p) const;
+
+  const Instance& instance_;
+  Km range_km_;
+  double cell_km_;
+  double axis_x_ = 0, axis_y_ = 0;  // unit vector source->target (zero if they coincide)
+  std::vector<PlaceIndex> by_cell_;  // place indices sorted by cell
+  std::vector<Cell> cells_;          // cells_[i] is the cell of by_cell_[i]
+  mutable std::vector<std::vector<Edge>> edges_;
+  mutable std::vector<bool> edges_ready_;
+};
+
+}  // namespace sunroute

@@ -1,0 +1,51 @@
+#pragma once
+// The problem model of Sections 3.2 and 4 of the paper (Tian, Haas, Shinde, Drones 2022).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/units.hpp"
+
+namespace sunroute {
+
+// A quadcopter with fold-out solar panels. Defaults are the paper's Section 7 values.
+struct Uav {
+  Km max_range_km = 1.5;             // d_max: nonstop distance on a full battery
+  Minutes max_flight_min = 25.0;     // T_flight(max): flight time on a full battery
+  Minutes full_charge_min = 234.99;  // T_charge(max) from empty to full at rho = 1
+  Energy reserve = 0.0;              // the battery never goes below this at any landing
+
+  // Flying `km` takes this long (constant speed).
+  Minutes flight_min(Km km) const { return max_flight_min * km / max_range_km; }
+  // Flying `km` uses this fraction of a full battery.
+  Energy flight_energy(Km km) const { return km / max_range_km; }
+  // The longest leg that keeps `reserve` at landing when leaving full.
+  Km usable_range_km() const { return (1.0 - reserve) * max_range_km; }
+};
+
+struct Place {
+  std::string id;
+  Km x_km = 0;
+  Km y_km = 0;
+  Efficiency rho = 1;  // static charging efficiency (peak efficiency for dynamic models)
+};
+
+// Work limits for exponential searches (goa, goa-unpruned). Both are always finite.
+struct SearchBudget {
+  std::uint64_t max_expansions = 5'000'000;  // path extensions considered by the DFS
+  double time_limit_ms = 60'000;             // wall clock for one search
+};
+
+struct Instance {
+  Uav uav;
+  std::vector<Place> places;
+  PlaceIndex source = 0;
+  PlaceIndex target = 0;
+  Minutes start_min = 0;  // departure time on the instance's clock
+  bool monotone = false;  // Assumption 3.2.1: no leg flies back along the source->target axis
+  std::string charging = "static";
+  std::optional<std::vector<PlaceIndex>> path;  // a fixed path for cta (source first, target last)
+  SearchBudget budget;
+};
+
+}  // namespace sunroute

@@ -1,0 +1,46 @@
+#pragma once
+// What every algorithm returns: a schedule of ground stops with charging times.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/units.hpp"
+
+namespace sunroute {
+
+enum class Status { ok, no_route, budget_exceeded };
+std::string_view to_string(Status status);
+
+// One place where the UAV is on the ground. The source is the first stop, the target the last.
+struct Stop {
+  PlaceIndex place = 0;
+  Minutes arrive_min = 0;
+  Minutes depart_min = 0;
+  Minutes charge_min = 0;  // time spent charging here (depart - arrive for static charging)
+  Energy energy_in = 0;    // battery on landing
+  Energy energy_out = 0;   // battery on take-off
+};
+
+// A route before timing: the places in flight order and the battery level to leave each with.
+// depart_energy.back() is ignored (nothing leaves the target).
+struct Route {
+  std::vector<PlaceIndex> places;
+  std::vector<Energy> depart_energy;
+};
+
+struct SearchStats {
+  std::uint64_t expansions = 0;  // labels settled (exact), path extensions (goa), nodes (dijkstra)
+};
+
+struct Plan {
+  Status status = Status::no_route;
+  std::string reason;  // why there is no route, or which budget ran out
+  std::vector<Stop> stops;
+  Minutes total_min = 0;   // arrival at the target minus start_min
+  Minutes flight_min = 0;  // sum of leg flight times
+  Minutes charge_min = 0;  // sum of charging times
+  Km distance_km = 0;      // sum of leg lengths
+  SearchStats stats;
+};
+
+}  // namespace sunroute

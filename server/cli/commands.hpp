@@ -1,0 +1,21 @@
+#pragma once
+// The `sunroute` subcommands as functions of (arguments, streams) -> exit status, so that tests
+// run them without a process. Exit status: 0 done, 2 bad input or usage, 1 internal error.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace sunroute::cli {
+
+// `sunroute solve --instance FILE|- [--algorithm NAME] [--path ID,ID,...] [--batch] [--pretty]`
+int solve_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
+                  std::ostream& err);
+
+// `sunroute bench [--queries N] [--seed S] [--mce X] [--quick]`
+int bench_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+// `sunroute COMMAND ...`: dispatches to the commands above.
+int main_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
+                 std::ostream& err);
+
+}  // namespace sunroute::cli

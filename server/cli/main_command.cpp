@@ -1,0 +1,36 @@
+#include <iostream>
+
+#include "server/cli/commands.hpp"
+
+namespace sunroute::cli {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: sunroute COMMAND [OPTIONS]\n"
+    "\n"
+    "commands:\n"
+    "  solve   plan one delivery flight, or a JSON Lines batch (sunroute solve --help)\n"
+    "  bench   time the algorithms on paper-style and dense maps (sunroute bench --help)\n";
+
+}  // namespace
+
+int main_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
+                 std::ostream& err) {
+  if (args.empty()) {
+    err << kUsage;
+    return 2;
+  }
+  const std::string& command = args.front();
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (command == "solve") return solve_command(rest, in, out, err);
+  if (command == "bench") return bench_command(rest, out, err);
+  if (command == "--help" || command == "-h" || command == "help") {
+    out << kUsage;
+    return 0;
+  }
+  err << "sunroute: unknown command \"" << command << "\"\n\n" << kUsage;
+  return 2;
+}
+
+}  // namespace sunroute::cli

@@ -1,0 +1,119 @@
+// `sunroute solve`: one instance (or JSON Lines of them) in, one result per instance out.
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "core/algorithms/registry.hpp"
+#include "core/charging.hpp"
+#include "core/graph.hpp"
+#include "server/cli/commands.hpp"
+#include "server/cli/options.hpp"
+#include "server/io/instance_json.hpp"
+
+namespace sunroute::cli {
+namespace {
+
+namespace po = boost::program_options;
+using nlohmann::json;
+
+struct Overrides {
+  std::string algorithm;  // empty: the instance's own
+  std::string path;       // comma-separated ids; empty: the instance's own
+};
+
+nlohmann::ordered_json solve_text(std::string_view text, const Overrides& overrides) {
+  json document = io::parse_json(text);
+  if (document.is_object()) {
+    if (!overrides.algorithm.empty()) document["algorithm"] = overrides.algorithm;
+    if (!overrides.path.empty()) {
+      json ids = json::array();
+      std::istringstream list(overrides.path);
+      for (std::string id; std::getline(list, id, ',');) ids.push_back(id);
+      document["path"] = std::move(ids);
+    }
+  }
+  const io::SolveRequest request = io::read_solve_request(document);
+  const auto started = std::chrono::steady_clock::now();
+  const Graph graph(request.instance);
+  const auto charging = make_charging_model(request.instance);
+  const Plan plan = find_algorithm(request.algorithm)->solve(graph, *charging);
+  const double runtime_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  return io::write_plan(request.instance, plan, request.algorithm, runtime_ms);
+}
+
+std::string read_all(std::istream& in) {
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+int solve_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
+                  std::ostream& err) {
+  po::options_description options("sunroute solve: plan one delivery flight (docs/CLI.md)");
+  options.add_options()("help,h", "show this help")(
+      "instance,i", po::value<std::string>(), "instance JSON file, or - for standard input")(
+      "algorithm,a", po::value<std::string>(), "algorithm, overriding the instance's")(
+      "path", po::value<std::string>(), "fixed path for cta: ID,ID,... (source first)")(
+      "batch", "JSON Lines: one instance per line in, one result per line out")(
+      "pretty", "indent the output (not with --batch)");
+  const int indent = -1;
+  try {
+    const po::variables_map values = parse_options(args, options);
+    if (values.count("help")) {
+      out << options << "\nalgorithms:\n";
+      for (const AlgorithmInfo& algorithm : algorithms())
+        out << "  " << algorithm.name << ": " << algorithm.summary << "\n";
+      return 0;
+    }
+    if (!values.count("instance"))
+      throw io::InputError(io::ErrorCode::invalid_argument, "--instance",
+                             "--instance FILE (or - for standard input) is required");
+    Overrides overrides;
+    if (values.count("algorithm")) {
+      overrides.algorithm = values["algorithm"].as<std::string>();
+      if (!find_algorithm(overrides.algorithm))
+        throw io::InputError(io::ErrorCode::unknown_algorithm, "--algorithm",
+                               "unknown algorithm \"" + overrides.algorithm +
+                                   "\" (sunroute solve --help lists them)");
+    }
+    if (values.count("path")) overrides.path = values["path"].as<std::string>();
+    const std::string file = values["instance"].as<std::string>();
+    std::ifstream opened;
+    if (file != "-") {
+      opened.open(file, std::ios::binary);
+      if (!opened)
+        throw io::InputError(io::ErrorCode::io_error, "--instance",
+                               "cannot open instance file \"" + file + "\"");
+    }
+    std::istream& input = file == "-" ? in : opened;
+    const int pretty = values.count("pretty") ? 2 : indent;
+
+    if (!values.count("batch")) {
+      out << solve_text(read_all(input), overrides).dump(pretty) << "\n";
+      return 0;
+    }
+    // Batch: a bad line answers with an error object on its own line, and the run goes on.
+    int status = 0;
+    std::size_t number = 0;
+    for (std::string line; std::getline(input, line);) {
+      ++number;
+      try {
+        out << solve_text(line, overrides).dump() << "\n";
+      } catch (const io::InputError& error) {
+        status = 2;
+        out << nlohmann::ordered_json{{"status", "error"}, {"line", number}, {"error", io::write_error(error)}}.dump()
+            << "\n";
+      }
+    }
+    return status;
+  } catch (const io::InputError& error) {
+    err << io::write_error(error).dump() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace sunroute::cli

@@ -1,0 +1,276 @@
+#include "server/io/instance_json.hpp"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <set>
+#include <unordered_map>
+#include <vector>
+
+#include "core/algorithms/registry.hpp"
+
+namespace sunroute::io {
+namespace {
+
+using nlohmann::json;
+
+std::string type_name(const json& value) {
+  if (value.is_number()) return "a number";
+  if (value.is_string()) return "a string";
+  if (value.is_boolean()) return "a boolean";
+  if (value.is_array()) return "an array";
+  if (value.is_object()) return "an object";
+  return "null";
+}
+
+// Step 1: the syntax of one JSON object. Knows the pointer of every value it hands out and
+// rejects fields nobody asked for.
+class ObjectReader {
+ public:
+  ObjectReader(const json& value, std::string pointer, std::string_view what)
+      : value_(value), pointer_(std::move(pointer)) {
+    if (!value.is_object())
+      throw InputError(ErrorCode::wrong_type, pointer_,
+                       std::string(what) + " must be an object, not " + type_name(value));
+  }
+
+  std::string pointer(std::string_view key) const { return pointer_ + "/" + std::string(key); }
+  bool has(std::string_view key) {
+    known_.insert(std::string(key));
+    return value_.contains(key);
+  }
+  const json& get(std::string_view key) {
+    if (!has(key))
+      throw InputError(ErrorCode::missing_field, pointer(key),
+                       "missing required field \"" + std::string(key) + "\"");
+    return value_.at(std::string(key));
+  }
+
+  double number(std::string_view key) { return as_number(get(key), pointer(key)); }
+  double number(std::string_view key, double fallback) {
+    return has(key) ? number(key) : fallback;
+  }
+  std::string string(std::string_view key) { return as_string(get(key), pointer(key)); }
+  std::string string(std::string_view key, std::string fallback) {
+    return has(key) ? string(key) : fallback;
+  }
+  bool boolean(std::string_view key, bool fallback) {
+    if (!has(key)) return fallback;
+    const json& value = get(key);
+    if (!value.is_boolean())
+      throw InputError(ErrorCode::wrong_type, pointer(key),
+                       "\"" + std::string(key) + "\" must be true or false, not " + type_name(value));
+    return value.get<bool>();
+  }
+
+  // Call after reading every field: anything left is unknown.
+  void finish() const {
+    for (const auto& [key, value] : value_.items())
+      if (!known_.contains(key))
+        throw InputError(ErrorCode::unknown_field, pointer(key),
+                         "unknown field \"" + key + "\" (see docs/CLI.md for the instance format)");
+  }
+
+  static double as_number(const json& value, const std::string& pointer) {
+    if (!value.is_number())
+      throw InputError(ErrorCode::wrong_type, pointer, "must be a number, not " + type_name(value));
+    const double number = value.get<double>();
+    if (!std::isfinite(number))
+      throw InputError(ErrorCode::invalid_value, pointer, "must be a finite number");
+    return number;
+  }
+  static std::string as_string(const json& value, const std::string& pointer) {
+    if (!value.is_string())
+      throw InputError(ErrorCode::wrong_type, pointer, "must be a string, not " + type_name(value));
+    return value.get<std::string>();
+  }
+
+ private:
+  const json& value_;
+  std::string pointer_;
+  std::set<std::string> known_;
+};
+
+const json& array_at(ObjectReader& reader, std::string_view key) {
+  const json& value = reader.get(key);
+  if (!value.is_array())
+    throw InputError(ErrorCode::wrong_type, reader.pointer(key),
+                     "\"" + std::string(key) + "\" must be an array, not " + type_name(value));
+  return value;
+}
+
+// What step 1 produces: the instance with references still as ids.
+struct Syntax {
+  SolveRequest request;
+  std::string source, target;
+  std::optional<std::vector<std::string>> path;
+  std::optional<double> max_expansions;
+};
+
+Syntax read_syntax(const json& document) {
+  Syntax syntax;
+  Instance& instance = syntax.request.instance;
+  ObjectReader top(document, "", "the instance");
+
+  if (top.has("uav")) {
+    ObjectReader uav(top.get("uav"), "/uav", "\"uav\"");
+    instance.uav.max_range_km = uav.number("max_range_km", instance.uav.max_range_km);
+    instance.uav.max_flight_min = uav.number("max_flight_min", instance.uav.max_flight_min);
+    instance.uav.full_charge_min = uav.number("full_charge_min", instance.uav.full_charge_min);
+    instance.uav.reserve = uav.number("reserve", instance.uav.reserve);
+    uav.finish();
+  }
+  instance.charging = top.string("charging", instance.charging);
+  instance.start_min = top.number("start_min", instance.start_min);
+  instance.monotone = top.boolean("monotone", instance.monotone);
+  syntax.request.algorithm = top.string("algorithm", syntax.request.algorithm);
+  syntax.source = top.string("source");
+  syntax.target = top.string("target");
+
+  const json& nodes = array_at(top, "nodes");
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    ObjectReader node(nodes[i], "/nodes/" + std::to_string(i), "a node");
+    Place place;
+    place.id = node.string("id");
+    place.x_km = node.number("x_km");
+    place.y_km = node.number("y_km");
+    place.rho = node.number("rho");
+    if (node.has("name")) node.string("name");  // accepted for readability, not used
+    node.finish();
+    instance.places.push_back(std::move(place));
+  }
+  if (top.has("path")) {
+    const json& path = array_at(top, "path");
+    syntax.path.emplace();
+    for (std::size_t i = 0; i < path.size(); ++i)
+      syntax.path->push_back(ObjectReader::as_string(path[i], "/path/" + std::to_string(i)));
+  }
+  if (top.has("params")) {
+    ObjectReader params(top.get("params"), "/params", "\"params\"");
+    if (params.has("max_expansions")) syntax.max_expansions = params.number("max_expansions");
+    instance.budget.time_limit_ms = params.number("time_limit_ms", instance.budget.time_limit_ms);
+    params.finish();
+  }
+  top.finish();
+  return syntax;
+}
+
+void require(bool ok, const std::string& pointer, const std::string& message) {
+  if (!ok) throw InputError(ErrorCode::invalid_value, pointer, message);
+}
+
+// Step 2: the meaning. Ranges, uniqueness and references.
+SolveRequest check_meaning(Syntax syntax) {
+  Instance& instance = syntax.request.instance;
+  const Uav& uav = instance.uav;
+  require(uav.max_range_km > 0, "/uav/max_range_km", "max_range_km must be > 0");
+  require(uav.max_flight_min > 0, "/uav/max_flight_min", "max_flight_min must be > 0");
+  require(uav.full_charge_min > 0, "/uav/full_charge_min", "full_charge_min must be > 0");
+  require(uav.reserve >= 0 && uav.reserve < 1, "/uav/reserve", "reserve must be in [0, 1)");
+  require(instance.start_min >= 0, "/start_min", "start_min must be >= 0");
+  require(instance.charging == "static", "/charging",
+          "unknown charging mode \"" + instance.charging + "\"; this version knows: static");
+  if (!find_algorithm(syntax.request.algorithm)) {
+    std::string known;
+    for (const AlgorithmInfo& algorithm : algorithms())
+      known += (known.empty() ? "" : ", ") + std::string(algorithm.name);
+    throw InputError(ErrorCode::unknown_algorithm, "/algorithm",
+                     "unknown algorithm \"" + syntax.request.algorithm + "\"; known: " + known);
+  }
+  if (const auto limit = syntax.max_expansions) {
+    require(*limit >= 1 && std::floor(*limit) == *limit && *limit <= 1e15,
+            "/params/max_expansions", "max_expansions must be a whole number >= 1");
+    instance.budget.max_expansions = static_cast<std::uint64_t>(*limit);
+  }
+  require(instance.budget.time_limit_ms > 0, "/params/time_limit_ms", "time_limit_ms must be > 0");
+
+  require(!instance.places.empty(), "/nodes", "nodes must not be empty");
+  require(instance.places.size() < std::numeric_limits<PlaceIndex>::max(), "/nodes",
+          "too many nodes");
+  std::unordered_map<std::string, PlaceIndex> index;
+  for (std::size_t i = 0; i < instance.places.size(); ++i) {
+    const Place& place = instance.places[i];
+    const std::string at = "/nodes/" + std::to_string(i);
+    require(!place.id.empty(), at + "/id", "id must not be empty");
+    require(place.rho > 0 && place.rho <= 1, at + "/rho",
+            "rho of " + place.id + " must be in (0, 1], not " + std::to_string(place.rho));
+    if (!index.emplace(place.id, static_cast<PlaceIndex>(i)).second)
+      throw InputError(ErrorCode::duplicate_id, at + "/id",
+                       "duplicate id \"" + place.id + "\" (also /nodes/" +
+                           std::to_string(index.at(place.id)) + ")");
+  }
+  auto lookup = [&](const std::string& id, const std::string& pointer) {
+    const auto found = index.find(id);
+    if (found == index.end())
+      throw InputError(ErrorCode::unknown_place, pointer, "no node has the id \"" + id + "\"");
+    return found->second;
+  };
+  instance.source = lookup(syntax.source, "/source");
+  instance.target = lookup(syntax.target, "/target");
+  require(instance.source != instance.target, "/target", "source and target are the same place");
+  if (syntax.path) {
+    const auto& ids = *syntax.path;
+    require(ids.size() >= 2, "/path", "a path needs at least the source and the target");
+    std::vector<PlaceIndex> path;
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      path.push_back(lookup(ids[i], "/path/" + std::to_string(i)));
+    require(path.front() == instance.source, "/path/0", "the path must start at the source");
+    require(path.back() == instance.target, "/path/" + std::to_string(ids.size() - 1),
+            "the path must end at the target");
+    instance.path = std::move(path);
+  }
+  return std::move(syntax.request);
+}
+
+}  // namespace
+
+json parse_json(std::string_view text) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception& error) {
+    // nlohmann's messages carry the byte offset ("at line 1, column 7").
+    std::string message = error.what();
+    if (const auto cut = message.find("] "); cut != std::string::npos) message.erase(0, cut + 2);
+    throw InputError(ErrorCode::invalid_json, "", "not valid JSON: " + message);
+  }
+}
+
+SolveRequest read_solve_request(const json& document) {
+  return check_meaning(read_syntax(document));
+}
+
+nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
+                                  std::string_view algorithm, double runtime_ms) {
+  using ordered = nlohmann::ordered_json;
+  ordered result = {{"status", to_string(plan.status)},
+                 {"algorithm", algorithm},
+                 {"total_min", plan.total_min},
+                 {"flight_min", plan.flight_min},
+                 {"charge_min", plan.charge_min},
+                 {"distance_km", plan.distance_km},
+                 {"runtime_ms", runtime_ms},
+                 {"expansions", plan.stats.expansions}};
+  if (!plan.reason.empty()) result["reason"] = plan.reason;
+  ordered path = ordered::array(), stops = ordered::array();
+  for (const Stop& stop : plan.stops) {
+    const std::string& id = instance.places[stop.place].id;
+    path.push_back(id);
+    stops.push_back({{"id", id},
+                     {"arrive_min", stop.arrive_min},
+                     {"depart_min", stop.depart_min},
+                     {"charge_min", stop.charge_min},
+                     {"energy_in", stop.energy_in},
+                     {"energy_out", stop.energy_out}});
+  }
+  result["path"] = std::move(path);
+  result["stops"] = std::move(stops);
+  return result;
+}
+
+nlohmann::ordered_json write_error(const InputError& error) {
+  return {{"code", info(error.code()).name},
+          {"message", error.what()},
+          {"pointer", error.pointer()}};
+}
+
+}  // namespace sunroute::io

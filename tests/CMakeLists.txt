@@ -1,0 +1,38 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# Core tests: the routing core only (standard library), drawn maps and brute force.
+add_executable(core_tests
+  test_main.cpp
+  ascii_map.cpp
+  test_graph.cpp
+  test_algorithms.cpp
+  test_exact.cpp
+  test_validator.cpp
+)
+target_link_libraries(core_tests PRIVATE sunroute_core Catch2::Catch2 sunroute_warnings)
+catch_discover_tests(core_tests TEST_PREFIX "core: ")
+
+# Edge tests: JSON reading and writing, and the command line, without a process.
+add_executable(edge_tests
+  test_main.cpp
+  test_json.cpp
+  test_cli.cpp
+)
+target_link_libraries(edge_tests PRIVATE sunroute_cli Catch2::Catch2 sunroute_warnings)
+target_compile_definitions(edge_tests PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+catch_discover_tests(edge_tests TEST_PREFIX "edge: ")
+
+# The code follows the repository's .clang-format.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME "style: clang-format"
+           COMMAND sh -c "git ls-files '*.cpp' '*.hpp' | xargs ${CLANG_FORMAT} --dry-run --Werror"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
+# The real executable: exit statuses as scripts see them.
+add_test(NAME "process: solve the sample instance"
+         COMMAND $<TARGET_FILE:sunroute> solve --instance ${PROJECT_SOURCE_DIR}/data/sample-instance.json)
+add_test(NAME "process: bad input exits with status 2"
+         COMMAND sh -c "echo '{' | '$<TARGET_FILE:sunroute>' solve --instance -; test $? -eq 2")

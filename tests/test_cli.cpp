@@ -1,0 +1,163 @@
+// `sunroute solve` as a function of (arguments, streams): exit status, stdout and stderr.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/algorithms/registry.hpp"
+#include "core/charging.hpp"
+#include "core/validator.hpp"
+#include "server/cli/commands.hpp"
+#include "server/io/instance_json.hpp"
+
+using namespace sunroute;
+using nlohmann::json;
+
+namespace {
+
+const std::string kSample = std::string(SUNROUTE_DATA_DIR) + "/sample-instance.json";
+
+struct Run {
+  int status;
+  std::string out, err;
+};
+
+Run solve(std::vector<std::string> args, const std::string& input = "") {
+  std::istringstream in(input);
+  std::ostringstream out, err;
+  const int status = cli::solve_command(args, in, out, err);
+  return {status, out.str(), err.str()};
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) lines.push_back(line);
+  return lines;
+}
+
+const char* kTiny = R"({"source": "S", "target": "D", "nodes": [
+  {"id": "S", "x_km": 0, "y_km": 0, "rho": 1}, {"id": "A", "x_km": 1.2, "y_km": 0, "rho": 0.5},
+  {"id": "D", "x_km": 2.4, "y_km": 0, "rho": 1}]})";
+
+}  // namespace
+
+TEST_CASE("solve on the sample instance prints a plan that replays", "[cli]") {
+  const Run run = solve({"--instance", kSample});
+  REQUIRE(run.status == 0);
+  REQUIRE(run.err.empty());
+  const json result = json::parse(run.out);
+  CHECK(result.at("status") == "ok");
+  CHECK(result.at("algorithm") == "exact");
+  CHECK(result.at("stops").front().at("id") == "S");
+  CHECK(result.at("stops").back().at("id") == "D");
+
+  // The printed numbers are the core's, and they replay.
+  std::ifstream file(kSample);
+  const io::SolveRequest request = io::read_solve_request(json::parse(file));
+  const Plan plan = sunroute::solve(request.instance, "exact");
+  CHECK(result.at("total_min").get<double>() == Approx(plan.total_min));
+  CHECK(result.at("stops").size() == plan.stops.size());
+  const auto charging = make_charging_model(request.instance);
+  CHECK(validate_plan(request.instance, *charging, plan).empty());
+  double charge = 0;
+  for (const json& stop : result.at("stops")) charge += stop.at("charge_min").get<double>();
+  CHECK(charge == Approx(result.at("charge_min").get<double>()));
+}
+
+TEST_CASE("solve reads standard input with --instance -", "[cli]") {
+  // S -> A 1.2 km (20 min, lands with 0.2); A has rho 0.5 and nothing better ahead, so it charges
+  // just enough for A -> D: 0.8 - 0.2 = 0.6 of the battery, 0.6 * 234.99 / 0.5 = 281.988 min;
+  // A -> D 20 min. Total 321.988 min.
+  const Run run = solve({"--instance", "-"}, kTiny);
+  REQUIRE(run.status == 0);
+  const json result = json::parse(run.out);
+  CHECK(result.at("path") == json({"S", "A", "D"}));
+  CHECK(result.at("total_min").get<double>() == Approx(321.988));
+  CHECK(result.at("stops")[1].at("charge_min").get<double>() == Approx(281.988));
+  CHECK(result.at("stops")[1].at("energy_in").get<double>() == Approx(0.2));
+  CHECK(result.at("stops")[1].at("energy_out").get<double>() == Approx(0.8));
+}
+
+TEST_CASE("--algorithm and --path override the instance", "[cli]") {
+  const Run run = solve({"-i", "-", "--algorithm", "cta", "--path", "S,A,D"}, kTiny);
+  REQUIRE(run.status == 0);
+  const json result = json::parse(run.out);
+  CHECK(result.at("algorithm") == "cta");
+  CHECK(result.at("path") == json({"S", "A", "D"}));
+
+  const Run bad = solve({"-i", "-", "--algorithm", "fastest"}, kTiny);
+  CHECK(bad.status == 2);
+  CHECK(bad.out.empty());
+  const json error = json::parse(bad.err);
+  CHECK(error.at("code") == "unknown_algorithm");
+  CHECK(error.at("pointer") == "--algorithm");
+
+  const Run bad_path = solve({"-i", "-", "-a", "cta", "--path", "S,B,D"}, kTiny);
+  CHECK(bad_path.status == 2);
+  CHECK(json::parse(bad_path.err).at("pointer") == "/path/1");
+}
+
+TEST_CASE("bad input gives exit status 2 and one JSON object on stderr", "[cli][errors]") {
+  const Run not_json = solve({"-i", "-"}, "{\"source\": ");
+  CHECK(not_json.status == 2);
+  CHECK(not_json.out.empty());
+  REQUIRE(lines_of(not_json.err).size() == 1);
+  const json error = json::parse(not_json.err);
+  CHECK(error.at("code") == "invalid_json");
+  CHECK(error.contains("message"));
+  CHECK(error.contains("pointer"));
+
+  const Run missing = solve({"-i", "/nonexistent/instance.json"});
+  CHECK(missing.status == 2);
+  CHECK(json::parse(missing.err).at("code") == "io_error");
+
+  const Run no_instance = solve({});
+  CHECK(no_instance.status == 2);
+  CHECK(json::parse(no_instance.err).at("code") == "invalid_argument");
+
+  const Run unknown_option = solve({"-i", "-", "--fast"}, kTiny);
+  CHECK(unknown_option.status == 2);
+  CHECK(json::parse(unknown_option.err).at("code") == "invalid_argument");
+}
+
+TEST_CASE("no route is an answer, not an error", "[cli]") {
+  const Run run = solve({"-i", "-"}, R"({"source": "S", "target": "D", "nodes": [
+    {"id": "S", "x_km": 0, "y_km": 0, "rho": 1}, {"id": "D", "x_km": 5, "y_km": 0, "rho": 1}]})");
+  CHECK(run.status == 0);
+  const json result = json::parse(run.out);
+  CHECK(result.at("status") == "no_route");
+  CHECK_FALSE(result.at("reason").get<std::string>().empty());
+  CHECK(result.at("stops").empty());
+}
+
+TEST_CASE("batch mode answers line by line and goes on after a bad line", "[cli]") {
+  json tiny = json::parse(kTiny);
+  json other = tiny;
+  other["algorithm"] = "d-dij";
+  const std::string input = tiny.dump() + "\n{not json}\n" + other.dump() + "\n";
+  const Run run = solve({"-i", "-", "--batch"}, input);
+  CHECK(run.status == 2);  // some line was bad
+  const auto lines = lines_of(run.out);
+  REQUIRE(lines.size() == 3);
+  CHECK(json::parse(lines[0]).at("status") == "ok");
+  const json error = json::parse(lines[1]);
+  CHECK(error.at("status") == "error");
+  CHECK(error.at("line") == 2);
+  CHECK(error.at("error").at("code") == "invalid_json");
+  CHECK(json::parse(lines[2]).at("algorithm") == "d-dij");
+
+  const Run clean = solve({"-i", "-", "--batch"}, tiny.dump() + "\n" + tiny.dump() + "\n");
+  CHECK(clean.status == 0);
+  CHECK(lines_of(clean.out).size() == 2);
+}
+
+TEST_CASE("the main command dispatches and explains itself", "[cli]") {
+  std::istringstream in;
+  std::ostringstream out, err;
+  CHECK(cli::main_command({"frobnicate"}, in, out, err) == 2);
+  CHECK(err.str().find("unknown command") != std::string::npos);
+  CHECK(cli::main_command({"--help"}, in, out, err) == 0);
+  CHECK(out.str().find("solve") != std::string::npos);
+}

@@ -1,0 +1,205 @@
+// Reading instances: every kind of bad input gets its own error code and a JSON pointer to the
+// bad value; good input becomes the instance the core expects.
+#include <catch2/catch.hpp>
+
+#include "server/io/instance_json.hpp"
+
+using namespace sunroute;
+using nlohmann::json;
+
+namespace {
+
+json valid_instance() {
+  return json::parse(R"({
+    "uav": {"max_range_km": 1.5, "max_flight_min": 25, "full_charge_min": 234.99, "reserve": 0},
+    "charging": "static", "start_min": 0, "monotone": false, "algorithm": "exact",
+    "source": "S", "target": "D",
+    "nodes": [{"id": "S", "x_km": 0, "y_km": 3.5, "rho": 0.8},
+              {"id": "L1", "x_km": 1.2, "y_km": 3.9, "rho": 0.4},
+              {"id": "D", "x_km": 2.0, "y_km": 3.5, "rho": 0.5}]})");
+}
+
+// The error that reading `document` raises, as {code, pointer}.
+std::pair<std::string, std::string> error_of(const json& document) {
+  try {
+    io::read_solve_request(document);
+  } catch (const io::InputError& error) {
+    return {std::string(io::info(error.code()).name), error.pointer()};
+  }
+  return {"no error", ""};
+}
+
+std::pair<std::string, std::string> error_of_text(const std::string& text) {
+  try {
+    io::read_solve_request(io::parse_json(text));
+  } catch (const io::InputError& error) {
+    return {std::string(io::info(error.code()).name), error.pointer()};
+  }
+  return {"no error", ""};
+}
+
+using Error = std::pair<std::string, std::string>;
+
+}  // namespace
+
+TEST_CASE("a valid instance is read into the core's model", "[json]") {
+  const io::SolveRequest request = io::read_solve_request(valid_instance());
+  const Instance& instance = request.instance;
+  REQUIRE(request.algorithm == "exact");
+  REQUIRE(instance.places.size() == 3);
+  CHECK(instance.places[instance.source].id == "S");
+  CHECK(instance.places[instance.target].id == "D");
+  CHECK(instance.places[1].rho == Approx(0.4));
+  CHECK(instance.uav.full_charge_min == Approx(234.99));
+  CHECK_FALSE(instance.monotone);
+  CHECK_FALSE(instance.path.has_value());
+}
+
+TEST_CASE("optional fields take the paper's documented defaults", "[json]") {
+  json document = valid_instance();
+  document.erase("uav");
+  document.erase("charging");
+  document.erase("start_min");
+  document.erase("monotone");
+  document.erase("algorithm");
+  const io::SolveRequest request = io::read_solve_request(document);
+  CHECK(request.algorithm == "exact");
+  CHECK(request.instance.uav.max_range_km == 1.5);
+  CHECK(request.instance.uav.max_flight_min == 25);
+  CHECK(request.instance.uav.full_charge_min == 234.99);
+  CHECK(request.instance.uav.reserve == 0);
+  CHECK(request.instance.start_min == 0);
+}
+
+TEST_CASE("a path and params are read and checked", "[json]") {
+  json document = valid_instance();
+  document["path"] = {"S", "L1", "D"};
+  document["params"] = {{"max_expansions", 1000}, {"time_limit_ms", 50}};
+  const Instance instance = io::read_solve_request(document).instance;
+  REQUIRE(instance.path.has_value());
+  CHECK(*instance.path == std::vector<PlaceIndex>{0, 1, 2});
+  CHECK(instance.budget.max_expansions == 1000);
+  CHECK(instance.budget.time_limit_ms == 50);
+
+  document["path"] = {"L1", "D"};
+  CHECK(error_of(document) == Error{"invalid_value", "/path/0"});
+  document["path"] = {"S", "X", "D"};
+  CHECK(error_of(document) == Error{"unknown_place", "/path/1"});
+  document["path"] = {"S", "L1"};
+  CHECK(error_of(document) == Error{"invalid_value", "/path/1"});
+  document["path"] = {"S", "L1", "D"};
+  document["params"]["max_expansions"] = 0;
+  CHECK(error_of(document) == Error{"invalid_value", "/params/max_expansions"});
+  document["params"]["max_expansions"] = 2.5;
+  CHECK(error_of(document) == Error{"invalid_value", "/params/max_expansions"});
+}
+
+TEST_CASE("text that is not JSON is rejected as invalid_json", "[json][errors]") {
+  CHECK(error_of_text("{\"source\": ") == Error{"invalid_json", ""});
+  CHECK(error_of_text("not json") == Error{"invalid_json", ""});
+  CHECK(error_of_text("") == Error{"invalid_json", ""});
+  // JSON has no NaN or infinity; literals and overflowing numbers are syntax errors.
+  CHECK(error_of_text(R"({"start_min": NaN})") == Error{"invalid_json", ""});
+  CHECK(error_of_text(R"({"start_min": Infinity})") == Error{"invalid_json", ""});
+  std::string overflow = valid_instance().dump();
+  overflow.replace(overflow.find("234.99"), 6, "1e400");
+  CHECK(error_of_text(overflow) == Error{"invalid_json", ""});
+}
+
+TEST_CASE("each bad field gives its code and pointer", "[json][errors]") {
+  json document = valid_instance();
+  SECTION("missing fields") {
+    document.erase("source");
+    CHECK(error_of(document) == Error{"missing_field", "/source"});
+  }
+  SECTION("missing node field") {
+    document["nodes"][1].erase("rho");
+    CHECK(error_of(document) == Error{"missing_field", "/nodes/1/rho"});
+  }
+  SECTION("wrong types") {
+    document["nodes"][2]["x_km"] = "2.0";
+    CHECK(error_of(document) == Error{"wrong_type", "/nodes/2/x_km"});
+  }
+  SECTION("the document is not an object") {
+    CHECK(error_of(json::array()) == Error{"wrong_type", ""});
+  }
+  SECTION("nodes is not an array") {
+    document["nodes"] = json::object();
+    CHECK(error_of(document) == Error{"wrong_type", "/nodes"});
+  }
+  SECTION("monotone is not a boolean") {
+    document["monotone"] = 1;
+    CHECK(error_of(document) == Error{"wrong_type", "/monotone"});
+  }
+  SECTION("unknown fields are caught, not ignored") {
+    document["nodes"][0]["rh0"] = 0.5;
+    CHECK(error_of(document) == Error{"unknown_field", "/nodes/0/rh0"});
+    document["nodes"][0].erase("rh0");
+    document["uav"]["speed"] = 1;
+    CHECK(error_of(document) == Error{"unknown_field", "/uav/speed"});
+  }
+  SECTION("unknown source or target") {
+    document["source"] = "nowhere";
+    CHECK(error_of(document) == Error{"unknown_place", "/source"});
+    document["source"] = "S";
+    document["target"] = "nowhere";
+    CHECK(error_of(document) == Error{"unknown_place", "/target"});
+  }
+  SECTION("source equals target") {
+    document["target"] = "S";
+    CHECK(error_of(document) == Error{"invalid_value", "/target"});
+  }
+  SECTION("duplicate ids point at the second one") {
+    document["nodes"][2]["id"] = "L1";
+    CHECK(error_of(document) == Error{"duplicate_id", "/nodes/2/id"});
+  }
+  SECTION("rho <= 0 or > 1") {
+    document["nodes"][1]["rho"] = 0;
+    CHECK(error_of(document) == Error{"invalid_value", "/nodes/1/rho"});
+    document["nodes"][1]["rho"] = -0.2;
+    CHECK(error_of(document) == Error{"invalid_value", "/nodes/1/rho"});
+    document["nodes"][1]["rho"] = 1.01;
+    CHECK(error_of(document) == Error{"invalid_value", "/nodes/1/rho"});
+    document["nodes"][1]["rho"] = 1.0;
+    CHECK(error_of(document) == Error{"no error", ""});
+  }
+  SECTION("non-positive range, flight time or charge time") {
+    document["uav"]["max_range_km"] = 0;
+    CHECK(error_of(document) == Error{"invalid_value", "/uav/max_range_km"});
+    document["uav"]["max_range_km"] = -1.5;
+    CHECK(error_of(document) == Error{"invalid_value", "/uav/max_range_km"});
+    document["uav"]["max_range_km"] = 1.5;
+    document["uav"]["max_flight_min"] = 0;
+    CHECK(error_of(document) == Error{"invalid_value", "/uav/max_flight_min"});
+    document["uav"]["max_flight_min"] = 25;
+    document["uav"]["full_charge_min"] = -3;
+    CHECK(error_of(document) == Error{"invalid_value", "/uav/full_charge_min"});
+  }
+  SECTION("reserve outside [0, 1)") {
+    document["uav"]["reserve"] = 1;
+    CHECK(error_of(document) == Error{"invalid_value", "/uav/reserve"});
+    document["uav"]["reserve"] = -0.1;
+    CHECK(error_of(document) == Error{"invalid_value", "/uav/reserve"});
+  }
+  SECTION("unknown algorithm and charging mode") {
+    document["algorithm"] = "astar";
+    CHECK(error_of(document) == Error{"unknown_algorithm", "/algorithm"});
+    document["algorithm"] = "exact";
+    document["charging"] = "nuclear";
+    CHECK(error_of(document) == Error{"invalid_value", "/charging"});
+  }
+  SECTION("empty nodes and empty ids") {
+    document["nodes"][0]["id"] = "";
+    CHECK(error_of(document) == Error{"invalid_value", "/nodes/0/id"});
+    document["nodes"] = json::array();
+    CHECK(error_of(document) == Error{"invalid_value", "/nodes"});
+  }
+}
+
+TEST_CASE("the error object has code, message and pointer", "[json][errors]") {
+  const io::InputError error(io::ErrorCode::duplicate_id, "/nodes/2/id", "duplicate id \"L1\"");
+  const auto object = io::write_error(error);
+  CHECK(object.at("code") == "duplicate_id");
+  CHECK(object.at("message") == "duplicate id \"L1\"");
+  CHECK(object.at("pointer") == "/nodes/2/id");
+}
