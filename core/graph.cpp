@@ -18,13 +18,18 @@ Graph::Graph(const Instance& instance)
   const double dx = t.x_km - s.x_km, dy = t.y_km - s.y_km, len = std::hypot(dx, dy);
   if (len > 0) axis_x_ = dx / len, axis_y_ = dy / len;
 
-  by_cell_.resize(size());
-  std::iota(by_cell_.begin(), by_cell_.end(), PlaceIndex{0});
-  std::sort(by_cell_.begin(), by_cell_.end(), [this](PlaceIndex a, PlaceIndex b) {
+  std::vector<PlaceIndex> order(size());
+  std::iota(order.begin(), order.end(), PlaceIndex{0});
+  std::sort(order.begin(), order.end(), [this](PlaceIndex a, PlaceIndex b) {
     return std::pair(cell_of(a), a) < std::pair(cell_of(b), b);
   });
+  by_cell_.reserve(size());
   cells_.reserve(size());
-  for (PlaceIndex p : by_cell_) cells_.push_back(cell_of(p));
+  for (PlaceIndex p : order) {
+    const Place& place = instance.places[p];
+    by_cell_.push_back({place.x_km, place.y_km, axis_position(p), p});
+    cells_.push_back(cell_of(p));
+  }
 }
 
 Graph::Cell Graph::cell_of(PlaceIndex p) const {
@@ -42,26 +47,33 @@ double Graph::axis_position(PlaceIndex p) const {
 Km Graph::distance(PlaceIndex a, PlaceIndex b) const {
   const Place& pa = instance_.places[a];
   const Place& pb = instance_.places[b];
-  return std::hypot(pa.x_km - pb.x_km, pa.y_km - pb.y_km);
+  const double dx = pa.x_km - pb.x_km, dy = pa.y_km - pb.y_km;
+  return std::sqrt(dx * dx + dy * dy);  // not hypot: km-scale values cannot overflow
 }
 
 bool Graph::is_edge(PlaceIndex a, PlaceIndex b) const {
-  if (a == b || distance(a, b) > range_km_ + kEpsilon) return false;
+  const Place& pa = instance_.places[a];
+  const Place& pb = instance_.places[b];
+  if (a == b || !within_range(pb.x_km - pa.x_km, pb.y_km - pa.y_km)) return false;
   return !instance_.monotone || axis_position(b) >= axis_position(a);
 }
 
 std::span<const Edge> Graph::out_edges(PlaceIndex from) const {
   if (edges_ready_[from]) return edges_[from];
   std::vector<Edge>& out = edges_[from];
+  const Place& origin = instance_.places[from];
+  const double origin_axis = axis_position(from);
   const Cell centre = cell_of(from);
   for (std::int64_t dx = -1; dx <= 1; ++dx) {
-    for (std::int64_t dy = -1; dy <= 1; ++dy) {
-      const Cell cell{centre.cx + dx, centre.cy + dy};
-      const auto [lo, hi] = std::equal_range(cells_.begin(), cells_.end(), cell);
-      for (auto it = lo; it != hi; ++it) {
-        const PlaceIndex to = by_cell_[static_cast<std::size_t>(it - cells_.begin())];
-        if (is_edge(from, to)) out.push_back({to, distance(from, to)});
-      }
+    // The three cells of a column are adjacent in the sorted order: one range to scan.
+    const auto lo = std::lower_bound(cells_.begin(), cells_.end(), Cell{centre.cx + dx, centre.cy - 1});
+    const auto hi = std::upper_bound(lo, cells_.end(), Cell{centre.cx + dx, centre.cy + 1});
+    for (auto it = lo; it != hi; ++it) {
+      const Point& point = by_cell_[static_cast<std::size_t>(it - cells_.begin())];
+      const double ex = point.x - origin.x_km, ey = point.y - origin.y_km;
+      if (point.place == from || !within_range(ex, ey)) continue;
+      if (instance_.monotone && point.axis < origin_axis) continue;
+      out.push_back({point.place, std::sqrt(ex * ex + ey * ey)});
     }
   }
   std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) {

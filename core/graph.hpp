@@ -38,13 +38,22 @@ class Graph {
   };
   Cell cell_of(PlaceIndex p) const;
   double axis_position(PlaceIndex p) const;
+  // The one range test, on squared km so that neighbour scans need no square root.
+  bool within_range(double dx, double dy) const {
+    return dx * dx + dy * dy <= (range_km_ + kEpsilon) * (range_km_ + kEpsilon);
+  }
 
   const Instance& instance_;
   Km range_km_;
   double cell_km_;
   double axis_x_ = 0, axis_y_ = 0;  // unit vector source->target (zero if they coincide)
-  std::vector<PlaceIndex> by_cell_;  // place indices sorted by cell
-  std::vector<Cell> cells_;          // cells_[i] is the cell of by_cell_[i]
+  struct Point {
+    Km x, y;
+    double axis;  // position along the source->target axis
+    PlaceIndex place;
+  };
+  std::vector<Point> by_cell_;  // every place, sorted by cell, for contiguous scans
+  std::vector<Cell> cells_;     // cells_[i] is the cell of by_cell_[i]
   mutable std::vector<std::vector<Edge>> edges_;
   mutable std::vector<bool> edges_ready_;
 };

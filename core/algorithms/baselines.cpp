@@ -1,4 +1,5 @@
 // The Section 8.1 baselines, Algorithm 1 on a fixed path, and what they share.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -77,8 +78,15 @@ Plan solve_w_dij(const Graph& graph, const ChargingModel& charging) {
     if (edge.to == instance.target) return flight;
     return flight + uav.flight_energy(edge.km) / charging.rate(edge.to, instance.start_min);
   };
+  // Every leg but the last (at most one usable range) also pays a recharge at the best rate on
+  // the map: a consistent lower bound, so A* returns Dijkstra's path while settling far fewer.
+  double best_rate = 0;
+  for (PlaceIndex place = 0; place < graph.size(); ++place)
+    best_rate = std::max(best_rate, charging.rate(place, instance.start_min));
   auto cost_to_go = [&](PlaceIndex place) {
-    return uav.flight_min(graph.distance(place, instance.target));
+    const Km km = graph.distance(place, instance.target);
+    const Km recharged = std::max(0.0, km - uav.usable_range_km());
+    return uav.flight_min(km) + uav.flight_energy(recharged) / best_rate;
   };
   return dijkstra_baseline(graph, charging, cost, cost_to_go);
 }
