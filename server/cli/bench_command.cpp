@@ -30,7 +30,7 @@ struct Row {
 
 struct Timing {
   std::vector<double> finished_ms;  // runs that completed (ok or no_route)
-  std::size_t runs = 0;
+  std::vector<double> all_ms;       // including runs that stopped at their budget
 };
 
 std::optional<double> median(std::vector<double> values) {
@@ -46,10 +46,20 @@ std::string format_ms(double ms) {
   return text.str();
 }
 
-std::string format_ratio(std::optional<double> a, std::optional<double> b) {
-  if (!a || !b || *b <= 0) return "-";
+// a / b of two timings' medians. When some run of `a` stopped at its budget, the median over
+// all runs, budget-limited ones included, is only a lower bound: printed as ">= r".
+std::string format_ratio(const std::map<std::string, Timing>& timings, const std::string& a,
+                         const std::string& b) {
+  const auto ta = timings.find(a), tb = timings.find(b);
+  if (ta == timings.end() || tb == timings.end()) return "-";
+  const bool bounded = ta->second.finished_ms.size() < ta->second.all_ms.size();
+  const auto top = median(ta->second.all_ms), bottom = median(tb->second.finished_ms);
+  if (!top || !bottom || *bottom <= 0 ||
+      tb->second.finished_ms.size() < tb->second.all_ms.size())
+    return "-";
   std::ostringstream text;
-  text << std::fixed << std::setprecision(*a / *b < 10 ? 2 : 0) << *a / *b;
+  const double ratio = *top / *bottom;
+  text << (bounded ? ">= " : "") << std::fixed << std::setprecision(ratio < 10 ? 2 : 0) << ratio;
   return text.str();
 }
 
@@ -108,7 +118,7 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
                                 std::chrono::steady_clock::now() - started)
                                 .count();
           Timing& timing = timings[name];
-          ++timing.runs;
+          timing.all_ms.push_back(ms);
           if (plan.status != Status::budget_exceeded) timing.finished_ms.push_back(ms);
           plans.emplace(name, std::move(plan));
         }
@@ -118,7 +128,6 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
               (exact.status != Status::ok || exact.total_min > plan.total_min * (1 + 1e-9)))
             exact_never_worse = false;
       }
-      std::map<std::string, std::optional<double>> medians;
       out << "| " << row.places << " | " << (row.monotone ? "yes" : "no") << " |";
       for (const std::string& column : kColumns) {
         const auto found = timings.find(column);
@@ -127,15 +136,16 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
           continue;
         }
         const Timing& timing = found->second;
-        medians[column] = median(timing.finished_ms);
-        if (!medians[column]) out << " none of " << timing.runs << " finished |";
-        else if (timing.finished_ms.size() < timing.runs)
-          out << " " << format_ms(*medians[column]) << " (" << timing.finished_ms.size() << "/"
-              << timing.runs << " finished) |";
-        else out << " " << format_ms(*medians[column]) << " |";
+        const auto finished = median(timing.finished_ms);
+        const std::size_t runs = timing.all_ms.size();
+        if (!finished) out << " none of " << runs << " finished |";
+        else if (timing.finished_ms.size() < runs)
+          out << " " << format_ms(*finished) << " (" << timing.finished_ms.size() << "/" << runs
+              << " finished) |";
+        else out << " " << format_ms(*finished) << " |";
       }
-      out << " " << format_ratio(medians["goa-unpruned"], medians["goa"]) << " | "
-          << format_ratio(medians["goa"], medians["exact"]) << " | "
+      out << " " << format_ratio(timings, "goa-unpruned", "goa") << " | "
+          << format_ratio(timings, "goa", "exact") << " | "
           << (exact_never_worse ? "yes" : "NO") << " |\n"
           << std::flush;
     }
