@@ -10,9 +10,9 @@
 namespace sunroute {
 
 struct PaperMapSpec {
-  Km side_km = 7.0;                 // H
+  Km side_km = 7.0;                   // H
   std::uint32_t landing_places = 40;  // besides the source and the target
-  Efficiency min_efficiency = 0.1;  // MCE
+  Efficiency min_efficiency = 0.1;    // MCE
   std::uint64_t seed = 1;
   bool monotone = true;  // Assumption 3.2.1, as in the paper's experiments
 };

@@ -66,7 +66,8 @@ std::span<const Edge> Graph::out_edges(PlaceIndex from) const {
   const Cell centre = cell_of(from);
   for (std::int64_t dx = -1; dx <= 1; ++dx) {
     // The three cells of a column are adjacent in the sorted order: one range to scan.
-    const auto lo = std::lower_bound(cells_.begin(), cells_.end(), Cell{centre.cx + dx, centre.cy - 1});
+    const auto lo =
+        std::lower_bound(cells_.begin(), cells_.end(), Cell{centre.cx + dx, centre.cy - 1});
     const auto hi = std::upper_bound(lo, cells_.end(), Cell{centre.cx + dx, centre.cy + 1});
     for (auto it = lo; it != hi; ++it) {
       const Point& point = by_cell_[static_cast<std::size_t>(it - cells_.begin())];
@@ -76,9 +77,8 @@ std::span<const Edge> Graph::out_edges(PlaceIndex from) const {
       out.push_back({point.place, std::sqrt(ex * ex + ey * ey)});
     }
   }
-  std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) {
-    return a.km != b.km ? a.km < b.km : a.to < b.to;
-  });
+  std::sort(out.begin(), out.end(),
+            [](const Edge& a, const Edge& b) { return a.km != b.km ? a.km < b.km : a.to < b.to; });
   edges_ready_[from] = true;
   return out;
 }

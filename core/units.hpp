@@ -9,8 +9,8 @@ namespace sunroute {
 
 using Km = double;
 using Minutes = double;
-using Energy = double;           // battery fraction, 0..1
-using Efficiency = double;       // charging efficiency rho, 0 < rho <= 1
+using Energy = double;             // battery fraction, 0..1
+using Efficiency = double;         // charging efficiency rho, 0 < rho <= 1
 using PlaceIndex = std::uint32_t;  // index into Instance::places
 
 // Numerical slack for comparisons of energies and distances that went through arithmetic.

@@ -48,7 +48,8 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
   Km distance = 0;
   for (std::size_t i = 0; i < stops.size(); ++i) {
     const Stop& stop = stops[i];
-    const std::string at = "stop " + std::to_string(i) + " (" + instance.places[stop.place].id + ")";
+    const std::string at =
+        "stop " + std::to_string(i) + " (" + instance.places[stop.place].id + ")";
     checker.check(stop.energy_in >= uav.reserve - kEpsilon, at + ": lands below the reserve");
     checker.check(stop.energy_out <= 1.0 + kEpsilon, at + ": leaves above a full battery");
     checker.check(stop.charge_min >= -kEpsilon, at + ": negative charging time");
@@ -71,10 +72,12 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
     if (instance.monotone) {
       const Place& s = instance.places[instance.source];
       const Place& t = instance.places[instance.target];
-      const double along = (b.x_km - a.x_km) * (t.x_km - s.x_km) + (b.y_km - a.y_km) * (t.y_km - s.y_km);
+      const double along =
+          (b.x_km - a.x_km) * (t.x_km - s.x_km) + (b.y_km - a.y_km) * (t.y_km - s.y_km);
       checker.check(along >= -kEpsilon, leg + " flies back along the source->target axis");
     }
-    checker.near(next.energy_in, stop.energy_out - km / uav.max_range_km, leg + ": battery on landing");
+    checker.near(next.energy_in, stop.energy_out - km / uav.max_range_km,
+                 leg + ": battery on landing");
     checker.near(next.arrive_min, stop.depart_min + uav.flight_min(km), leg + ": arrival time");
     flight += uav.flight_min(km);
     distance += km;

@@ -33,7 +33,8 @@ Run solve(std::vector<std::string> args, const std::string& input = "") {
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream stream(text);
-  for (std::string line; std::getline(stream, line);) lines.push_back(line);
+  for (std::string line; std::getline(stream, line);)
+    lines.push_back(line);
   return lines;
 }
 
@@ -62,7 +63,8 @@ TEST_CASE("solve on the sample instance prints a plan that replays", "[cli]") {
   const auto charging = make_charging_model(request.instance);
   CHECK(validate_plan(request.instance, *charging, plan).empty());
   double charge = 0;
-  for (const json& stop : result.at("stops")) charge += stop.at("charge_min").get<double>();
+  for (const json& stop : result.at("stops"))
+    charge += stop.at("charge_min").get<double>();
   CHECK(charge == Approx(result.at("charge_min").get<double>()));
 }
 

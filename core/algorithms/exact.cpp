@@ -56,9 +56,11 @@ class ExactSearch {
         ladder_begin_(graph.size(), kNoNode),
         reserve_landing_(graph.size(), kNoNode) {
     Efficiency best = 0;
-    for (const Place& place : instance_.places) best = std::max(best, place.rho);
+    for (const Place& place : instance_.places)
+      best = std::max(best, place.rho);
     best_minutes_per_energy_ = uav_.full_charge_min / best;
-    target_node_ = add_node({instance_.target, Kind::target, 0, uav_.reserve, kInf, kNoNode, false});
+    target_node_ =
+        add_node({instance_.target, Kind::target, 0, uav_.reserve, kInf, kNoNode, false});
   }
 
   // Returns the target node if it can be reached, kNoNode otherwise.
@@ -72,9 +74,14 @@ class ExactSearch {
       nodes_[id].settled = true;
       ++stats_.expansions;
       switch (nodes_[id].kind) {
-        case Kind::target: return id;
-        case Kind::landing: expand_landing(id); break;
-        case Kind::rung: expand_rung(id); break;
+        case Kind::target:
+          return id;
+        case Kind::landing:
+          expand_landing(id);
+          break;
+        case Kind::rung:
+          expand_rung(id);
+          break;
       }
     }
     return kNoNode;
@@ -125,8 +132,8 @@ class ExactSearch {
         const Energy level = std::min(1.0, uav_.reserve + uav_.flight_energy(edges[i].km));
         add_node({place, Kind::rung, i, level, kInf, kNoNode, false});
       }
-      add_node({place, Kind::rung, static_cast<std::uint32_t>(edges.size()), 1.0, kInf, kNoNode,
-                false});
+      add_node(
+          {place, Kind::rung, static_cast<std::uint32_t>(edges.size()), 1.0, kInf, kNoNode, false});
     }
     return ladder_begin_[place];
   }
@@ -152,11 +159,13 @@ class ExactSearch {
     std::uint32_t lo = 0, hi = rungs - 1;
     while (lo < hi) {
       const std::uint32_t mid = (lo + hi) / 2;
-      if (nodes_[first + mid].level >= level - kEpsilon) hi = mid; else lo = mid + 1;
+      if (nodes_[first + mid].level >= level - kEpsilon)
+        hi = mid;
+      else
+        lo = mid + 1;
     }
     const Node& rung = nodes_[first + lo];
-    const Minutes charge =
-        std::max(0.0, rung.level - level) * charging_.minutes_per_energy(place);
+    const Minutes charge = std::max(0.0, rung.level - level) * charging_.minutes_per_energy(place);
     relax(first + static_cast<NodeId>(lo), nodes_[id].cost + charge, id);
     // Flying on to the target without charging is the one move the ladder does not cover.
     const Km to_target = graph_.distance(place, instance_.target);
@@ -171,11 +180,15 @@ class ExactSearch {
     const std::uint32_t rung = nodes_[id].rung;
     if (rung < edges.size()) {
       const NodeId up = id + 1;
-      relax(up, nodes_[id].cost + (nodes_[up].level - nodes_[id].level) *
-                                      charging_.minutes_per_energy(place), id);
+      relax(up,
+            nodes_[id].cost +
+                (nodes_[up].level - nodes_[id].level) * charging_.minutes_per_energy(place),
+            id);
       const Edge& edge = edges[rung];
-      if (edge.to == instance_.target) fly(id, edge.to, edge.km, target_node_);
-      else fly(id, edge.to, edge.km, reserve_landing(edge.to));
+      if (edge.to == instance_.target)
+        fly(id, edge.to, edge.km, target_node_);
+      else
+        fly(id, edge.to, edge.km, reserve_landing(edge.to));
       return;
     }
     // Full battery: fly anywhere in range and land with 1 - d/d_max.
@@ -184,8 +197,8 @@ class ExactSearch {
         fly(id, edge.to, edge.km, target_node_);
         continue;
       }
-      const NodeId landing = add_node({edge.to, Kind::landing, 0,
-                                       1.0 - uav_.flight_energy(edge.km), kInf, kNoNode, false});
+      const NodeId landing = add_node(
+          {edge.to, Kind::landing, 0, 1.0 - uav_.flight_energy(edge.km), kInf, kNoNode, false});
       fly(id, edge.to, edge.km, landing);
     }
   }
@@ -214,7 +227,8 @@ Plan solve_exact(const Graph& graph, const ChargingModel& charging) {
   // Walk back to the start; each landing (and the target) begins a visit, and the highest rung
   // climbed during a visit is the level the UAV leaves that place with.
   std::vector<NodeId> chain;
-  for (NodeId id = found; id != kNoNode; id = search.node(id).parent) chain.push_back(id);
+  for (NodeId id = found; id != kNoNode; id = search.node(id).parent)
+    chain.push_back(id);
   std::reverse(chain.begin(), chain.end());
   std::vector<PlaceIndex> path;
   std::vector<Energy> levels;

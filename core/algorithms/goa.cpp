@@ -77,7 +77,8 @@ class DepthFirstSearch {
   // complete paths (and a tight bound) come early.
   const std::vector<PlaceIndex>& children_of(PlaceIndex place) {
     if (!children_ready_[place]) {
-      for (const Edge& edge : graph_.out_edges(place)) children_[place].push_back(edge.to);
+      for (const Edge& edge : graph_.out_edges(place))
+        children_[place].push_back(edge.to);
       std::sort(children_[place].begin(), children_[place].end(), [&](PlaceIndex a, PlaceIndex b) {
         return graph_.distance(a, instance_.target) < graph_.distance(b, instance_.target);
       });
@@ -139,7 +140,8 @@ Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rul
     const Plan dijkstra = solve_w_dij(graph, charging);
     if (dijkstra.status != Status::ok) return dijkstra;
     std::vector<PlaceIndex> path;
-    for (const Stop& stop : dijkstra.stops) path.push_back(stop.place);
+    for (const Stop& stop : dijkstra.stops)
+      path.push_back(stop.place);
     search.set_incumbent(std::move(path), dijkstra.total_min);
   }
   const bool complete = search.run();

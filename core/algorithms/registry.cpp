@@ -20,7 +20,9 @@ constexpr std::array kAlgorithms{
 
 }  // namespace
 
-std::span<const AlgorithmInfo> algorithms() { return kAlgorithms; }
+std::span<const AlgorithmInfo> algorithms() {
+  return kAlgorithms;
+}
 
 const AlgorithmInfo* find_algorithm(std::string_view name) {
   for (const AlgorithmInfo& info : kAlgorithms)

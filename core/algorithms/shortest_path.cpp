@@ -37,7 +37,8 @@ std::optional<std::vector<PlaceIndex>> shortest_path(const Graph& graph, const L
   }
   if (!settled[instance.target]) return std::nullopt;
   std::vector<PlaceIndex> path;
-  for (PlaceIndex p = instance.target; p != kNone; p = parent[p]) path.push_back(p);
+  for (PlaceIndex p = instance.target; p != kNone; p = parent[p])
+    path.push_back(p);
   std::reverse(path.begin(), path.end());
   return path;
 }

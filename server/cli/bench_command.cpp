@@ -54,8 +54,7 @@ std::string format_ratio(const std::map<std::string, Timing>& timings, const std
   if (ta == timings.end() || tb == timings.end()) return "-";
   const bool bounded = ta->second.finished_ms.size() < ta->second.all_ms.size();
   const auto top = median(ta->second.all_ms), bottom = median(tb->second.finished_ms);
-  if (!top || !bottom || *bottom <= 0 ||
-      tb->second.finished_ms.size() < tb->second.all_ms.size())
+  if (!top || !bottom || *bottom <= 0 || tb->second.finished_ms.size() < tb->second.all_ms.size())
     return "-";
   std::ostringstream text;
   const double ratio = *top / *bottom;
@@ -87,18 +86,21 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
                            "--mce must be in (0, 1] and --queries at least 1");
 
     const std::vector<std::string> polynomial{"d-dij", "w-dij", "cta", "exact"};
-    std::vector<Row> rows{{40, true, kColumns}, {60, true, kColumns}, {80, true, kColumns},
-                          {80, false, {"d-dij", "w-dij", "cta", "goa", "exact"}},
-                          {500, true, polynomial},  {500, false, polynomial},
-                          {2000, true, polynomial}, {2000, false, polynomial}};
+    std::vector<Row> rows{
+        {40, true, kColumns},     {60, true, kColumns},
+        {80, true, kColumns},     {80, false, {"d-dij", "w-dij", "cta", "goa", "exact"}},
+        {500, true, polynomial},  {500, false, polynomial},
+        {2000, true, polynomial}, {2000, false, polynomial}};
     if (!quick) rows.insert(rows.end(), {{10000, true, polynomial}, {10000, false, polynomial}});
 
     out << "sunroute bench: median ms per query, " << queries << " random maps per row (seed "
         << seed << "), 7 km square, rho uniform in [" << mce << ", 1]\n\n"
         << "| places | monotone |";
-    for (const std::string& column : kColumns) out << " " << column << " |";
+    for (const std::string& column : kColumns)
+      out << " " << column << " |";
     out << " unpruned/goa | goa/exact | exact never worse |\n|---|---|";
-    for (std::size_t i = 0; i < kColumns.size() + 3; ++i) out << "---|";
+    for (std::size_t i = 0; i < kColumns.size() + 3; ++i)
+      out << "---|";
     out << "\n";
 
     for (const Row& row : rows) {
@@ -114,9 +116,9 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
         for (const std::string& name : row.algorithms) {
           const auto started = std::chrono::steady_clock::now();
           Plan plan = solve(instance, name);
-          const double ms = std::chrono::duration<double, std::milli>(
-                                std::chrono::steady_clock::now() - started)
-                                .count();
+          const double ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+                  .count();
           Timing& timing = timings[name];
           timing.all_ms.push_back(ms);
           if (plan.status != Status::budget_exceeded) timing.finished_ms.push_back(ms);
@@ -138,15 +140,17 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
         const Timing& timing = found->second;
         const auto finished = median(timing.finished_ms);
         const std::size_t runs = timing.all_ms.size();
-        if (!finished) out << " none of " << runs << " finished |";
+        if (!finished)
+          out << " none of " << runs << " finished |";
         else if (timing.finished_ms.size() < runs)
           out << " " << format_ms(*finished) << " (" << timing.finished_ms.size() << "/" << runs
               << " finished) |";
-        else out << " " << format_ms(*finished) << " |";
+        else
+          out << " " << format_ms(*finished) << " |";
       }
       out << " " << format_ratio(timings, "goa-unpruned", "goa") << " | "
-          << format_ratio(timings, "goa", "exact") << " | "
-          << (exact_never_worse ? "yes" : "NO") << " |\n"
+          << format_ratio(timings, "goa", "exact") << " | " << (exact_never_worse ? "yes" : "NO")
+          << " |\n"
           << std::flush;
     }
     return 0;

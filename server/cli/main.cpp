@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
     std::ios::sync_with_stdio(false);
     return sunroute::cli::main_command({argv + 1, argv + argc}, std::cin, std::cout, std::cerr);
   } catch (const std::exception& error) {
-    std::cerr << nlohmann::json{{"code", "internal_error"}, {"message", error.what()}}.dump() << "\n";
+    std::cerr << nlohmann::json{{"code", "internal_error"}, {"message", error.what()}}.dump()
+              << "\n";
     return 1;
   }
 }

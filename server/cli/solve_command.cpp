@@ -29,7 +29,8 @@ nlohmann::ordered_json solve_text(std::string_view text, const Overrides& overri
     if (!overrides.path.empty()) {
       json ids = json::array();
       std::istringstream list(overrides.path);
-      for (std::string id; std::getline(list, id, ',');) ids.push_back(id);
+      for (std::string id; std::getline(list, id, ',');)
+        ids.push_back(id);
       document["path"] = std::move(ids);
     }
   }
@@ -54,8 +55,8 @@ std::string read_all(std::istream& in) {
 int solve_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
                   std::ostream& err) {
   po::options_description options("sunroute solve: plan one delivery flight (docs/CLI.md)");
-  options.add_options()("help,h", "show this help")(
-      "instance,i", po::value<std::string>(), "instance JSON file, or - for standard input")(
+  options.add_options()("help,h", "show this help")("instance,i", po::value<std::string>(),
+                                                    "instance JSON file, or - for standard input")(
       "algorithm,a", po::value<std::string>(), "algorithm, overriding the instance's")(
       "path", po::value<std::string>(), "fixed path for cta: ID,ID,... (source first)")(
       "batch", "JSON Lines: one instance per line in, one result per line out")(
@@ -71,14 +72,14 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
     }
     if (!values.count("instance"))
       throw io::InputError(io::ErrorCode::invalid_argument, "--instance",
-                             "--instance FILE (or - for standard input) is required");
+                           "--instance FILE (or - for standard input) is required");
     Overrides overrides;
     if (values.count("algorithm")) {
       overrides.algorithm = values["algorithm"].as<std::string>();
       if (!find_algorithm(overrides.algorithm))
-        throw io::InputError(io::ErrorCode::unknown_algorithm, "--algorithm",
-                               "unknown algorithm \"" + overrides.algorithm +
-                                   "\" (sunroute solve --help lists them)");
+        throw io::InputError(
+            io::ErrorCode::unknown_algorithm, "--algorithm",
+            "unknown algorithm \"" + overrides.algorithm + "\" (sunroute solve --help lists them)");
     }
     if (values.count("path")) overrides.path = values["path"].as<std::string>();
     const std::string file = values["instance"].as<std::string>();
@@ -87,7 +88,7 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
       opened.open(file, std::ios::binary);
       if (!opened)
         throw io::InputError(io::ErrorCode::io_error, "--instance",
-                               "cannot open instance file \"" + file + "\"");
+                             "cannot open instance file \"" + file + "\"");
     }
     std::istream& input = file == "-" ? in : opened;
     const int pretty = values.count("pretty") ? 2 : indent;
@@ -105,7 +106,10 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
         out << solve_text(line, overrides).dump() << "\n";
       } catch (const io::InputError& error) {
         status = 2;
-        out << nlohmann::ordered_json{{"status", "error"}, {"line", number}, {"error", io::write_error(error)}}.dump()
+        out << nlohmann::ordered_json{{"status", "error"},
+                                      {"line", number},
+                                      {"error", io::write_error(error)}}
+                   .dump()
             << "\n";
       }
     }

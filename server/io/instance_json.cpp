@@ -47,9 +47,7 @@ class ObjectReader {
   }
 
   double number(std::string_view key) { return as_number(get(key), pointer(key)); }
-  double number(std::string_view key, double fallback) {
-    return has(key) ? number(key) : fallback;
-  }
+  double number(std::string_view key, double fallback) { return has(key) ? number(key) : fallback; }
   std::string string(std::string_view key) { return as_string(get(key), pointer(key)); }
   std::string string(std::string_view key, std::string fallback) {
     return has(key) ? string(key) : fallback;
@@ -58,8 +56,9 @@ class ObjectReader {
     if (!has(key)) return fallback;
     const json& value = get(key);
     if (!value.is_boolean())
-      throw InputError(ErrorCode::wrong_type, pointer(key),
-                       "\"" + std::string(key) + "\" must be true or false, not " + type_name(value));
+      throw InputError(
+          ErrorCode::wrong_type, pointer(key),
+          "\"" + std::string(key) + "\" must be true or false, not " + type_name(value));
     return value.get<bool>();
   }
 
@@ -178,8 +177,8 @@ SolveRequest check_meaning(Syntax syntax) {
                      "unknown algorithm \"" + syntax.request.algorithm + "\"; known: " + known);
   }
   if (const auto limit = syntax.max_expansions) {
-    require(*limit >= 1 && std::floor(*limit) == *limit && *limit <= 1e15,
-            "/params/max_expansions", "max_expansions must be a whole number >= 1");
+    require(*limit >= 1 && std::floor(*limit) == *limit && *limit <= 1e15, "/params/max_expansions",
+            "max_expansions must be a whole number >= 1");
     instance.budget.max_expansions = static_cast<std::uint64_t>(*limit);
   }
   require(instance.budget.time_limit_ms > 0, "/params/time_limit_ms", "time_limit_ms must be > 0");
@@ -242,14 +241,10 @@ SolveRequest read_solve_request(const json& document) {
 nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
                                   std::string_view algorithm, double runtime_ms) {
   using ordered = nlohmann::ordered_json;
-  ordered result = {{"status", to_string(plan.status)},
-                 {"algorithm", algorithm},
-                 {"total_min", plan.total_min},
-                 {"flight_min", plan.flight_min},
-                 {"charge_min", plan.charge_min},
-                 {"distance_km", plan.distance_km},
-                 {"runtime_ms", runtime_ms},
-                 {"expansions", plan.stats.expansions}};
+  ordered result = {{"status", to_string(plan.status)}, {"algorithm", algorithm},
+                    {"total_min", plan.total_min},      {"flight_min", plan.flight_min},
+                    {"charge_min", plan.charge_min},    {"distance_km", plan.distance_km},
+                    {"runtime_ms", runtime_ms},         {"expansions", plan.stats.expansions}};
   if (!plan.reason.empty()) result["reason"] = plan.reason;
   ordered path = ordered::array(), stops = ordered::array();
   for (const Stop& stop : plan.stops) {
@@ -268,9 +263,8 @@ nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
 }
 
 nlohmann::ordered_json write_error(const InputError& error) {
-  return {{"code", info(error.code()).name},
-          {"message", error.what()},
-          {"pointer", error.pointer()}};
+  return {
+      {"code", info(error.code()).name}, {"message", error.what()}, {"pointer", error.pointer()}};
 }
 
 }  // namespace sunroute::io

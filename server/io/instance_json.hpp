@@ -25,8 +25,8 @@ nlohmann::json parse_json(std::string_view text);
 SolveRequest read_solve_request(const nlohmann::json& document);
 
 // The result object of `sunroute solve`.
-nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan, std::string_view algorithm,
-                          double runtime_ms);
+nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
+                                  std::string_view algorithm, double runtime_ms);
 
 // {"code": ..., "message": ..., "pointer": ...}
 nlohmann::ordered_json write_error(const InputError& error);
