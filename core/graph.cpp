@@ -9,8 +9,10 @@ namespace sunroute {
 Graph::Graph(const Instance& instance)
     : instance_(instance),
       range_km_(instance.uav.usable_range_km()),
-      // A cell never narrower than a metre, so that a zero range does not divide by zero.
-      cell_km_(std::max(range_km_, 1e-3)),
+      // Cells a little wider than the range test (range + kEpsilon), so that any pair within
+      // range lies in adjacent cells; never narrower than a metre, so a zero range cannot divide
+      // by zero.
+      cell_km_(std::max(range_km_ + 2 * kEpsilon, 1e-3)),
       edges_(instance.places.size()),
       edges_ready_(instance.places.size(), false) {
   const Place& s = instance.places[instance.source];
@@ -55,7 +57,8 @@ bool Graph::is_edge(PlaceIndex a, PlaceIndex b) const {
   const Place& pa = instance_.places[a];
   const Place& pb = instance_.places[b];
   if (a == b || !within_range(pb.x_km - pa.x_km, pb.y_km - pa.y_km)) return false;
-  return !instance_.monotone || axis_position(b) >= axis_position(a);
+  // Side by side across the axis counts as forward both ways (X_j >= X_i), up to rounding.
+  return !instance_.monotone || axis_position(b) >= axis_position(a) - kEpsilon;
 }
 
 std::span<const Edge> Graph::out_edges(PlaceIndex from) const {
@@ -73,7 +76,7 @@ std::span<const Edge> Graph::out_edges(PlaceIndex from) const {
       const Point& point = by_cell_[static_cast<std::size_t>(it - cells_.begin())];
       const double ex = point.x - origin.x_km, ey = point.y - origin.y_km;
       if (point.place == from || !within_range(ex, ey)) continue;
-      if (instance_.monotone && point.axis < origin_axis) continue;
+      if (instance_.monotone && point.axis < origin_axis - kEpsilon) continue;
       out.push_back({point.place, std::sqrt(ex * ex + ey * ey)});
     }
   }

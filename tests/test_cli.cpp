@@ -82,7 +82,7 @@ TEST_CASE("solve reads standard input with --instance -", "[cli]") {
   CHECK(result.at("stops")[1].at("energy_out").get<double>() == Approx(0.8));
 }
 
-TEST_CASE("--algorithm and --path override the instance", "[cli]") {
+TEST_CASE("options --algorithm and --path override the instance", "[cli]") {
   const Run run = solve({"-i", "-", "--algorithm", "cta", "--path", "S,A,D"}, kTiny);
   REQUIRE(run.status == 0);
   const json result = json::parse(run.out);
