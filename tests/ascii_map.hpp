@@ -10,6 +10,10 @@
 
 namespace sunroute::testing {
 
+// The paper's Section 7 UAV, for hand arithmetic in comments and expectations.
+inline constexpr double kFull = 234.99;       // minutes to charge a full battery at rho = 1
+inline constexpr double kPerKm = 25.0 / 1.5;  // flight minutes per km
+
 // Turns a drawing into an instance. Every letter is a place whose id is that letter, at
 // x = column * km_per_cell and y = (rows.size() - 1 - row) * km_per_cell (the top row is north);
 // '.' and ' ' are empty. Every letter needs an efficiency in `rho`; `source` and `target` name
@@ -17,6 +21,13 @@ namespace sunroute::testing {
 // letter drawn twice, a letter without an efficiency, a missing source or target).
 Instance ascii_map(const std::vector<std::string>& rows, Km km_per_cell,
                    const std::map<char, Efficiency>& rho, char source, char target);
+
+// The showcase map shared by the graph and algorithm tests, 0.08 km cells, not monotone:
+//
+//                  M             rho: S 0.1, P 0.1, M 0.5, Q 1, D 0.1
+//                /   \  (M-P, M-Q 0.8 km; S-M, M-D 1.36 km)
+//   S ------ P ------ Q ------ D       S-P 0.72, P-Q 0.96, Q-D 0.72; S-Q, P-D 1.68, S-D 2.4
+Instance showcase_map();
 
 // The index of the place with this id (one letter on drawn maps); throws when there is none.
 PlaceIndex index_of(const Instance& instance, const std::string& id);

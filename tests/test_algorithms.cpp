@@ -22,8 +22,8 @@ using testing::require_valid;
 using testing::stop_ids;
 using Ids = std::vector<std::string>;
 
-constexpr double kFull = 234.99;       // minutes to charge a full battery at rho = 1
-constexpr double kPerKm = 25.0 / 1.5;  // flight minutes per km
+using testing::kFull;
+using testing::kPerKm;
 
 Plan run(const Instance& instance, std::string_view algorithm) {
   INFO("algorithm " << algorithm);
@@ -56,19 +56,7 @@ Plan run(const Instance& instance, std::string_view algorithm) {
 //                       (112.7952).                               50.667 + 394.7832 = 445.4499
 // So the optimum is S-M-Q-D at 367.5864 minutes.
 Instance showcase() {
-  Instance instance = ascii_map(
-      {
-          "...............M...............",
-          "...............................",
-          "...............................",
-          "...............................",
-          "...............................",
-          "...............................",
-          "...............................",
-          "...............................",
-          "S........P...........Q........D",
-      },
-      0.08, {{'S', 0.1}, {'P', 0.1}, {'M', 0.5}, {'Q', 1.0}, {'D', 0.1}}, 'S', 'D');
+  Instance instance = testing::showcase_map();
   instance.monotone = true;
   return instance;
 }

@@ -28,8 +28,8 @@ using testing::require_valid;
 using testing::stop_ids;
 using Ids = std::vector<std::string>;
 
-constexpr double kFull = 234.99;       // minutes to charge a full battery at rho = 1
-constexpr double kPerKm = 25.0 / 1.5;  // flight minutes per km
+using testing::kFull;
+using testing::kPerKm;
 
 bool same_total(double a, double b) {
   return std::abs(a - b) <= 1e-6 * std::max(1.0, b);

@@ -44,19 +44,7 @@ std::set<std::string> id_set(const std::vector<std::pair<std::string, Km>>& edge
 // Legs: S-P 0.72, P-Q 0.96, Q-D 0.72, P-M 0.8, M-Q 0.8, S-M 1.36 (15-8-17 cells), M-D 1.36.
 // Too long: S-Q 1.68, P-D 1.68, S-D 2.4.
 Instance showcase() {
-  return ascii_map(
-      {
-          "...............M...............",
-          "...............................",
-          "...............................",
-          "...............................",
-          "...............................",
-          "...............................",
-          "...............................",
-          "...............................",
-          "S........P...........Q........D",
-      },
-      0.08, {{'S', 0.1}, {'P', 0.1}, {'M', 0.5}, {'Q', 1.0}, {'D', 0.1}}, 'S', 'D');
+  return testing::showcase_map();
 }
 
 TEST_CASE("ascii_map places letters at column and row times the cell size", "[graph][ascii]") {
