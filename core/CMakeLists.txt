@@ -11,6 +11,9 @@ add_library(sunroute_core STATIC
   algorithms/baselines.cpp
   algorithms/goa.cpp
   algorithms/exact.cpp
+  algorithms/exact_dynamic.cpp
+  algorithms/dg_cta.cpp
+  algorithms/heuristic.cpp
 )
 target_include_directories(sunroute_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sunroute_core PRIVATE sunroute_warnings)

@@ -1,8 +1,10 @@
 #pragma once
-// Charging models behind one interface (Equations 3 and 11-13 of the paper). Algorithms and the
-// schedule builder see only ChargingModel, so time-dependent models plug in without touching them.
-// Rates are battery fractions per minute; times are minutes on the instance's clock.
+// Charging models behind one interface (Equations 3, 5 and 11-13 of the paper). Algorithms and the
+// schedule builder see only ChargingModel, so later models (a sun model for real places and
+// dates, cloud cover) plug in without touching them. Rates are battery fractions per minute;
+// times are minutes on the instance's clock (0 = 06:00 of day 0, 1440 minutes a day).
 #include <memory>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -16,31 +18,86 @@ class ChargingModel {
   virtual std::string_view name() const = 0;
   // Charging rate at `place` at time t (battery fraction per minute, >= 0).
   virtual double rate(PlaceIndex place, Minutes t) const = 0;
-  // Energy gained by charging at `place` from t0 to t1 (t1 >= t0).
+  // Energy gained by charging at `place` from t0 to t1 (t1 >= t0), ignoring the full battery.
   virtual Energy energy_gained(PlaceIndex place, Minutes t0, Minutes t1) const = 0;
-  // The time t1 >= t0 at which charging from t0 has gained `energy` (>= 0); +infinity if never.
+  // Energy gained from time 0 to t, ignoring the full battery: non-decreasing in t, and
+  // energy_gained(p, t0, t1) = cumulative_energy(p, t1) - cumulative_energy(p, t0).
+  virtual Energy cumulative_energy(PlaceIndex place, Minutes t) const = 0;
+  // The earliest t1 >= t0 at which charging from t0 has gained `energy` (>= 0); +inf if never.
   virtual Minutes time_to_gain(PlaceIndex place, Minutes t0, Energy energy) const = 0;
+  // Minutes of [t0, t1] in which the sun charges at all (daylight).
+  virtual Minutes daylight_minutes(Minutes t0, Minutes t1) const = 0;
+  // The earliest t' >= t such that a flight of `flight` minutes from t' lies in daylight; +inf if
+  // no day is long enough. Used unless the instance allows night flight.
+  virtual Minutes next_daylight_flight(Minutes t, Minutes flight) const = 0;
+  // The highest rate this place ever reaches (for admissible bounds).
+  virtual double peak_rate(PlaceIndex place) const = 0;
+  // A lower bound on the time at which ANY place, charging from t, could have gained `energy`
+  // (for the exact solver's pruning). +inf if never.
+  virtual Minutes earliest_gain_bound(Minutes t, Energy energy) const = 0;
   // True when rate() does not depend on time (the static algorithms of Section 4 need this).
   virtual bool is_static() const = 0;
 };
 
-// Equation 3: gaining e of the battery at place i takes e * full_charge_min / rho_i minutes.
+// Equation 3: gaining e of the battery at place i takes e * full_charge_min / rho_i minutes, at
+// any time of day (no night).
 class StaticCharging final : public ChargingModel {
  public:
   explicit StaticCharging(const Instance& instance);
   std::string_view name() const override { return "static"; }
   double rate(PlaceIndex place, Minutes) const override { return rate_[place]; }
   Energy energy_gained(PlaceIndex place, Minutes t0, Minutes t1) const override;
+  Energy cumulative_energy(PlaceIndex place, Minutes t) const override { return t * rate_[place]; }
   Minutes time_to_gain(PlaceIndex place, Minutes t0, Energy energy) const override;
+  Minutes daylight_minutes(Minutes t0, Minutes t1) const override { return t1 - t0; }
+  Minutes next_daylight_flight(Minutes t, Minutes) const override { return t; }
+  double peak_rate(PlaceIndex place) const override { return rate_[place]; }
+  Minutes earliest_gain_bound(Minutes t, Energy energy) const override;
   bool is_static() const override { return true; }
   // Minutes per unit of energy at `place`: the "price" of the gas station problem.
   Minutes minutes_per_energy(PlaceIndex place) const { return 1.0 / rate_[place]; }
 
  private:
   std::vector<double> rate_;  // rho_i / full_charge_min
+  double best_rate_ = 0;
 };
 
-// The model the instance names ("static"); nullptr for an unknown name.
+// The paper's model (Equation 5 with a1 = 0, a2 = rho_peak): efficiency
+// rho_peak * cos(pi (tau - 360) / 720) for tau = t mod 1440 in the daylight [0, 720] (06:00 to
+// 18:00), zero at night. Its integral and the asin inverse (Equations 11 and 12) are closed forms
+// that run across nights: a charge not done by sunset goes on next morning.
+class KaplanisCharging final : public ChargingModel {
+ public:
+  static constexpr Minutes kDay = 1440;      // minutes per day
+  static constexpr Minutes kDaylight = 720;  // 06:00 to 18:00
+  explicit KaplanisCharging(const Instance& instance);
+  std::string_view name() const override { return "kaplanis"; }
+  double rate(PlaceIndex place, Minutes t) const override;
+  Energy energy_gained(PlaceIndex place, Minutes t0, Minutes t1) const override;
+  Energy cumulative_energy(PlaceIndex place, Minutes t) const override {
+    return peak_rate_[place] * sun(t);
+  }
+  Minutes time_to_gain(PlaceIndex place, Minutes t0, Energy energy) const override;
+  Minutes daylight_minutes(Minutes t0, Minutes t1) const override;
+  Minutes next_daylight_flight(Minutes t, Minutes flight) const override;
+  double peak_rate(PlaceIndex place) const override { return peak_rate_[place]; }
+  Minutes earliest_gain_bound(Minutes t, Energy energy) const override;
+  bool is_static() const override { return false; }
+
+  // The cumulative sun of one unit of peak efficiency: integral of max(0, cos(...)) from 0 to t,
+  // in minutes (720 * 2 / pi per day). energy_gained = peak_rate * (sun(t1) - sun(t0)).
+  static Minutes sun(Minutes t);
+  // Its inverse: the earliest t with sun(t) >= value.
+  static Minutes sun_inverse(Minutes value);
+
+ private:
+  std::vector<double> peak_rate_;  // rho_peak / full_charge_min
+  double best_peak_rate_ = 0;
+};
+
+// The charging models by name, for input checks and listings.
+std::span<const std::string_view> charging_model_names();
+// The model the instance names (instance.charging_model); nullptr for an unknown name.
 std::unique_ptr<ChargingModel> make_charging_model(const Instance& instance);
 
 }  // namespace sunroute

@@ -36,6 +36,13 @@ struct SearchBudget {
   double time_limit_ms = 60'000;             // wall clock for one search
 };
 
+// Algorithm 4 (Section 5.4): candidate paths ranked by Equation 26.
+struct HeuristicParams {
+  double gamma1 = 0.5;                // weight of the flight time; gamma2 = 1 - gamma1
+  std::uint32_t nop_max = 20;         // candidate paths scheduled with DG-CTA
+  std::uint64_t max_paths = 200'000;  // paths the DFS may generate to rank (a work budget)
+};
+
 struct Instance {
   Uav uav;
   std::vector<Place> places;
@@ -43,7 +50,13 @@ struct Instance {
   PlaceIndex target = 0;
   Minutes start_min = 0;  // departure time on the instance's clock
   bool monotone = false;  // Assumption 3.2.1: no leg flies back along the source->target axis
-  std::string charging = "static";
+  // The charging model by name: "static" (Equation 3) or a time-dependent one ("kaplanis",
+  // Section 3.3). The JSON field "charging": "dynamic" selects kaplanis.
+  std::string charging_model = "static";
+  // By default the UAV flies only in daylight (Section 3.1) and waits overnight on the ground.
+  bool night_flight = false;
+  Minutes time_step_min = 0.1;  // resolution of the exact time-dependent solver
+  HeuristicParams heuristic;
   std::optional<std::vector<PlaceIndex>> path;  // a fixed path for cta (source first, target last)
   SearchBudget budget;
 };

@@ -1,5 +1,6 @@
 #pragma once
 // What every algorithm returns: a schedule of ground stops with charging times.
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,7 +17,8 @@ struct Stop {
   PlaceIndex place = 0;
   Minutes arrive_min = 0;
   Minutes depart_min = 0;
-  Minutes charge_min = 0;  // time spent charging here (depart - arrive for static charging)
+  Minutes charge_min = 0;  // daylight minutes charging here, until energy_out was reached
+  Minutes wait_min = 0;    // the rest of the time on the ground: night, or waiting to fly
   Energy energy_in = 0;    // battery on landing
   Energy energy_out = 0;   // battery on take-off
 };
@@ -30,6 +32,10 @@ struct Route {
 
 struct SearchStats {
   std::uint64_t expansions = 0;  // labels settled (exact), path extensions (goa), nodes (dijkstra)
+  // Time-dependent exact solver only: a certified lower bound on the optimal total, and the
+  // resolution it searched at. gap = total_min - lower_bound_min.
+  std::optional<Minutes> lower_bound_min;
+  std::optional<Minutes> time_step_min;
 };
 
 struct Plan {
@@ -39,6 +45,7 @@ struct Plan {
   Minutes total_min = 0;   // arrival at the target minus start_min
   Minutes flight_min = 0;  // sum of leg flight times
   Minutes charge_min = 0;  // sum of charging times
+  Minutes wait_min = 0;    // sum of waiting times; total = flight + charge + wait
   Km distance_km = 0;      // sum of leg lengths
   SearchStats stats;
 };

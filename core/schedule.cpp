@@ -32,6 +32,7 @@ Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Rou
   const Instance& instance = graph.instance();
   const Uav& uav = instance.uav;
   if (route.places.empty()) return no_route("the route is empty");
+  auto name = [&](PlaceIndex place) { return instance.places[place].id; };
 
   Plan plan;
   plan.status = Status::ok;
@@ -39,37 +40,49 @@ Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Rou
   Energy energy = 1.0;  // the UAV leaves the source full (Assumption 3.2.2)
   for (std::size_t i = 0; i < route.places.size(); ++i) {
     const PlaceIndex place = route.places[i];
-    Stop stop{place, clock, clock, 0.0, energy, energy};
-    const bool last = i + 1 == route.places.size();
-    if (!last) {
-      const Energy wanted = std::min(1.0, route.depart_energy[i]);
-      if (wanted > energy + kEpsilon) {
-        const Minutes done = charging.time_to_gain(place, clock, wanted - energy);
-        if (!std::isfinite(done)) {
-          std::ostringstream why;
-          why << "charging at " << instance.places[place].id << " never reaches " << wanted;
-          return no_route(why.str());
-        }
-        stop.charge_min = done - clock;
-        stop.depart_min = done;
-        stop.energy_out = wanted;
-      }
-      const PlaceIndex next = route.places[i + 1];
-      const Km km = graph.distance(place, next);
-      const Energy landing = stop.energy_out - uav.flight_energy(km);
-      if (landing < uav.reserve - kEpsilon) {
-        std::ostringstream why;
-        why << "leg " << instance.places[place].id << " -> " << instance.places[next].id << " is "
-            << km << " km: leaving with " << stop.energy_out << " of the battery lands with "
-            << landing << ", below the reserve " << uav.reserve;
-        return no_route(why.str());
-      }
-      plan.charge_min += stop.charge_min;
-      plan.flight_min += uav.flight_min(km);
-      plan.distance_km += km;
-      clock = stop.depart_min + uav.flight_min(km);
-      energy = std::max(landing, uav.reserve);  // clamp rounding below the reserve
+    Stop stop{place, clock, clock, 0.0, 0.0, energy, energy};
+    if (i + 1 == route.places.size()) {
+      plan.stops.push_back(stop);
+      break;
     }
+    const PlaceIndex next = route.places[i + 1];
+    const Km km = graph.distance(place, next);
+    const Minutes flight = uav.flight_min(km);
+    const Energy wanted = std::min(1.0, route.depart_energy[i]);
+    const Minutes ready =
+        wanted > energy + kEpsilon ? charging.time_to_gain(place, clock, wanted - energy) : clock;
+    if (!std::isfinite(ready))
+      return no_route("charging at " + name(place) + " never reaches the battery level needed");
+    const Minutes departure =
+        instance.night_flight ? ready : charging.next_daylight_flight(ready, flight);
+    if (!std::isfinite(departure)) {
+      std::ostringstream why;
+      why << "leg " << name(place) << " -> " << name(next) << " takes " << flight
+          << " min, longer than any daylight";
+      return no_route(why.str());
+    }
+    // On the ground the panels charge whenever the sun shines, up to a full battery.
+    stop.energy_out =
+        std::max(energy, std::min(1.0, energy + charging.energy_gained(place, clock, departure)));
+    const Minutes charged_until =
+        std::min(departure, charging.time_to_gain(place, clock, stop.energy_out - energy));
+    stop.depart_min = departure;
+    stop.charge_min = charging.daylight_minutes(clock, charged_until);
+    stop.wait_min = std::max(0.0, departure - clock - stop.charge_min);
+    const Energy landing = stop.energy_out - uav.flight_energy(km);
+    if (landing < uav.reserve - kEpsilon) {
+      std::ostringstream why;
+      why << "leg " << name(place) << " -> " << name(next) << " is " << km << " km: leaving with "
+          << stop.energy_out << " of the battery lands with " << landing << ", below the reserve "
+          << uav.reserve;
+      return no_route(why.str());
+    }
+    plan.charge_min += stop.charge_min;
+    plan.wait_min += stop.wait_min;
+    plan.flight_min += flight;
+    plan.distance_km += km;
+    clock = departure + flight;
+    energy = std::max(landing, uav.reserve);  // clamp rounding below the reserve
     plan.stops.push_back(stop);
   }
   plan.total_min = plan.stops.back().arrive_min - instance.start_min;

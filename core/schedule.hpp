@@ -11,9 +11,12 @@ namespace sunroute {
 // the reserve, capped at full: the "fill up, but never more than the trip needs" rule.
 Energy fill_level(const Uav& uav, Km rest_km);
 
-// Times the route from start_min: at each place the UAV charges from its landing level up to
-// depart_energy (never down), then flies on. Returns status ok, or no_route with a reason when a
-// leg is longer than the battery allows or charging never reaches the level.
+// Times the route from start_min. At each place the UAV charges from its landing level until it
+// reaches depart_energy (never down), then takes off at once, unless the next leg would not end
+// before sunset (and night flight is off): then it waits for the next morning, still charging
+// while the sun shines, up to a full battery. Returns status ok, or no_route with a reason when a
+// leg is longer than the battery allows, charging never reaches the level, or a leg is longer
+// than any daylight.
 Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Route& route);
 
 // Cumulative distances along a path: result[i] = km flown from places[0] to places[i].

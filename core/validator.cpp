@@ -26,6 +26,31 @@ class Checker {
   std::vector<std::string>& out_;
 };
 
+// Adaptive Simpson on [a, b], for the rate's integral. Pieces of at most an hour, so that the
+// kinks at sunrise and sunset are found.
+template <typename F>
+double simpson(const F& f, double a, double b, double fa, double fm, double fb, double whole,
+               int depth) {
+  const double m = (a + b) / 2, lm = (a + m) / 2, rm = (m + b) / 2;
+  const double flm = f(lm), frm = f(rm);
+  const double left = (m - a) / 6 * (fa + 4 * flm + fm), right = (b - m) / 6 * (fm + 4 * frm + fb);
+  if (depth <= 0 || std::abs(left + right - whole) < 1e-13) return left + right;
+  return simpson(f, a, m, fa, flm, fm, left, depth - 1) +
+         simpson(f, m, b, fm, frm, fb, right, depth - 1);
+}
+
+template <typename F>
+double integrate(const F& f, double a, double b) {
+  double total = 0;
+  for (double lo = a; lo < b;) {
+    const double hi = std::min(b, lo + 60.0);
+    const double fa = f(lo), fm = f((lo + hi) / 2), fb = f(hi);
+    total += simpson(f, lo, hi, fa, fm, fb, (hi - lo) / 6 * (fa + 4 * fm + fb), 40);
+    lo = hi;
+  }
+  return total;
+}
+
 }  // namespace
 
 std::vector<std::string> validate_plan(const Instance& instance, const ChargingModel& charging,
@@ -44,7 +69,7 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
   checker.near(stops.front().arrive_min, instance.start_min, "arrival at the source");
   checker.near(stops.front().energy_in, 1.0, "battery at the source");
 
-  Minutes flight = 0, charge = 0;
+  Minutes flight = 0, charge = 0, wait = 0;
   Km distance = 0;
   for (std::size_t i = 0; i < stops.size(); ++i) {
     const Stop& stop = stops[i];
@@ -53,12 +78,19 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
     checker.check(stop.energy_in >= uav.reserve - kEpsilon, at + ": lands below the reserve");
     checker.check(stop.energy_out <= 1.0 + kEpsilon, at + ": leaves above a full battery");
     checker.check(stop.charge_min >= -kEpsilon, at + ": negative charging time");
-    checker.check(stop.depart_min >= stop.arrive_min + stop.charge_min - 1e-6,
-                  at + ": leaves before its charging is done");
-    const Energy gained =
-        charging.energy_gained(stop.place, stop.arrive_min, stop.arrive_min + stop.charge_min);
-    checker.near(stop.energy_out, stop.energy_in + gained, at + ": battery after charging");
+    checker.check(stop.wait_min >= -kEpsilon, at + ": negative waiting time");
+    checker.near(stop.depart_min - stop.arrive_min, stop.charge_min + stop.wait_min,
+                 at + ": time on the ground = charge + wait");
+    // The sun charges whenever it shines and the battery is not full.
+    auto rate = [&](double t) { return charging.rate(stop.place, t); };
+    const Energy gained = integrate(rate, stop.arrive_min, stop.depart_min);
+    checker.near(stop.energy_out, std::min(1.0, stop.energy_in + gained),
+                 at + ": battery after charging");
+    auto daylight = [&](double t) { return rate(t) > 0 ? 1.0 : 0.0; };
+    checker.check(stop.charge_min <= integrate(daylight, stop.arrive_min, stop.depart_min) + 1e-3,
+                  at + ": charges longer than the sun shines");
     charge += stop.charge_min;
+    wait += stop.wait_min;
     if (i + 1 == stops.size()) {
       checker.check(stop.charge_min <= kEpsilon, at + ": charges at the target");
       break;
@@ -79,6 +111,12 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
     checker.near(next.energy_in, stop.energy_out - km / uav.max_range_km,
                  leg + ": battery on landing");
     checker.near(next.arrive_min, stop.depart_min + uav.flight_min(km), leg + ": arrival time");
+    if (!instance.night_flight) {
+      bool dark = false;  // sampled strictly inside the leg: sunrise and sunset are allowed ends
+      for (int k = 1; k < 16; ++k)
+        dark = dark || rate(stop.depart_min + uav.flight_min(km) * k / 16.0) <= 0;
+      checker.check(!dark, leg + " flies at night");
+    }
     flight += uav.flight_min(km);
     distance += km;
   }
@@ -86,7 +124,9 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
   checker.near(plan.flight_min, flight, "flight_min");
   checker.near(plan.charge_min, charge, "charge_min");
   checker.near(plan.distance_km, distance, "distance_km");
-  checker.near(plan.total_min, plan.flight_min + plan.charge_min, "total = flight + charge");
+  checker.near(plan.wait_min, wait, "wait_min");
+  checker.near(plan.total_min, plan.flight_min + plan.charge_min + plan.wait_min,
+               "total = flight + charge + wait");
   return violations;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // An independent replay of a plan: it recomputes every leg from the coordinates and every charge
-// from the charging model, and lists each place where the plan disagrees with the physics. Shared
-// by all tests; every algorithm's results must pass it.
+// by numerically integrating the charging model's rate (never its closed forms), and lists each
+// place where the plan disagrees with the physics. Shared by all tests; every algorithm's results
+// must pass it.
 #include <string>
 #include <vector>
 

@@ -9,6 +9,8 @@ add_executable(core_tests
   test_algorithms.cpp
   test_exact.cpp
   test_validator.cpp
+  test_dynamic_exact.cpp
+  test_dynamic_cta.cpp
 )
 target_link_libraries(core_tests PRIVATE sunroute_core Catch2::Catch2 sunroute_warnings)
 catch_discover_tests(core_tests TEST_PREFIX "core: ")

@@ -175,6 +175,7 @@ TEST_CASE("every algorithm keeps the reserve", "[algorithms]") {
   // One path: A lands 1 - 0.8 = 0.2 and must leave with 0.1 + 0.8 = 0.9: 0.7 * 469.98 = 328.986.
   // D is reached with exactly the reserve. Total 40 + 328.986 = 368.986.
   for (const AlgorithmInfo& info : algorithms()) {
+    if (!info.static_charging) continue;  // these maps are static
     INFO("algorithm " << info.name);
     const Plan plan = run(instance, info.name);
     CHECK(stop_ids(instance, plan) == Ids{"S", "A", "D"});
@@ -188,6 +189,7 @@ TEST_CASE("every algorithm keeps the reserve", "[algorithms]") {
 TEST_CASE("a direct leg needs no stop", "[algorithms]") {
   const Instance instance = ascii_map({"S....D"}, 0.25, {{'S', 1.0}, {'D', 1.0}}, 'S', 'D');
   for (const AlgorithmInfo& info : algorithms()) {
+    if (!info.static_charging) continue;  // these maps are static
     INFO("algorithm " << info.name);
     const Plan plan = run(instance, info.name);
     CHECK(stop_ids(instance, plan) == Ids{"S", "D"});
@@ -202,6 +204,7 @@ TEST_CASE("no route: every algorithm says so and why", "[algorithms]") {
   for (const bool monotone : {true, false}) {
     instance.monotone = monotone;
     for (const AlgorithmInfo& info : algorithms()) {
+      if (!info.static_charging) continue;  // these maps are static
       INFO("algorithm " << info.name << ", monotone " << monotone);
       const Plan plan = run(instance, info.name);
       CHECK(plan.status == Status::no_route);
@@ -256,11 +259,12 @@ TEST_CASE("the search budget of goa and goa-unpruned", "[algorithms][goa][budget
   }
 }
 
-TEST_CASE("the registry lists the six algorithms by name", "[algorithms]") {
+TEST_CASE("the registry lists the algorithms by name", "[algorithms]") {
   Ids names;
   for (const AlgorithmInfo& info : algorithms())
     names.emplace_back(info.name);
-  CHECK(names == Ids{"exact", "goa", "goa-unpruned", "cta", "d-dij", "w-dij"});
+  CHECK(names ==
+        Ids{"exact", "goa", "goa-unpruned", "heuristic", "dg-cta", "cta", "d-dij", "w-dij"});
   CHECK(find_algorithm("goa") != nullptr);
   CHECK(find_algorithm("GOA") == nullptr);
   CHECK(find_algorithm("dijkstra") == nullptr);

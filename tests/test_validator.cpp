@@ -55,6 +55,7 @@ std::string listing(const std::vector<std::string>& found) {
 TEST_CASE("the validator accepts every algorithm's plan", "[validator]") {
   const Instance instance = triangle();
   for (const AlgorithmInfo& info : algorithms()) {
+    if (!info.static_charging) continue;  // these maps are static
     const Plan plan = solve(instance, info.name);
     INFO(info.name << listing(violations(instance, plan)));
     CHECK(plan.status == Status::ok);

@@ -16,8 +16,19 @@ Plan solve_cta(const Graph& graph, const ChargingModel& charging);
 Plan solve_goa_unpruned(const Graph& graph, const ChargingModel& charging);
 // Algorithm 2 (Section 4.2): DFS with Lemma 4.1 pruning and the Dijkstra bound (MEFT).
 Plan solve_goa(const Graph& graph, const ChargingModel& charging);
-// Globally optimal: label-setting A* over (place, battery level) states of the gas station
-// problem. Polynomial; never worse than any other algorithm.
+// Globally optimal. Static charging: label-setting A* over (place, battery level) states of the
+// gas station problem, polynomial. Time-dependent charging: solve_exact_dynamic.
 Plan solve_exact(const Graph& graph, const ChargingModel& charging);
+Plan solve_exact_static(const Graph& graph, const StaticCharging& charging);
+// Optimal up to instance.time_step_min over (place, time step) labels with the most battery,
+// replayed exactly, with a certified lower bound in stats.lower_bound_min.
+Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging);
+
+// Algorithm 3 (Section 5.3): Algorithm 1's plan with peak efficiencies, then Operation 5.4 on each
+// pair of adjacent charging stops. On instance.path or the shortest-distance path.
+Plan solve_dg_cta(const Graph& graph, const ChargingModel& charging);
+// Algorithm 4 (Section 5.4): the nop_max paths of least Equation 26 cost, each scheduled with
+// DG-CTA, the best kept (and W-Dij's, the MEFT bound, if nothing beats it).
+Plan solve_heuristic(const Graph& graph, const ChargingModel& charging);
 
 }  // namespace sunroute

@@ -71,22 +71,24 @@ Plan solve_d_dij(const Graph& graph, const ChargingModel& charging) {
 Plan solve_w_dij(const Graph& graph, const ChargingModel& charging) {
   const Instance& instance = graph.instance();
   const Uav& uav = instance.uav;
-  // Flight time plus the time to recharge the leg's energy at the place landed on, with its
-  // efficiency at the start time (static: rho). Nothing is recharged at the target.
+  // Flight time plus the time to recharge the leg's energy at the place landed on, at its
+  // (peak) efficiency rho. Nothing is recharged at the target. Every leg but the last (at most one
+  // usable range) also pays a recharge at the best efficiency on the map: a consistent bound, so
+  // A* returns Dijkstra's path while settling far fewer places.
+  auto recharge_min = [&](Km km, Efficiency rho) {
+    return uav.flight_energy(km) * uav.full_charge_min / rho;
+  };
   auto cost = [&](PlaceIndex, const Edge& edge) {
     const Minutes flight = uav.flight_min(edge.km);
     if (edge.to == instance.target) return flight;
-    return flight + uav.flight_energy(edge.km) / charging.rate(edge.to, instance.start_min);
+    return flight + recharge_min(edge.km, instance.places[edge.to].rho);
   };
-  // Every leg but the last (at most one usable range) also pays a recharge at the best rate on
-  // the map: a consistent lower bound, so A* returns Dijkstra's path while settling far fewer.
-  double best_rate = 0;
-  for (PlaceIndex place = 0; place < graph.size(); ++place)
-    best_rate = std::max(best_rate, charging.rate(place, instance.start_min));
+  Efficiency best = 0;
+  for (const Place& place : instance.places)
+    best = std::max(best, place.rho);
   auto cost_to_go = [&](PlaceIndex place) {
     const Km km = graph.distance(place, instance.target);
-    const Km recharged = std::max(0.0, km - uav.usable_range_km());
-    return uav.flight_min(km) + uav.flight_energy(recharged) / best_rate;
+    return uav.flight_min(km) + recharge_min(std::max(0.0, km - uav.usable_range_km()), best);
   };
   return dijkstra_baseline(graph, charging, cost, cost_to_go);
 }

@@ -219,8 +219,12 @@ class ExactSearch {
 }  // namespace
 
 Plan solve_exact(const Graph& graph, const ChargingModel& charging) {
-  const auto& static_charging = dynamic_cast<const StaticCharging&>(charging);
-  ExactSearch search(graph, static_charging);
+  if (!charging.is_static()) return solve_exact_dynamic(graph, charging);
+  return solve_exact_static(graph, dynamic_cast<const StaticCharging&>(charging));
+}
+
+Plan solve_exact_static(const Graph& graph, const StaticCharging& charging) {
+  ExactSearch search(graph, charging);
   const NodeId found = search.run();
   if (found == kNoNode) return unreachable_plan(graph);
 

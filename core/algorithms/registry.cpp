@@ -8,14 +8,22 @@ namespace sunroute {
 namespace {
 
 constexpr std::array kAlgorithms{
-    AlgorithmInfo{"exact", "globally optimal label-setting search (default)", solve_exact},
+    AlgorithmInfo{"exact", "globally optimal: label-setting search (default)", solve_exact, true,
+                  true},
     AlgorithmInfo{"goa", "Algorithm 2: DFS with Lemma 4.1 pruning and the Dijkstra bound",
-                  solve_goa},
+                  solve_goa, true, false},
     AlgorithmInfo{"goa-unpruned", "DFS over every simple path with Algorithm 1 on each",
-                  solve_goa_unpruned},
-    AlgorithmInfo{"cta", "Algorithm 1 on a given path (default: shortest distance)", solve_cta},
-    AlgorithmInfo{"d-dij", "shortest-distance Dijkstra path, charging to full", solve_d_dij},
-    AlgorithmInfo{"w-dij", "flight + recharge time Dijkstra path, charging to full", solve_w_dij},
+                  solve_goa_unpruned, true, false},
+    AlgorithmInfo{"heuristic", "Algorithm 4: Equation 26 candidate paths, each with DG-CTA",
+                  solve_heuristic, false, true},
+    AlgorithmInfo{"dg-cta", "Algorithm 3 on a given path (default: shortest distance)",
+                  solve_dg_cta, false, true},
+    AlgorithmInfo{"cta", "Algorithm 1 on a given path (default: shortest distance)", solve_cta,
+                  true, true},
+    AlgorithmInfo{"d-dij", "shortest-distance Dijkstra path, charging to full", solve_d_dij, true,
+                  true},
+    AlgorithmInfo{"w-dij", "flight + recharge time Dijkstra path, charging to full", solve_w_dij,
+                  true, true},
 };
 
 }  // namespace

@@ -16,6 +16,8 @@ struct AlgorithmInfo {
   std::string_view name;
   std::string_view summary;
   SolveFunction solve;
+  bool static_charging;   // works with the static model (Section 4)
+  bool dynamic_charging;  // works with time-dependent models (Section 5)
 };
 
 std::span<const AlgorithmInfo> algorithms();

@@ -20,11 +20,13 @@ namespace {
 
 namespace po = boost::program_options;
 
-const std::vector<std::string> kColumns{"d-dij", "w-dij", "cta", "goa-unpruned", "goa", "exact"};
+const std::vector<std::string> kColumns{"d-dij",     "w-dij",        "cta", "dg-cta",
+                                        "heuristic", "goa-unpruned", "goa", "exact"};
 
 struct Row {
   std::uint32_t places;
   bool monotone;
+  bool dynamic;                         // Kaplanis charging from 06:00, else static
   std::vector<std::string> algorithms;  // the ones that finish on such maps
 };
 
@@ -85,20 +87,32 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
       throw io::InputError(io::ErrorCode::invalid_argument, "--mce",
                            "--mce must be in (0, 1] and --queries at least 1");
 
+    const std::vector<std::string> statics{"d-dij", "w-dij", "cta", "goa-unpruned", "goa", "exact"};
     const std::vector<std::string> polynomial{"d-dij", "w-dij", "cta", "exact"};
-    std::vector<Row> rows{
-        {40, true, kColumns},     {60, true, kColumns},
-        {80, true, kColumns},     {80, false, {"d-dij", "w-dij", "cta", "goa", "exact"}},
-        {500, true, polynomial},  {500, false, polynomial},
-        {2000, true, polynomial}, {2000, false, polynomial}};
-    if (!quick) rows.insert(rows.end(), {{10000, true, polynomial}, {10000, false, polynomial}});
+    const std::vector<std::string> dynamics{"d-dij",  "w-dij",     "cta",
+                                            "dg-cta", "heuristic", "exact"};
+    std::vector<Row> rows{{40, true, false, statics},
+                          {60, true, false, statics},
+                          {80, true, false, statics},
+                          {80, false, false, {"d-dij", "w-dij", "cta", "goa", "exact"}},
+                          {500, true, false, polynomial},
+                          {500, false, false, polynomial},
+                          {2000, true, false, polynomial},
+                          {2000, false, false, polynomial}};
+    if (!quick)
+      rows.insert(rows.end(),
+                  {{10000, true, false, polynomial}, {10000, false, false, polynomial}});
+    rows.insert(rows.end(), {{40, true, true, dynamics},
+                             {80, true, true, dynamics},
+                             {80, false, true, dynamics},
+                             {2000, false, true, {"d-dij", "w-dij", "cta", "dg-cta", "exact"}}});
 
     out << "sunroute bench: median ms per query, " << queries << " random maps per row (seed "
         << seed << "), 7 km square, rho uniform in [" << mce << ", 1]\n\n"
-        << "| places | monotone |";
+        << "| places | monotone | charging |";
     for (const std::string& column : kColumns)
       out << " " << column << " |";
-    out << " unpruned/goa | goa/exact | exact never worse |\n|---|---|";
+    out << " unpruned/goa | goa/exact | exact never worse |\n|---|---|---|";
     for (std::size_t i = 0; i < kColumns.size() + 3; ++i)
       out << "---|";
     out << "\n";
@@ -107,11 +121,12 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
       std::map<std::string, Timing> timings;
       bool exact_never_worse = true;
       for (std::uint32_t q = 0; q < queries; ++q) {
-        const Instance instance = paper_map({.side_km = 7,
-                                             .landing_places = row.places,
-                                             .min_efficiency = mce,
-                                             .seed = seed + q,
-                                             .monotone = row.monotone});
+        Instance instance = paper_map({.side_km = 7,
+                                       .landing_places = row.places,
+                                       .min_efficiency = mce,
+                                       .seed = seed + q,
+                                       .monotone = row.monotone});
+        if (row.dynamic) instance.charging_model = "kaplanis";
         std::map<std::string, Plan> plans;
         for (const std::string& name : row.algorithms) {
           const auto started = std::chrono::steady_clock::now();
@@ -130,7 +145,8 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
               (exact.status != Status::ok || exact.total_min > plan.total_min * (1 + 1e-9)))
             exact_never_worse = false;
       }
-      out << "| " << row.places << " | " << (row.monotone ? "yes" : "no") << " |";
+      out << "| " << row.places << " | " << (row.monotone ? "yes" : "no") << " | "
+          << (row.dynamic ? "kaplanis" : "static") << " |";
       for (const std::string& column : kColumns) {
         const auto found = timings.find(column);
         if (found == timings.end()) {

@@ -1,5 +1,6 @@
 #include "server/io/instance_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "core/algorithms/registry.hpp"
+#include "core/charging.hpp"
 
 namespace sunroute::io {
 namespace {
@@ -103,7 +105,9 @@ struct Syntax {
   SolveRequest request;
   std::string source, target;
   std::optional<std::vector<std::string>> path;
-  std::optional<double> max_expansions;
+  std::optional<double> max_expansions, nop_max, max_paths;
+  std::string charging;                       // "static" or "dynamic"
+  std::optional<std::string> charging_model;  // a model by name
 };
 
 Syntax read_syntax(const json& document) {
@@ -119,7 +123,10 @@ Syntax read_syntax(const json& document) {
     instance.uav.reserve = uav.number("reserve", instance.uav.reserve);
     uav.finish();
   }
-  instance.charging = top.string("charging", instance.charging);
+  syntax.charging = top.string("charging", "static");
+  if (top.has("charging_model")) syntax.charging_model = top.string("charging_model");
+  instance.night_flight = top.boolean("night_flight", instance.night_flight);
+  instance.time_step_min = top.number("time_step_min", instance.time_step_min);
   instance.start_min = top.number("start_min", instance.start_min);
   instance.monotone = top.boolean("monotone", instance.monotone);
   syntax.request.algorithm = top.string("algorithm", syntax.request.algorithm);
@@ -147,6 +154,9 @@ Syntax read_syntax(const json& document) {
   if (top.has("params")) {
     ObjectReader params(top.get("params"), "/params", "\"params\"");
     if (params.has("max_expansions")) syntax.max_expansions = params.number("max_expansions");
+    if (params.has("nop_max")) syntax.nop_max = params.number("nop_max");
+    if (params.has("max_paths")) syntax.max_paths = params.number("max_paths");
+    instance.heuristic.gamma1 = params.number("gamma1", instance.heuristic.gamma1);
     instance.budget.time_limit_ms = params.number("time_limit_ms", instance.budget.time_limit_ms);
     params.finish();
   }
@@ -167,20 +177,44 @@ SolveRequest check_meaning(Syntax syntax) {
   require(uav.full_charge_min > 0, "/uav/full_charge_min", "full_charge_min must be > 0");
   require(uav.reserve >= 0 && uav.reserve < 1, "/uav/reserve", "reserve must be in [0, 1)");
   require(instance.start_min >= 0, "/start_min", "start_min must be >= 0");
-  require(instance.charging == "static", "/charging",
-          "unknown charging mode \"" + instance.charging + "\"; this version knows: static");
-  if (!find_algorithm(syntax.request.algorithm)) {
+  require(syntax.charging == "static" || syntax.charging == "dynamic", "/charging",
+          "charging must be \"static\" or \"dynamic\", not \"" + syntax.charging + "\"");
+  const bool dynamic = syntax.charging == "dynamic";
+  instance.charging_model = syntax.charging_model.value_or(dynamic ? "kaplanis" : "static");
+  const auto& models = charging_model_names();
+  require(std::find(models.begin(), models.end(), instance.charging_model) != models.end(),
+          "/charging_model", "unknown charging model \"" + instance.charging_model + "\"");
+  require(dynamic == (instance.charging_model != "static"), "/charging_model",
+          "charging model \"" + instance.charging_model + "\" does not fit charging \"" +
+              syntax.charging + "\"");
+  require(instance.time_step_min > 0 && instance.time_step_min <= 10, "/time_step_min",
+          "time_step_min must be in (0, 10] minutes");
+  const AlgorithmInfo* algorithm = find_algorithm(syntax.request.algorithm);
+  if (!algorithm) {
     std::string known;
-    for (const AlgorithmInfo& algorithm : algorithms())
-      known += (known.empty() ? "" : ", ") + std::string(algorithm.name);
+    for (const AlgorithmInfo& info : algorithms())
+      known += (known.empty() ? "" : ", ") + std::string(info.name);
     throw InputError(ErrorCode::unknown_algorithm, "/algorithm",
                      "unknown algorithm \"" + syntax.request.algorithm + "\"; known: " + known);
   }
-  if (const auto limit = syntax.max_expansions) {
-    require(*limit >= 1 && std::floor(*limit) == *limit && *limit <= 1e15, "/params/max_expansions",
-            "max_expansions must be a whole number >= 1");
-    instance.budget.max_expansions = static_cast<std::uint64_t>(*limit);
-  }
+  require(dynamic ? algorithm->dynamic_charging : algorithm->static_charging, "/algorithm",
+          std::string(algorithm->name) + " does not work with " + syntax.charging + " charging");
+  auto whole = [](std::optional<double> value, const std::string& pointer, double fallback) {
+    if (!value) return fallback;
+    require(*value >= 1 && std::floor(*value) == *value && *value <= 1e15, pointer,
+            "must be a whole number >= 1");
+    return *value;
+  };
+  instance.budget.max_expansions =
+      static_cast<std::uint64_t>(whole(syntax.max_expansions, "/params/max_expansions",
+                                       static_cast<double>(instance.budget.max_expansions)));
+  instance.heuristic.nop_max = static_cast<std::uint32_t>(
+      whole(syntax.nop_max, "/params/nop_max", instance.heuristic.nop_max));
+  instance.heuristic.max_paths = static_cast<std::uint64_t>(whole(
+      syntax.max_paths, "/params/max_paths", static_cast<double>(instance.heuristic.max_paths)));
+  require(instance.heuristic.nop_max <= 100000, "/params/nop_max", "nop_max must be <= 100000");
+  require(instance.heuristic.gamma1 >= 0 && instance.heuristic.gamma1 <= 1, "/params/gamma1",
+          "gamma1 must be in [0, 1] (gamma2 = 1 - gamma1)");
   require(instance.budget.time_limit_ms > 0, "/params/time_limit_ms", "time_limit_ms must be > 0");
 
   require(!instance.places.empty(), "/nodes", "nodes must not be empty");
@@ -241,11 +275,17 @@ SolveRequest read_solve_request(const json& document) {
 nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
                                   std::string_view algorithm, double runtime_ms) {
   using ordered = nlohmann::ordered_json;
-  ordered result = {{"status", to_string(plan.status)}, {"algorithm", algorithm},
-                    {"total_min", plan.total_min},      {"flight_min", plan.flight_min},
-                    {"charge_min", plan.charge_min},    {"distance_km", plan.distance_km},
-                    {"runtime_ms", runtime_ms},         {"expansions", plan.stats.expansions}};
+  ordered result = {{"status", to_string(plan.status)},   {"algorithm", algorithm},
+                    {"total_min", plan.total_min},        {"flight_min", plan.flight_min},
+                    {"charge_min", plan.charge_min},      {"wait_min", plan.wait_min},
+                    {"distance_km", plan.distance_km},    {"runtime_ms", runtime_ms},
+                    {"expansions", plan.stats.expansions}};
   if (!plan.reason.empty()) result["reason"] = plan.reason;
+  if (plan.stats.lower_bound_min && plan.status == Status::ok) {
+    result["lower_bound_min"] = *plan.stats.lower_bound_min;
+    result["optimality_gap_min"] = std::max(0.0, plan.total_min - *plan.stats.lower_bound_min);
+    result["time_step_min"] = plan.stats.time_step_min.value_or(0.0);
+  }
   ordered path = ordered::array(), stops = ordered::array();
   for (const Stop& stop : plan.stops) {
     const std::string& id = instance.places[stop.place].id;
@@ -254,6 +294,7 @@ nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
                      {"arrive_min", stop.arrive_min},
                      {"depart_min", stop.depart_min},
                      {"charge_min", stop.charge_min},
+                     {"wait_min", stop.wait_min},
                      {"energy_in", stop.energy_in},
                      {"energy_out", stop.energy_out}});
   }

@@ -1,0 +1,254 @@
+// Time-dependent charging: the Kaplanis closed forms against numeric integration, the paper's
+// worked example of Section 7, and the exact time-dependent solver against every other algorithm
+// and against brute force over departure levels.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "core/algorithms/registry.hpp"
+#include "core/charging.hpp"
+#include "core/generator.hpp"
+#include "core/graph.hpp"
+#include "core/schedule.hpp"
+#include "tests/ascii_map.hpp"
+
+namespace sunroute {
+namespace {
+
+using testing::require_valid;
+using testing::stop_ids;
+using Ids = std::vector<std::string>;
+
+// Trapezoid rule on a 0.001-minute grid: slow, simple, and independent of the closed forms.
+double integrate_rate(const ChargingModel& model, PlaceIndex place, Minutes t0, Minutes t1) {
+  const int n = static_cast<int>(std::ceil((t1 - t0) / 0.001));
+  const double h = (t1 - t0) / n;
+  double sum = (model.rate(place, t0) + model.rate(place, t1)) / 2;
+  for (int i = 1; i < n; ++i)
+    sum += model.rate(place, t0 + i * h);
+  return sum * h;
+}
+
+Instance one_place(Efficiency rho) {
+  Instance instance;
+  instance.places = {{"A", 0, 0, rho}, {"B", 1, 0, rho}};
+  instance.target = 1;
+  instance.charging_model = "kaplanis";
+  return instance;
+}
+
+// The paper's Section 7 instance: 1 -> 2 -> 3 -> 4 on a line, legs 1, 0.6 and 1.2 km, peak
+// efficiencies 0.6 at place 2 and 0.9 at place 3, leaving at 06:00 (t = 0).
+Instance paper_example() {
+  Instance instance;
+  instance.places = {{"1", 0, 0, 1.0}, {"2", 1.0, 0, 0.6}, {"3", 1.6, 0, 0.9}, {"4", 2.8, 0, 1.0}};
+  instance.source = 0;
+  instance.target = 3;
+  instance.charging_model = "kaplanis";
+  instance.path = std::vector<PlaceIndex>{0, 1, 2, 3};
+  return instance;
+}
+
+Instance small_dynamic(std::uint64_t seed) {
+  const std::uint32_t places = 4 + static_cast<std::uint32_t>(seed % 5);
+  Instance instance = paper_map({.side_km = 2.5 + 0.25 * static_cast<double>(seed % 7),
+                                 .landing_places = places,
+                                 .min_efficiency = 0.1 + 0.2 * static_cast<double>(seed % 4),
+                                 .seed = 500 + seed,
+                                 .monotone = seed % 2 == 0});
+  instance.charging_model = "kaplanis";
+  // Mornings, noon and late afternoons, so that some trips run into the night.
+  instance.start_min = static_cast<double>((seed * 97) % 700);
+  instance.night_flight = seed % 5 == 4;
+  return instance;
+}
+
+}  // namespace
+
+TEST_CASE("kaplanis: the rate is the cosine of Equation 5 by day and zero at night", "[kaplanis]") {
+  const Instance instance = one_place(0.8);
+  const KaplanisCharging model(instance);
+  CHECK(model.rate(0, 360) == Approx(0.8 / 234.99));  // noon, the peak
+  CHECK(model.rate(0, 0) == Approx(0.0).margin(1e-15));
+  CHECK(model.rate(0, 180) == Approx(0.8 / 234.99 * std::cos(std::numbers::pi / 4)));
+  CHECK(model.rate(0, 900) == 0.0);                          // 21:00
+  CHECK(model.rate(0, 1440 + 360) == Approx(0.8 / 234.99));  // noon of day 1
+}
+
+TEST_CASE("kaplanis: closed forms agree with numeric integration across nights", "[kaplanis]") {
+  const Instance instance = one_place(0.7);
+  const KaplanisCharging model(instance);
+  for (const auto& [t0, t1] : std::vector<std::pair<double, double>>{
+           {0, 720}, {100, 400}, {650, 800}, {700, 1500}, {300, 3000}, {1000, 1400}}) {
+    INFO("from " << t0 << " to " << t1);
+    CHECK(model.energy_gained(0, t0, t1) ==
+          Approx(integrate_rate(model, 0, t0, t1)).epsilon(1e-6).margin(1e-9));
+  }
+  // A whole day gives peak * 720 * 2 / pi minutes of sun.
+  CHECK(model.energy_gained(0, 0, 1440) == Approx(0.7 / 234.99 * 1440 / std::numbers::pi));
+}
+
+TEST_CASE("kaplanis: a charge not done by sunset goes on next morning", "[kaplanis]") {
+  const Instance instance = one_place(0.5);
+  const KaplanisCharging model(instance);
+  // From 17:00 (t = 660) the rest of the day gives 0.5/234.99 * 720/pi * (1 - sin(5pi/12))
+  // = 0.016562 of the battery; asking for 0.3 must run into day 1.
+  const Minutes done = model.time_to_gain(0, 660, 0.3);
+  CHECK(done > 1440);
+  CHECK(done < 1440 + 720);
+  CHECK(integrate_rate(model, 0, 660, done) == Approx(0.3).epsilon(1e-6));
+  // Equation 12 on day 1 by hand: what is left after sunset comes from the morning:
+  // left = 0.3 * 234.99 / 0.5 - 720/pi * (1 - sin(5pi/12)) minutes of sun at peak 1, and
+  // t = 1440 + 360 + 720/pi * asin(left * pi / 720 - 1).
+  const double pi = std::numbers::pi;
+  const double evening = 720 / pi * (1 - std::sin(5 * pi / 12));
+  const double left = 0.3 * 234.99 / 0.5 - evening;
+  CHECK(done == Approx(1440 + 360 + 720 / pi * std::asin(left * pi / 720 - 1)));
+  // And the inverse is an inverse, from any time of day or night.
+  for (const double t0 : {0.0, 200.0, 719.0, 900.0, 1500.0})
+    for (const double energy : {0.01, 0.2, 0.9})
+      CHECK(model.energy_gained(0, t0, model.time_to_gain(0, t0, energy)) == Approx(energy));
+}
+
+TEST_CASE("the paper's worked example of Section 7", "[dynamic][paper]") {
+  const Instance instance = paper_example();
+  // Charge at 2 just enough for 3, at 3 enough for 4: Algorithm 1's plan on this path.
+  const Plan cta = solve(instance, "cta");
+  require_valid(instance, cta);
+  REQUIRE(cta.stops.size() == 4);
+  CHECK(cta.stops[1].arrive_min == Approx(16.67).margin(0.01));
+  CHECK(cta.stops[1].depart_min == Approx(111.76).margin(0.01));  // t11
+  CHECK(cta.stops[2].arrive_min == Approx(121.76).margin(0.01));  // t20
+  CHECK(cta.stops[2].depart_min == Approx(371.29).margin(0.01));  // t21
+  CHECK(cta.stops[3].arrive_min == Approx(391.29).margin(0.01));  // 12:31
+  CHECK(cta.total_min == Approx(391.29).margin(0.01));
+
+  Instance free = instance;
+  free.path.reset();
+  const Plan exact = solve(free, "exact");
+  require_valid(free, exact);
+  CHECK(exact.total_min <= cta.total_min + 1e-6);
+  REQUIRE(exact.stats.lower_bound_min.has_value());
+  CHECK(*exact.stats.lower_bound_min <= exact.total_min + 1e-9);
+  CHECK(exact.total_min - *exact.stats.lower_bound_min <= 0.5);
+}
+
+TEST_CASE("a trip that cannot finish by sunset waits the night on a landing place",
+          "[dynamic][night]") {
+  // S -> A -> D, 1.4 km legs, leaving at 17:00 (t = 660): A charges until sunset, the night
+  // passes on the ground, and the UAV goes on next morning.
+  Instance instance = testing::ascii_map({"S.......A.......D"}, 0.175,
+                                         {{'S', 1.0}, {'A', 0.6}, {'D', 1.0}}, 'S', 'D');
+  instance.charging_model = "kaplanis";
+  instance.start_min = 660;
+  for (const char* algorithm : {"exact", "cta", "d-dij", "w-dij"}) {
+    INFO(algorithm);
+    const Plan plan = solve(instance, algorithm);
+    require_valid(instance, plan);
+    REQUIRE(stop_ids(instance, plan) == Ids{"S", "A", "D"});
+    const Stop& stop = plan.stops[1];
+    CHECK(stop.arrive_min == Approx(660 + 1.4 * 25 / 1.5));
+    CHECK(stop.depart_min > 1440);       // after 06:00 of day 1
+    CHECK(stop.wait_min >= 720 - 1e-6);  // the whole night at least
+    // The battery it leaves with is what the sun gave, integrated numerically.
+    const KaplanisCharging model(instance);
+    CHECK(stop.energy_out ==
+          Approx(std::min(1.0, stop.energy_in +
+                                   integrate_rate(model, 1, stop.arrive_min, stop.depart_min)))
+              .epsilon(1e-6));
+  }
+  // With night flight allowed the UAV still cannot charge at night, but need not wait for
+  // daylight to fly: the same charge, no later.
+  Instance night = instance;
+  night.night_flight = true;
+  CHECK(solve(night, "exact").total_min <= solve(instance, "exact").total_min + 1e-6);
+}
+
+TEST_CASE("exact is never worse than any dynamic algorithm on random small maps",
+          "[dynamic][exact][random]") {
+  int routed = 0;
+  double worst_gap = 0;
+  for (std::uint64_t seed = 0; seed < 120; ++seed) {
+    const Instance instance = small_dynamic(seed);
+    const Plan exact = solve(instance, "exact");
+    INFO("seed " << seed << ", start " << instance.start_min);
+    require_valid(instance, exact);
+    if (exact.status != Status::ok) continue;
+    ++routed;
+    REQUIRE(exact.stats.lower_bound_min.has_value());
+    const double gap = exact.total_min - *exact.stats.lower_bound_min;
+    CHECK(gap >= -1e-9);
+    CHECK(gap <= 0.5);
+    worst_gap = std::max(worst_gap, gap);
+    for (const AlgorithmInfo& info : algorithms()) {
+      if (!info.dynamic_charging || info.name == "exact") continue;
+      const Plan plan = solve(instance, info.name);
+      INFO(info.name);
+      require_valid(instance, plan);
+      if (plan.status == Status::ok) {
+        CHECK(exact.total_min <= plan.total_min + 1e-6);
+        CHECK(*exact.stats.lower_bound_min <= plan.total_min + 1e-6);
+      }
+    }
+  }
+  INFO("worst gap " << worst_gap);
+  CHECK(routed >= 60);
+}
+
+TEST_CASE("exact agrees with brute force over departure levels on tiny maps",
+          "[dynamic][exact][brute]") {
+  // Monotone maps with two landing places: the only paths are S-D, S-A-D, S-B-D and S-A-B-D
+  // (or S-B-A-D). On a two-stop path the level leaving the second stop is "just enough" for the
+  // last leg in some optimal plan (more battery at the target is wasted), so one scan over the
+  // level leaving the first stop covers every plan; schedule_route times each.
+  int compared = 0;
+  for (std::uint64_t seed = 0; seed < 150; ++seed) {
+    Instance instance = paper_map({.side_km = 1.8 + 0.12 * static_cast<double>(seed % 10),
+                                   .landing_places = 2,
+                                   .min_efficiency = 0.2,
+                                   .seed = 900 + seed,
+                                   .monotone = true});
+    instance.charging_model = "kaplanis";
+    instance.start_min = static_cast<double>((seed * 131) % 700);
+    const Plan exact = solve(instance, "exact");
+    if (exact.status != Status::ok) continue;
+    const Graph graph(instance);
+    const auto charging = make_charging_model(instance);
+    const Uav& uav = instance.uav;
+    double brute = std::numeric_limits<double>::infinity();
+    const std::vector<std::vector<PlaceIndex>> paths{
+        {0, 1}, {0, 2, 1}, {0, 3, 1}, {0, 2, 3, 1}, {0, 3, 2, 1}};
+    for (const auto& path : paths) {
+      bool flyable = true;
+      for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        flyable = flyable && graph.is_edge(path[i], path[i + 1]);
+      if (!flyable) continue;
+      auto enough = [&](std::size_t i) {
+        return uav.reserve + uav.flight_energy(graph.distance(path[i], path[i + 1]));
+      };
+      std::vector<Energy> levels(path.size(), 0.0);
+      levels[0] = 1.0;
+      if (path.size() == 3) levels[1] = enough(1);
+      const int scan = path.size() == 4 ? 4000 : 1;
+      for (int k = 0; k <= scan; ++k) {
+        if (path.size() == 4) {
+          levels[1] = enough(1) + (1.0 - enough(1)) * k / scan;
+          levels[2] = enough(2);
+        }
+        const Plan plan = schedule_route(graph, *charging, {path, levels});
+        if (plan.status == Status::ok) brute = std::min(brute, plan.total_min);
+      }
+    }
+    INFO("seed " << seed << ": exact " << exact.total_min << ", brute force " << brute);
+    REQUIRE(std::isfinite(brute));
+    const double gap = exact.total_min - *exact.stats.lower_bound_min;
+    // Exact is optimal to its gap; the scan's level grid (1/4000 of a battery) is finer still.
+    CHECK(exact.total_min <= brute + 1e-6);
+    CHECK(*exact.stats.lower_bound_min <= brute + 1e-6);
+    CHECK(exact.total_min >= brute - gap - 0.1);
+    ++compared;
+  }
+  CHECK(compared >= 20);
+}
+
+}  // namespace sunroute
