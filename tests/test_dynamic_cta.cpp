@@ -178,7 +178,7 @@ TEST_CASE("Equation 21: the singular point equalises the two charging rates", "[
   // Equation 21 as printed puts rho_i / rho_{i+1} inside the cosine, cos(phi - rho_i/rho_{i+1});
   // the derivation from Equation 20 has cos(phi) - rho_i/rho_{i+1}. Equal efficiencies make the
   // difference plain: the rates meet F/2 before noon (Remark 5.7: 360 - t = F/2), where the
-  // printed form would give 360 + 229.18 atan(cos(pi 20/720 - 1) / sin(pi 20/720)) = 687.5.
+  // printed form would give 360 + 229.18 atan(cos(pi 20/720 - 1) / sin(pi 20/720)) = 687.6.
   const std::vector<Minutes> equal = equal_rate_departures(0.5, 0.5, 20, 0, 720);
   REQUIRE(equal.size() == 1);
   CHECK(equal[0] == Approx(350));
@@ -213,7 +213,7 @@ TEST_CASE("cta and dg-cta on the paper's Section 7 example", "[dg-cta][cta][pape
 
   // DG-CTA: the pair (2, 3) is mixed (2 just enough, 3 fills), so Operation 5.4 applies, with
   // R'_2 in [0.4, min(1, 0.8 + 0.4)] = [0.4, 1]. The rates meet (Equation 21) at
-  // 360 + 229.18 atan((cos(pi 10/720) - 0.6/0.9) / sin(pi 10/720)) = 690.0, beyond t_21(max), so
+  // 360 + 229.18 atan((cos(pi 10/720) - 0.6/0.9) / sin(pi 10/720)) = 690.1, beyond t_21(max), so
   // 3 charges faster than 2 over the whole interval: charging more at 2 only delays, and
   // t_21(min) = 111.76, Algorithm 1's own choice, is optimal.
   const Plan dg = run(instance, "dg-cta");
@@ -279,6 +279,41 @@ TEST_CASE("dg-cta charges less at a morning stop when the sun is rising (Fig. 12
   CHECK(scan.departure == Approx(5).margin(1e-9));
   CHECK(dg.stops[1].depart_min == Approx(scan.departure).margin(0.05));
   CHECK(dg.stops[2].depart_min == Approx(scan.objective).margin(0.05));
+}
+
+TEST_CASE("Operation 5.4 misses the last departure that lands before sunset (a known gap)",
+          "[dg-cta][drawn][night]") {
+  // S(0) A(0.6) B(1.8) D(3.0) km, peak rho A 0.3, B 0.32, start 10:30 (270). A lands 0.6 at 280;
+  // B is better, so Algorithm 1 charges A just enough for B (0.8), B fills to 0.8 for D: the pair
+  // is mixed, R'_A in [0.8, 1]. t_A1(min) = 439.88; t_A1(max) = 1491.45 (filling A at 0.3 runs
+  // into the next morning). The rates meet (Equation 21) at 495.83: before it B's rate 20
+  // minutes later is higher, after it A's is, so T_total(A, B) rises to a maximum there and falls
+  // after it, until t = 720 - F = 700, the last departure from A that lands at B by sunset;
+  // leaving later means waiting at A for the morning. Operation 5.4's candidates give:
+  //   t_A1(min) 439.88 (Algorithm 1) -> total 1870.92; the singular point (a maximum) -> worse;
+  //   t_A1(max) 1491.45 -> 1854.40, DG-CTA's choice.
+  // Leaving A at 700 with 0.9915 lands at B at sunset, and B charges the remaining 0.6085 from
+  // sunrise: 1836.93, 17.47 minutes sooner. The night makes T_total discontinuous at 720 - F (and
+  // flat from there to sunset), points that Equations 20-21 do not see. (Measured on 1,148 random
+  // routed maps: 65 of 1,398 mixed pairs lose this way, 16 minutes on average, up to a night.)
+  Instance instance = ascii_map({"S.....A...........B...........D"}, 0.1,
+                                {{'S', 0.1}, {'A', 0.3}, {'B', 0.32}, {'D', 0.1}}, 'S', 'D');
+  instance = dynamic(instance, 270);
+  const std::vector<PlaceIndex> path{0, 1, 2, 3};
+  instance.path = path;
+  const Plan cta = run(instance, "cta");
+  CHECK(cta.stops[1].depart_min == Approx(439.88).margin(0.01));
+  CHECK(cta.total_min == Approx(1870.92).margin(0.01));
+  const Plan dg = run(instance, "dg-cta");
+  CHECK(dg.stops[1].depart_min == Approx(1491.45).margin(0.01));
+  CHECK(dg.stops[1].energy_out == Approx(1.0));
+  CHECK(dg.total_min == Approx(1854.40).margin(0.01));
+  CHECK(not_worse(dg.total_min, cta.total_min));
+
+  const Scan scan = scan_pair(instance, path, {1, 0.8, 0.8, 0}, 1, 0.8, 1.0, 0.05);
+  CHECK(scan.departure == Approx(700).margin(0.05));
+  CHECK(scan.objective + 20 == Approx(270 + 1836.93).margin(0.05));
+  CHECK(scan.objective < dg.stops[2].depart_min - 17);
 }
 
 TEST_CASE("dg-cta flies past the places where Algorithm 1 charges nothing", "[dg-cta][drawn]") {
@@ -383,9 +418,9 @@ TEST_CASE("heuristic: Equation 26 ranks the paths, DG-CTA times them, W-Dij boun
   // Equation 26 with gamma1 = 0.5 (flight minutes T_f; rho_avg over the intermediate places):
   //   S-P-Q-D   T_f 40     rho_avg 0.55   2 (20 + 0.5 * 234.99 * 15 / (0.55 * 25))   = 296.4
   //   S-M-Q-D   T_f 48     rho_avg 0.75   2 (24 + 0.5 * 234.99 * 23 / (0.75 * 25))   = 336.3
-  //   S-M-D     T_f 45.33  rho_avg 0.5    2 (22.67 + 0.5 * 234.99 * 20.33 / 12.5)     = 427.5
+  //   S-M-D     T_f 45.33  rho_avg 0.5    2 (22.67 + 0.5 * 234.99 * 20.33 / 12.5)     = 427.6
   //   S-P-M-Q-D T_f 50.67  rho_avg 0.533                                             = 503.0
-  //   S-P-M-D   T_f 48     rho_avg 0.3                                               = 768.9
+  //   S-P-M-D   T_f 48     rho_avg 0.3                                               = 768.6
   // Timed under the sun: W-Dij (S-M-D, M filled) 551.79; DG-CTA on S-P-Q-D 581.20 (Algorithm 1's
   // plan: the pair P, Q is mixed but charging more at P, rho 0.1, only delays); on S-M-Q-D
   // 480.88.
@@ -395,7 +430,19 @@ TEST_CASE("heuristic: Equation 26 ranks the paths, DG-CTA times them, W-Dij boun
   const Graph graph(instance);
   const auto paths = all_simple_paths(graph);
   REQUIRE(paths.size() == 5);
-  CHECK(eq26(graph, paths[0]) > 0);
+  for (const auto& path : paths) {
+    Plan named;  // stop_ids wants a plan
+    for (const PlaceIndex place : path)
+      named.stops.push_back({.place = place});
+    const Ids ids = stop_ids(instance, named);
+    INFO("path of " << ids.size() << " places through " << ids[1]);
+    const double expected = ids == Ids{"S", "P", "Q", "D"}        ? 296.35
+                            : ids == Ids{"S", "M", "Q", "D"}      ? 336.25
+                            : ids == Ids{"S", "M", "D"}           ? 427.58
+                            : ids == Ids{"S", "P", "M", "Q", "D"} ? 503.02
+                                                                  : 768.64;
+    CHECK(eq26(graph, path) == Approx(expected).margin(0.01));
+  }
 
   SECTION("nop_max 20 sees all five paths and picks S-M-Q-D") {
     const Plan plan = run(instance, "heuristic");
@@ -455,8 +502,9 @@ TEST_CASE("heuristic: a truncated enumeration says so", "[heuristic][budget]") {
   }
 }
 
-// Random small dynamic maps: side 3 to 5 km, 2 to 8 landing places, starts from dawn to late
-// afternoon (so that nights occur), monotone or not, sometimes a reserve.
+// Random small dynamic maps: side 3 to 5 km with 6 to 17 landing places (enough for a route to
+// exist on most), starts from dawn to late afternoon (so that nights occur), monotone or (on the
+// smaller maps, whose simple paths stay few) not, sometimes a reserve.
 Instance random_instance(int i) {
   constexpr std::array<Km, 5> kSides{3.0, 3.5, 4.0, 4.5, 5.0};
   constexpr std::array<std::uint32_t, 5> kFewest{6, 8, 10, 12, 14};

@@ -2,6 +2,7 @@
 // bad value; good input becomes the instance the core expects.
 #include <catch2/catch.hpp>
 
+#include "core/algorithms/registry.hpp"
 #include "server/io/instance_json.hpp"
 
 using namespace sunroute;
@@ -202,4 +203,63 @@ TEST_CASE("the error object has code, message and pointer", "[json][errors]") {
   CHECK(object.at("code") == "duplicate_id");
   CHECK(object.at("message") == "duplicate id \"L1\"");
   CHECK(object.at("pointer") == "/nodes/2/id");
+}
+
+TEST_CASE("dynamic charging fields are read and checked", "[json][dynamic]") {
+  json document = valid_instance();
+  document["charging"] = "dynamic";
+  document["night_flight"] = true;
+  document["time_step_min"] = 0.05;
+  document["params"] = {{"gamma1", 0.3}, {"nop_max", 5}};
+  const Instance instance = io::read_solve_request(document).instance;
+  CHECK(instance.charging_model == "kaplanis");  // "dynamic" selects the paper's model
+  CHECK(instance.night_flight);
+  CHECK(instance.time_step_min == 0.05);
+  CHECK(instance.heuristic.gamma1 == 0.3);
+  CHECK(instance.heuristic.nop_max == 5);
+
+  document["charging_model"] = "kaplanis";
+  CHECK(error_of(document) == Error{"no error", ""});
+  document["charging_model"] = "sunny";
+  CHECK(error_of(document) == Error{"invalid_value", "/charging_model"});
+  document["charging_model"] = "static";  // a static model under dynamic charging
+  CHECK(error_of(document) == Error{"invalid_value", "/charging_model"});
+  document.erase("charging_model");
+  document["charging"] = "solar";
+  CHECK(error_of(document) == Error{"invalid_value", "/charging"});
+  document["charging"] = "dynamic";
+  document["algorithm"] = "goa";  // a static-only algorithm
+  CHECK(error_of(document) == Error{"invalid_value", "/algorithm"});
+  document["algorithm"] = "heuristic";
+  CHECK(error_of(document) == Error{"no error", ""});
+  document["charging"] = "static";  // and a dynamic-only one under static charging
+  CHECK(error_of(document) == Error{"invalid_value", "/algorithm"});
+  document["charging"] = "dynamic";
+  document["time_step_min"] = 0;
+  CHECK(error_of(document) == Error{"invalid_value", "/time_step_min"});
+  document["time_step_min"] = 0.1;
+  document["params"]["gamma1"] = 1.5;
+  CHECK(error_of(document) == Error{"invalid_value", "/params/gamma1"});
+  document["params"]["gamma1"] = 0.5;
+  document["params"]["nop_max"] = 0;
+  CHECK(error_of(document) == Error{"invalid_value", "/params/nop_max"});
+  document["params"]["nop_max"] = 3;
+  document["night_flight"] = "yes";
+  CHECK(error_of(document) == Error{"wrong_type", "/night_flight"});
+}
+
+TEST_CASE("a dynamic exact result carries its lower bound and gap", "[json][dynamic]") {
+  json document = json::parse(R"({"charging": "dynamic", "source": "1", "target": "4",
+    "nodes": [{"id": "1", "x_km": 0, "y_km": 0, "rho": 1}, {"id": "2", "x_km": 1, "y_km": 0, "rho": 0.6},
+              {"id": "3", "x_km": 1.6, "y_km": 0, "rho": 0.9}, {"id": "4", "x_km": 2.8, "y_km": 0, "rho": 1}]})");
+  const io::SolveRequest request = io::read_solve_request(document);
+  const Plan plan = solve(request.instance, "exact");
+  const auto result = io::write_plan(request.instance, plan, "exact", 1.0);
+  CHECK(result.at("status") == "ok");
+  CHECK(result.at("lower_bound_min").get<double>() <= result.at("total_min").get<double>());
+  CHECK(result.at("optimality_gap_min").get<double>() ==
+        Approx(result.at("total_min").get<double>() - result.at("lower_bound_min").get<double>()));
+  CHECK(result.at("time_step_min") == 0.1);
+  CHECK(result.at("stops")[1].contains("wait_min"));
+  CHECK(result.contains("wait_min"));
 }

@@ -94,6 +94,7 @@ Plan solve_w_dij(const Graph& graph, const ChargingModel& charging) {
 }
 
 std::vector<Energy> cta_levels(const Graph& graph, std::span<const PlaceIndex> path) {
+  if (path.empty()) return {};
   const Instance& instance = graph.instance();
   const Uav& uav = instance.uav;
   const std::size_t last = path.size() - 1;

@@ -82,6 +82,9 @@ class CandidateSearch {
     if (keep == 0) return true;
     const auto started = std::chrono::steady_clock::now();
     const Uav& uav = instance_.uav;
+    // The bound needs both weights >= 0 (the instance reader checks gamma1 in [0, 1]).
+    const double gamma1 = instance_.heuristic.gamma1;
+    const bool can_cut = gamma1 >= 0 && gamma1 <= 1;
     // The prefix: places, km flown, and the sum of the efficiencies of its intermediate places.
     std::vector<PlaceIndex> path{instance_.source};
     std::vector<Km> km{0.0};
@@ -116,7 +119,7 @@ class CandidateSearch {
         continue;
       }
       const Minutes at_least = uav.flight_min(reached + graph_.distance(child, instance_.target));
-      if (best_.size() == keep && cuts(cost_.lower_bound(at_least, best_rho_))) continue;
+      if (can_cut && best_.size() == keep && cuts(cost_.lower_bound(at_least, best_rho_))) continue;
       path.push_back(child);
       km.push_back(reached);
       rho_sum.push_back(rho_sum.back() + instance_.places[child].rho);

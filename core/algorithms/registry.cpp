@@ -1,6 +1,8 @@
 #include "core/algorithms/registry.hpp"
 
 #include <array>
+#include <stdexcept>
+#include <string>
 
 #include "core/algorithms/algorithms.hpp"
 
@@ -39,9 +41,13 @@ const AlgorithmInfo* find_algorithm(std::string_view name) {
 }
 
 Plan solve(const Instance& instance, std::string_view algorithm) {
-  const Graph graph(instance);
+  const AlgorithmInfo* info = find_algorithm(algorithm);
+  if (!info) throw std::invalid_argument("unknown algorithm \"" + std::string(algorithm) + "\"");
   const auto charging = make_charging_model(instance);
-  return find_algorithm(algorithm)->solve(graph, *charging);
+  if (!charging)
+    throw std::invalid_argument("unknown charging model \"" + instance.charging_model + "\"");
+  const Graph graph(instance);
+  return info->solve(graph, *charging);
 }
 
 }  // namespace sunroute

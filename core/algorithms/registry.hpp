@@ -24,7 +24,8 @@ std::span<const AlgorithmInfo> algorithms();
 const AlgorithmInfo* find_algorithm(std::string_view name);  // nullptr when unknown
 
 // Convenience for callers holding only an instance: builds the graph and charging model, runs
-// the named algorithm (which must exist). The instance must be valid (see the JSON reader).
+// the named algorithm. The instance must be valid (see the JSON reader); an unknown algorithm or
+// charging model throws std::invalid_argument.
 Plan solve(const Instance& instance, std::string_view algorithm);
 
 }  // namespace sunroute

@@ -28,6 +28,7 @@ struct Row {
   bool monotone;
   bool dynamic;                         // Kaplanis charging from 06:00, else static
   std::vector<std::string> algorithms;  // the ones that finish on such maps
+  std::uint32_t max_queries = 1000;     // fewer maps for the slowest rows
 };
 
 struct Timing {
@@ -48,7 +49,6 @@ std::string format_ms(double ms) {
   return text.str();
 }
 
-// a / b of two timings' medians. When some run of `a` stopped at its budget, the median over
 // all runs, budget-limited ones included, is only a lower bound: printed as ">= r".
 std::string format_ratio(const std::map<std::string, Timing>& timings, const std::string& a,
                          const std::string& b) {
@@ -105,10 +105,11 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
     rows.insert(rows.end(), {{40, true, true, dynamics},
                              {80, true, true, dynamics},
                              {80, false, true, dynamics},
-                             {2000, false, true, {"d-dij", "w-dij", "cta", "dg-cta", "exact"}}});
+                             {2000, false, true, {"d-dij", "w-dij", "cta", "dg-cta", "exact"}, 3}});
 
-    out << "sunroute bench: median ms per query, " << queries << " random maps per row (seed "
-        << seed << "), 7 km square, rho uniform in [" << mce << ", 1]\n\n"
+    out << "sunroute bench: median ms per query, " << queries
+        << " random maps per row (3 for dense dynamic maps; seed " << seed
+        << "), 7 km square, rho uniform in [" << mce << ", 1]\n\n"
         << "| places | monotone | charging |";
     for (const std::string& column : kColumns)
       out << " " << column << " |";
@@ -120,7 +121,7 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
     for (const Row& row : rows) {
       std::map<std::string, Timing> timings;
       bool exact_never_worse = true;
-      for (std::uint32_t q = 0; q < queries; ++q) {
+      for (std::uint32_t q = 0; q < std::min(queries, row.max_queries); ++q) {
         Instance instance = paper_map({.side_km = 7,
                                        .landing_places = row.places,
                                        .min_efficiency = mce,
@@ -154,15 +155,14 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
           continue;
         }
         const Timing& timing = found->second;
-        const auto finished = median(timing.finished_ms);
+        // Runs that stopped at their budget count with the time they took, marked.
+        const auto all = median(timing.all_ms);
         const std::size_t runs = timing.all_ms.size();
-        if (!finished)
-          out << " none of " << runs << " finished |";
-        else if (timing.finished_ms.size() < runs)
-          out << " " << format_ms(*finished) << " (" << timing.finished_ms.size() << "/" << runs
-              << " finished) |";
+        const std::size_t stopped = runs - timing.finished_ms.size();
+        if (stopped == 0)
+          out << " " << format_ms(*all) << " |";
         else
-          out << " " << format_ms(*finished) << " |";
+          out << " " << format_ms(*all) << " (" << stopped << "/" << runs << " at budget) |";
       }
       out << " " << format_ratio(timings, "goa-unpruned", "goa") << " | "
           << format_ratio(timings, "goa", "exact") << " | " << (exact_never_worse ? "yes" : "NO")
