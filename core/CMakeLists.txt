@@ -12,6 +12,7 @@ add_library(sunroute_core STATIC
   algorithms/goa.cpp
   algorithms/exact.cpp
   algorithms/exact_dynamic.cpp
+  algorithms/charge_bound.cpp
   algorithms/dg_cta.cpp
   algorithms/heuristic.cpp
 )

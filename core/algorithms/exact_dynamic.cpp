@@ -27,6 +27,7 @@
 #include <sstream>
 
 #include "core/algorithms/algorithms.hpp"
+#include "core/algorithms/charge_bound.hpp"
 #include "core/algorithms/common.hpp"
 #include "core/algorithms/dg_cta.hpp"
 #include "core/schedule.hpp"
@@ -96,8 +97,8 @@ struct SearchResult {
 class TimeGridSearch {
  public:
   TimeGridSearch(const Graph& graph, const ChargingModel& charging, bool relaxed,
-                 const std::vector<Km>& km_to_target, Minutes step)
-      : km_to_target_(km_to_target),
+                 const ChargeBound& bound, Minutes step)
+      : bound_(bound),
         graph_(graph),
         instance_(graph.instance()),
         uav_(instance_.uav),
@@ -201,10 +202,10 @@ class TimeGridSearch {
   // search, the straight line's flight time. (Relaxed legs land a step early each, so the
   // relaxed search can only use the charging part. Both assume legs of at least one step.)
   Minutes arrival_bound(PlaceIndex place, Minutes t, Energy energy) const {
-    const Km km = km_to_target_[place];
-    const Energy missing = std::max(0.0, uav_.reserve + uav_.flight_energy(km) - energy);
+    const Energy missing = bound_.needed(place, energy);
+    if (missing == kInf) return kInf;
     const Minutes charged = charging_.earliest_gain_bound(t, missing);
-    return relaxed_ ? charged : std::max(charged, t + uav_.flight_min(km));
+    return relaxed_ ? charged : std::max(charged, t + uav_.flight_min(bound_.km_to_target(place)));
   }
 
   // The relaxed take-off from a label at time t stands for every real take-off at some tau in
@@ -265,7 +266,7 @@ class TimeGridSearch {
         unblock = charging_.next_daylight_flight(t, flight);
         break;
       }
-      if (km_to_target_[edge.to] == kInf) continue;  // a dead end
+      if (bound_.km_to_target(edge.to) == kInf) continue;  // a dead end
       const Minutes landing = t + flight - (relaxed_ ? step_ : 0.0);
       if (edge.to == instance_.target) {
         if (landing < result_.arrival) result_ = {landing, {place, step}, true, result_.labels};
@@ -321,7 +322,7 @@ class TimeGridSearch {
     if (set(place, at, waited, {place, step})) schedule(place, at, step, now, next);
   }
 
-  const std::vector<Km>& km_to_target_;  // shortest flyable distance to the target, per place
+  const ChargeBound& bound_;  // what is still to charge, and to fly, from each place
   const Graph& graph_;
   const Instance& instance_;
   const Uav& uav_;
@@ -360,32 +361,6 @@ Route route_of(const TimeGridSearch& search, const Instance& instance, Parent la
   std::reverse(places.begin(), places.end());
   std::reverse(levels.begin(), levels.end());
   return {std::move(places), std::move(levels)};
-}
-
-// Shortest flyable distance from every place to the target (Dijkstra backwards; +inf when the
-// target cannot be reached), for the pruning bound and to skip dead ends.
-std::vector<Km> distances_to_target(const Graph& graph) {
-  const std::size_t n = graph.size();
-  std::vector<std::vector<Edge>> incoming(n);
-  for (PlaceIndex from = 0; from < n; ++from)
-    for (const Edge& edge : graph.out_edges(from))
-      incoming[edge.to].push_back({from, edge.km});
-  std::vector<Km> km(n, kInf);
-  using Entry = std::pair<Km, PlaceIndex>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  km[graph.instance().target] = 0;
-  open.push({0, graph.instance().target});
-  while (!open.empty()) {
-    const auto [dist, place] = open.top();
-    open.pop();
-    if (dist > km[place]) continue;
-    for (const Edge& edge : incoming[place])
-      if (dist + edge.km < km[edge.to]) {
-        km[edge.to] = dist + edge.km;
-        open.push({km[edge.to], edge.to});
-      }
-  }
-  return km;
 }
 
 // The upper search leaves only at grid times, so a stop that needs "just enough for the next leg"
@@ -427,13 +402,13 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   const Instance& instance = graph.instance();
   // An incumbent to prune with: the W-Dij plan, if it flies.
   const Plan incumbent = solve_w_dij(graph, charging);
-  const Minutes bound =
+  const Minutes incumbent_arrival =
       incumbent.status == Status::ok ? instance.start_min + incumbent.total_min + 1e-6 : kInf;
 
-  const std::vector<Km> km_to_target = distances_to_target(graph);
-  if (km_to_target[instance.source] == kInf) return unreachable_plan(graph);
-  TimeGridSearch upper(graph, charging, false, km_to_target, instance.time_step_min);
-  const SearchResult found = upper.run(bound);
+  const ChargeBound bound(graph, charging);
+  if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
+  TimeGridSearch upper(graph, charging, false, bound, instance.time_step_min);
+  const SearchResult found = upper.run(incumbent_arrival);
   Plan plan;
   if (found.last.place == kNoPlace) {
     if (!found.complete) {
@@ -457,7 +432,7 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   const Minutes arrival = instance.start_min + plan.total_min;
   Minutes step = instance.time_step_min;
   for (int round = 0; round < 3; ++round, step /= 4) {
-    TimeGridSearch relaxed(graph, charging, true, km_to_target, step);
+    TimeGridSearch relaxed(graph, charging, true, bound, step);
     const SearchResult lower = relaxed.run(arrival + 1e-6);
     labels += lower.labels;
     lower_complete = lower.complete;

@@ -1,0 +1,134 @@
+#include "core/algorithms/charge_bound.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <queue>
+
+namespace sunroute {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Dijkstra from the target over reversed edges: the shortest flyable distance of every place.
+std::vector<Km> distances_to_target(const Graph& graph) {
+  const std::size_t n = graph.size();
+  std::vector<std::vector<Edge>> incoming(n);
+  for (PlaceIndex from = 0; from < n; ++from)
+    for (const Edge& edge : graph.out_edges(from))
+      incoming[edge.to].push_back({from, edge.km});
+  std::vector<Km> km(n, kInf);
+  using Entry = std::pair<Km, PlaceIndex>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  km[graph.instance().target] = 0;
+  open.push({0, graph.instance().target});
+  while (!open.empty()) {
+    const auto [dist, place] = open.top();
+    open.pop();
+    if (dist > km[place]) continue;
+    for (const Edge& edge : incoming[place])
+      if (dist + edge.km < km[edge.to]) {
+        km[edge.to] = dist + edge.km;
+        open.push({km[edge.to], edge.to});
+      }
+  }
+  return km;
+}
+
+}  // namespace
+
+ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
+    : km_to_target_(distances_to_target(graph)) {
+  const Instance& instance = graph.instance();
+  const Uav& uav = instance.uav;
+  const std::size_t n = graph.size();
+  const PlaceIndex target = instance.target;
+  double best = 0;
+  for (PlaceIndex v = 0; v < n; ++v)
+    best = std::max(best, charging.peak_rate(v));
+  price_.resize(n);
+  direct_.assign(n, kInf);
+  begin_.assign(n + 1, 0);
+  for (PlaceIndex v = 0; v < n; ++v) {
+    price_[v] = best / charging.peak_rate(v);
+    begin_[v + 1] = begin_[v] + graph.out_edges(v).size() + 1;
+    if (graph.is_edge(v, target))
+      direct_[v] = uav.reserve + uav.flight_energy(graph.distance(v, target));
+  }
+  level_.resize(begin_[n]);
+  for (PlaceIndex v = 0; v < n; ++v) {
+    const auto edges = graph.out_edges(v);
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      level_[begin_[v] + i] = std::min(1.0, uav.reserve + uav.flight_energy(edges[i].km));
+    level_[begin_[v + 1] - 1] = 1.0;
+  }
+  // The rung a landing with `energy` at w enters: the lowest at or above it.
+  auto entry = [&](PlaceIndex w, Energy energy) {
+    const auto first = level_.begin() + static_cast<std::ptrdiff_t>(begin_[w]);
+    const auto last = level_.begin() + static_cast<std::ptrdiff_t>(begin_[w + 1]);
+    return static_cast<std::size_t>(std::lower_bound(first, last - 1, energy - kEpsilon) -
+                                    level_.begin());
+  };
+  // Reversed moves: a take-off from rung (u, j) that lands at w and enters w's rung r costs the
+  // charge from the landing level up to r; climbing costs the step between rungs.
+  struct Incoming {
+    std::size_t from;
+    double cost;
+  };
+  std::vector<std::vector<Incoming>> incoming(level_.size());
+  to_go_.assign(level_.size(), kInf);
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  auto reach = [&](std::size_t rung, double cost) {
+    if (cost < to_go_[rung]) {
+      to_go_[rung] = cost;
+      open.push({cost, rung});
+    }
+  };
+  for (PlaceIndex u = 0; u < n; ++u) {
+    const auto edges = graph.out_edges(u);
+    const std::size_t top = begin_[u + 1] - 1;
+    for (std::size_t j = 0; j < edges.size(); ++j) {
+      const PlaceIndex w = edges[j].to;
+      if (w == target) {
+        reach(begin_[u] + j, 0);
+        reach(top, 0);
+        continue;
+      }
+      const std::size_t low = entry(w, uav.reserve);
+      incoming[low].push_back({begin_[u] + j, (level_[low] - uav.reserve) * price_[w]});
+      const Energy landing = 1.0 - uav.flight_energy(edges[j].km);
+      if (landing >= direct_[w] - kEpsilon) {
+        reach(top, 0);
+      } else {
+        const std::size_t enter = entry(w, landing);
+        incoming[enter].push_back({top, std::max(0.0, level_[enter] - landing) * price_[w]});
+      }
+    }
+    // Rungs high enough to fly straight to the target need nothing more.
+    for (std::size_t r = begin_[u]; r <= top; ++r)
+      if (level_[r] >= direct_[u] - kEpsilon) reach(r, 0);
+  }
+  while (!open.empty()) {
+    const auto [cost, rung] = open.top();
+    open.pop();
+    if (cost > to_go_[rung]) continue;
+    for (const Incoming& move : incoming[rung])
+      reach(move.from, cost + move.cost);
+    // Climbing into this rung from the one below it at the same place.
+    const auto place = static_cast<PlaceIndex>(
+        std::upper_bound(begin_.begin(), begin_.end(), rung) - begin_.begin() - 1);
+    if (rung > begin_[place])
+      reach(rung - 1, cost + (level_[rung] - level_[rung - 1]) * price_[place]);
+  }
+}
+
+Energy ChargeBound::needed(PlaceIndex place, Energy energy) const {
+  if (energy >= direct_[place] - kEpsilon) return 0;
+  const auto first = level_.begin() + static_cast<std::ptrdiff_t>(begin_[place]);
+  const auto last = level_.begin() + static_cast<std::ptrdiff_t>(begin_[place + 1]);
+  const auto rung = std::lower_bound(first, last - 1, energy - kEpsilon);
+  const std::size_t index = static_cast<std::size_t>(rung - level_.begin());
+  return std::max(0.0, *rung - energy) * price_[place] + to_go_[index];
+}
+
+}  // namespace sunroute

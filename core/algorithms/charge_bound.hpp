@@ -1,0 +1,35 @@
+#pragma once
+// A lower bound on the charge a UAV still needs from a place and battery level to the target,
+// for pruning the time-dependent exact solver (internal to core/algorithms).
+//
+// It is the static gas-station problem of exact.cpp solved backwards from the target, with no
+// flight cost and each place's charge priced at best_peak / peak (energy at the best place of the
+// map that would take as long to charge): the energy ladder of every place, Dijkstra on its
+// reversed edges. Any real plan must charge at least this much best-place energy, whatever the
+// clock, so the earliest time the best place could gather it bounds the arrival from below.
+#include <vector>
+
+#include "core/charging.hpp"
+#include "core/graph.hpp"
+
+namespace sunroute {
+
+class ChargeBound {
+ public:
+  ChargeBound(const Graph& graph, const ChargingModel& charging);
+  // Best-place energy still to charge from `place` with `energy` on board; +inf if the target
+  // cannot be reached from there.
+  Energy needed(PlaceIndex place, Energy energy) const;
+  // The shortest flyable distance from `place` to the target; +inf if none.
+  Km km_to_target(PlaceIndex place) const { return km_to_target_[place]; }
+
+ private:
+  std::vector<std::size_t> begin_;  // rungs of place v: begin_[v] .. begin_[v + 1] - 1
+  std::vector<Energy> level_;       // per rung: battery level, ascending per place, top = 1
+  std::vector<double> to_go_;       // per rung: best-place energy still needed from it
+  std::vector<double> price_;       // per place: best peak rate / its peak rate (>= 1)
+  std::vector<Energy> direct_;      // per place: level to fly straight to the target (+inf)
+  std::vector<Km> km_to_target_;
+};
+
+}  // namespace sunroute
