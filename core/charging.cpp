@@ -14,15 +14,23 @@ constexpr double kPi = std::numbers::pi;
 // Integral of cos(pi (tau - 360) / 720) over one daylight: 720 * 2 / pi minutes.
 constexpr Minutes kSunPerDay = 2 * KaplanisCharging::kDaylight / kPi;
 
+// rho / full_charge_min per place: the static rate, or the peak rate of a dynamic model.
+std::vector<double> rates_at_rho(const Instance& instance) {
+  std::vector<double> rates;
+  rates.reserve(instance.places.size());
+  for (const Place& place : instance.places)
+    rates.push_back(place.rho / instance.uav.full_charge_min);
+  return rates;
+}
+
+double highest(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+}
+
 }  // namespace
 
-StaticCharging::StaticCharging(const Instance& instance) {
-  rate_.reserve(instance.places.size());
-  for (const Place& place : instance.places)
-    rate_.push_back(place.rho / instance.uav.full_charge_min);
-  for (double rate : rate_)
-    best_rate_ = std::max(best_rate_, rate);
-}
+StaticCharging::StaticCharging(const Instance& instance)
+    : rate_(rates_at_rho(instance)), best_rate_(highest(rate_)) {}
 
 Minutes StaticCharging::earliest_gain_bound(Minutes t, Energy energy) const {
   return energy <= 0 ? t : t + energy / best_rate_;
@@ -38,13 +46,8 @@ Minutes StaticCharging::time_to_gain(PlaceIndex place, Minutes t0, Energy energy
   return t0 + energy / rate_[place];
 }
 
-KaplanisCharging::KaplanisCharging(const Instance& instance) {
-  peak_rate_.reserve(instance.places.size());
-  for (const Place& place : instance.places)
-    peak_rate_.push_back(place.rho / instance.uav.full_charge_min);
-  for (double rate : peak_rate_)
-    best_peak_rate_ = std::max(best_peak_rate_, rate);
-}
+KaplanisCharging::KaplanisCharging(const Instance& instance)
+    : peak_rate_(rates_at_rho(instance)), best_peak_rate_(highest(peak_rate_)) {}
 
 // Every place's rate is its peak times the same daily shape, so the best place bounds them all.
 Minutes KaplanisCharging::earliest_gain_bound(Minutes t, Energy energy) const {

@@ -45,7 +45,10 @@ std::optional<double> median(std::vector<double> values) {
 
 std::string format_ms(double ms) {
   std::ostringstream text;
-  text << std::setprecision(ms < 10 ? 3 : 4) << ms;
+  if (ms >= 1000)
+    text << std::fixed << std::setprecision(0) << ms;  // no scientific notation
+  else
+    text << std::setprecision(ms < 10 ? 3 : 4) << ms;
   return text.str();
 }
 
@@ -128,10 +131,13 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
                                        .seed = seed + q,
                                        .monotone = row.monotone});
         if (row.dynamic) instance.charging_model = "kaplanis";
+        // The exponential path searches stop at 2 s here (their default is a minute).
+        Instance limited = instance;
+        limited.budget.time_limit_ms = 2000;
         std::map<std::string, Plan> plans;
         for (const std::string& name : row.algorithms) {
           const auto started = std::chrono::steady_clock::now();
-          Plan plan = solve(instance, name);
+          Plan plan = solve(name == "exact" ? instance : limited, name);
           const double ms =
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
                   .count();
