@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/algorithms/charge_bound.hpp"
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
 #include "core/generator.hpp"
@@ -249,6 +250,44 @@ TEST_CASE("exact agrees with brute force over departure levels on tiny maps",
     ++compared;
   }
   CHECK(compared >= 20);
+}
+
+}  // namespace sunroute
+
+namespace sunroute {
+
+TEST_CASE("the charge bound never exceeds what a real plan charges", "[dynamic][bound]") {
+  // ChargeBound::needed is the least best-place energy any plan must charge from a state. Every
+  // plan of every algorithm charges at least that much, each charge weighted by best peak / its
+  // peak (the best place gathers that much in the sun-time the charge took).
+  int checked = 0;
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    const Instance instance = small_dynamic(seed);
+    const Graph graph(instance);
+    const auto charging = make_charging_model(instance);
+    const ChargeBound bound(graph, *charging);
+    double best = 0;
+    for (PlaceIndex p = 0; p < graph.size(); ++p)
+      best = std::max(best, charging->peak_rate(p));
+    for (const char* algorithm : {"exact", "cta", "w-dij", "heuristic"}) {
+      const Plan plan = solve(instance, algorithm);
+      if (plan.status != Status::ok) continue;
+      // From every landing on (its own charge included), the rest of the plan charges at least
+      // what the bound says; at the target nothing is needed.
+      double rest = 0;
+      for (std::size_t i = plan.stops.size(); i-- > 0;) {
+        const Stop& stop = plan.stops[i];
+        rest += (stop.energy_out - stop.energy_in) * best / charging->peak_rate(stop.place);
+        INFO("seed " << seed << ", " << algorithm << ", stop " << i);
+        CHECK(bound.needed(stop.place, stop.energy_in) <= rest + 1e-9);
+        ++checked;
+      }
+      // And it is not vacuous: a trip longer than one battery needs charge from the start.
+      if (bound.km_to_target(instance.source) > instance.uav.usable_range_km())
+        CHECK(bound.needed(instance.source, 1.0) > 0);
+    }
+  }
+  CHECK(checked > 300);
 }
 
 }  // namespace sunroute

@@ -37,7 +37,7 @@ std::vector<Km> distances_to_target(const Graph& graph) {
 }  // namespace
 
 ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
-    : km_to_target_(distances_to_target(graph)) {
+    : km_to_target_(distances_to_target(graph)), target_(graph.instance().target) {
   const Instance& instance = graph.instance();
   const Uav& uav = instance.uav;
   const std::size_t n = graph.size();
@@ -123,7 +123,7 @@ ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
 }
 
 Energy ChargeBound::needed(PlaceIndex place, Energy energy) const {
-  if (energy >= direct_[place] - kEpsilon) return 0;
+  if (place == target_ || energy >= direct_[place] - kEpsilon) return 0;
   const auto first = level_.begin() + static_cast<std::ptrdiff_t>(begin_[place]);
   const auto last = level_.begin() + static_cast<std::ptrdiff_t>(begin_[place + 1]);
   const auto rung = std::lower_bound(first, last - 1, energy - kEpsilon);

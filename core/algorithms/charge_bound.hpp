@@ -30,6 +30,7 @@ class ChargeBound {
   std::vector<double> price_;       // per place: best peak rate / its peak rate (>= 1)
   std::vector<Energy> direct_;      // per place: level to fly straight to the target (+inf)
   std::vector<Km> km_to_target_;
+  PlaceIndex target_;
 };
 
 }  // namespace sunroute

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 #include <sstream>
 
@@ -80,9 +81,10 @@ struct Column {
       base = step;
     }
     const auto need = static_cast<std::size_t>(step - base + 1);
-    if (energy.size() < need) {
-      energy.resize(need, std::nan(""));
-      parent.resize(need);
+    if (energy.size() < need) {  // grow geometrically: one label a step is the common case
+      const std::size_t size = std::max(need, energy.size() + energy.size() / 2 + 256);
+      energy.resize(size, std::nan(""));
+      parent.resize(size);
     }
   }
 };
@@ -215,15 +217,27 @@ class TimeGridSearch {
   // the bump of an interior maximum: q' = r_v(tau) - r_w(tau + f) is taken to be monotone within
   // a step, so the bump is at most step * min(q'(start), -q'(end)) when q' turns from + to -.
   // The relaxed flight lands at t - step + f, no later than any of them, with that potential.
-  double relaxed_potential(PlaceIndex from, PlaceIndex to, Minutes t, double energy, Km km) const {
+  // What the take-off place contributes, the same for all its legs: its battery at the start of
+  // the step, and its rate at both ends.
+  struct CellStart {
+    double energy_at_start, rate_at_start, rate_at_end;
+  };
+  CellStart cell_start(PlaceIndex from, Minutes t, double energy) const {
+    const Minutes start = t - step_;
+    const double gained = charging_.energy_gained(from, start, t);
+    return {energy < 1.0 - 1e-12 ? energy - gained : 1.0, charging_.rate(from, start),
+            charging_.rate(from, t)};
+  }
+  // `landing_potential_at_start`: the battery less `to`'s cumulative energy for a take-off at
+  // the start of the step, with the battery of the step's end (already computed by the caller).
+  double relaxed_potential(const CellStart& cell, PlaceIndex to, Minutes t, double energy, Km km,
+                           double cumulative_at_start_landing) const {
     const Minutes start = t - step_, flight = uav_.flight_min(km);
     const Energy cost = uav_.flight_energy(km);
-    const double gained = charging_.energy_gained(from, start, t);
-    const double at_start = energy < 1.0 - 1e-12 ? energy - gained : 1.0;
     const double q_end = energy - cost - charging_.cumulative_energy(to, t + flight);
-    const double q_start = at_start - cost - charging_.cumulative_energy(to, start + flight);
-    const double slope_start = charging_.rate(from, start) - charging_.rate(to, start + flight);
-    const double slope_end = charging_.rate(from, t) - charging_.rate(to, t + flight);
+    const double q_start = cell.energy_at_start - cost - cumulative_at_start_landing;
+    const double slope_start = cell.rate_at_start - charging_.rate(to, start + flight);
+    const double slope_end = cell.rate_at_end - charging_.rate(to, t + flight);
     const double bump =
         slope_start > 0 && slope_end < 0 ? step_ * std::min(slope_start, -slope_end) : 0.0;
     return std::max(q_start, q_end) + bump;
@@ -254,6 +268,7 @@ class TimeGridSearch {
       column.checked_potential.resize(edges.size(), kInf);  // forces the first evaluation
     }
     column.blocked = false;
+    std::optional<CellStart> cell;  // computed once, when a relaxed leg first needs it
     const bool all_fit = edges.empty() || may_take_off(t, uav_.flight_min(edges.back().km));
     for (std::size_t i = 0; i < edges.size(); ++i) {
       const Edge& edge = edges[i];
@@ -279,13 +294,14 @@ class TimeGridSearch {
       if (relaxed_) {
         // The bound for later labels: both ends of the relaxed potential are at most the battery
         // less the target's cumulative energy at the earliest landing, plus the largest bump.
-        column.checked_potential[i] = landing_energy -
-                                      charging_.cumulative_energy(edge.to, landing) +
-                                      step_ * charging_.peak_rate(place);
+        const double at_landing = charging_.cumulative_energy(edge.to, landing);
+        column.checked_potential[i] =
+            landing_energy - at_landing + step_ * charging_.peak_rate(place);
         if (energy - column.checked_energy[i] + column.checked_potential[i] <=
             column.sent[i] + 1e-12)
           continue;
-        potential = relaxed_potential(place, edge.to, t, energy, edge.km);
+        if (!cell) cell = cell_start(place, t, energy);
+        potential = relaxed_potential(*cell, edge.to, t, energy, edge.km, at_landing);
       } else {
         potential = landing_energy - charging_.cumulative_energy(edge.to, landing);
         column.checked_potential[i] = potential;
