@@ -291,3 +291,51 @@ TEST_CASE("the charge bound never exceeds what a real plan charges", "[dynamic][
 }
 
 }  // namespace sunroute
+
+namespace sunroute {
+
+TEST_CASE("the charge bound looks one leg ahead from any battery level", "[dynamic][bound]") {
+  // A review found this: U (rho 0.2) next to M (rho 1, 0.15 km east), T 1.51 km from U (out of
+  // range) and 1.36 km from M. From U with half a battery the cheapest plan charges nothing at U:
+  // fly to M (lands with 0.5 - 0.1 = 0.4), charge to 1.36 / 1.5 = 0.90667 there: 0.50667 at the
+  // best efficiency. Rounding U's battery up to its next rung would ask for 2.5067 instead.
+  Instance instance;
+  instance.places = {{"U", 0, 0, 0.2}, {"M", 0.15, 0, 1.0}, {"T", 1.51, 0, 1.0}};
+  instance.source = 0;
+  instance.target = 2;
+  instance.charging_model = "kaplanis";
+  const Graph graph(instance);
+  const auto charging = make_charging_model(instance);
+  const ChargeBound bound(graph, *charging);
+  CHECK(bound.needed(0, 0.5) == Approx(1.36 / 1.5 - 0.4));
+  CHECK(bound.needed(0, 0.8) == Approx(1.36 / 1.5 - 0.7));
+  // With 0.05 the UAV cannot reach M: it charges at U to 0.1 first (0.05 at rho 0.2 costs
+  // 0.25 best-place energy), lands at M empty and charges 0.90667 there.
+  CHECK(bound.needed(0, 0.05) == Approx(0.05 / 0.2 + 1.36 / 1.5));
+  CHECK(bound.needed(1, 0.95) == 0.0);  // M reaches T directly
+  CHECK(bound.needed(2, 0.0) == 0.0);   // at the target
+}
+
+TEST_CASE("a coarse step's lower bound stays below every plan a fine step finds",
+          "[dynamic][bound][random]") {
+  // The certificate must hold at any resolution: the bound at a 2-minute step may be loose, but
+  // never above a plan that flies.
+  int compared = 0;
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    Instance coarse = small_dynamic(seed);
+    coarse.time_step_min = 2.0;
+    const Plan rough = solve(coarse, "exact");
+    if (rough.status != Status::ok) continue;
+    Instance fine = coarse;
+    fine.time_step_min = 0.1;
+    const Plan sharp = solve(fine, "exact");
+    INFO("seed " << seed << ": bound at 2 min " << *rough.stats.lower_bound_min
+                 << ", plan at 0.1 min " << sharp.total_min);
+    CHECK(*rough.stats.lower_bound_min <= sharp.total_min + 1e-6);
+    CHECK(*sharp.stats.lower_bound_min <= rough.total_min + 1e-6);
+    ++compared;
+  }
+  CHECK(compared >= 30);
+}
+
+}  // namespace sunroute

@@ -37,7 +37,10 @@ std::vector<Km> distances_to_target(const Graph& graph) {
 }  // namespace
 
 ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
-    : km_to_target_(distances_to_target(graph)), target_(graph.instance().target) {
+    : graph_(graph),
+      uav_(graph.instance().uav),
+      km_to_target_(distances_to_target(graph)),
+      target_(graph.instance().target) {
   const Instance& instance = graph.instance();
   const Uav& uav = instance.uav;
   const std::size_t n = graph.size();
@@ -122,13 +125,29 @@ ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
   }
 }
 
-Energy ChargeBound::needed(PlaceIndex place, Energy energy) const {
-  if (place == target_ || energy >= direct_[place] - kEpsilon) return 0;
+// Charging at `place` from `energy` and going on by the ladder: a place that charges at all leaves
+// on a rung (it fills up or takes just enough for its next leg), so the lowest rung at or above
+// the battery, and climbing from there, covers every such plan.
+Energy ChargeBound::charging_here(PlaceIndex place, Energy energy) const {
   const auto first = level_.begin() + static_cast<std::ptrdiff_t>(begin_[place]);
   const auto last = level_.begin() + static_cast<std::ptrdiff_t>(begin_[place + 1]);
   const auto rung = std::lower_bound(first, last - 1, energy - kEpsilon);
   const std::size_t index = static_cast<std::size_t>(rung - level_.begin());
   return std::max(0.0, *rung - energy) * price_[place] + to_go_[index];
+}
+
+Energy ChargeBound::needed(PlaceIndex place, Energy energy) const {
+  if (place == target_ || energy >= direct_[place] - kEpsilon) return 0;
+  // Either the UAV charges here, or it leaves without charging for a neighbour and charges there
+  // (leaving without charging twice in a row is never needed: the straight leg is no longer).
+  Energy best = charging_here(place, energy);
+  for (const Edge& edge : graph_.out_edges(place)) {
+    const Energy landing = energy - uav_.flight_energy(edge.km);
+    if (landing < uav_.reserve - kEpsilon) break;  // edges are sorted by length
+    if (edge.to == target_ || landing >= direct_[edge.to] - kEpsilon) return 0;
+    best = std::min(best, charging_here(edge.to, landing));
+  }
+  return best;
 }
 
 }  // namespace sunroute

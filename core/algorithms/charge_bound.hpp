@@ -4,9 +4,12 @@
 //
 // It is the static gas-station problem of exact.cpp solved backwards from the target, with no
 // flight cost and each place's charge priced at best_peak / peak (energy at the best place of the
-// map that would take as long to charge): the energy ladder of every place, Dijkstra on its
-// reversed edges. Any real plan must charge at least this much best-place energy, whatever the
-// clock, so the earliest time the best place could gather it bounds the arrival from below.
+// map that the same sun-time would give): the energy ladder of every place, Dijkstra on its
+// reversed edges. The ladder assumes the UAV lands with the reserve or after filling up; the
+// search asks about any battery level, so a query also looks one leg ahead (leave without
+// charging, charge at the neighbour). Any real plan must charge at least this much best-place
+// energy, whatever the clock, so the earliest time the best place could gather it bounds the
+// arrival from below.
 #include <vector>
 
 #include "core/charging.hpp"
@@ -18,12 +21,16 @@ class ChargeBound {
  public:
   ChargeBound(const Graph& graph, const ChargingModel& charging);
   // Best-place energy still to charge from `place` with `energy` on board; +inf if the target
-  // cannot be reached from there.
+  // cannot be reached from there. Exact for static charging with no flight cost.
   Energy needed(PlaceIndex place, Energy energy) const;
   // The shortest flyable distance from `place` to the target; +inf if none.
   Km km_to_target(PlaceIndex place) const { return km_to_target_[place]; }
 
  private:
+  Energy charging_here(PlaceIndex place, Energy energy) const;
+
+  const Graph& graph_;
+  const Uav& uav_;
   std::vector<std::size_t> begin_;  // rungs of place v: begin_[v] .. begin_[v + 1] - 1
   std::vector<Energy> level_;       // per rung: battery level, ascending per place, top = 1
   std::vector<double> to_go_;       // per rung: best-place energy still needed from it

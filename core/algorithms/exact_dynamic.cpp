@@ -109,8 +109,8 @@ class TimeGridSearch {
         relaxed_(relaxed),
         columns_(graph.size()) {}
 
-  SearchResult run(Minutes upper_bound) {
-    const auto started = std::chrono::steady_clock::now();
+  // Runs until nothing can beat `upper_bound` (an arrival time) or the deadline passes.
+  SearchResult run(Minutes upper_bound, std::chrono::steady_clock::time_point deadline) {
     result_.arrival = upper_bound;
     result_.last = {};
     set(instance_.source, 0, 1.0, {});
@@ -124,9 +124,7 @@ class TimeGridSearch {
       }
       take_pending(step, now);
       if (time(step) >= result_.arrival) break;  // nothing later can land earlier
-      if ((++steps_ & 1023) == 0 &&
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
-                  .count() > instance_.budget.time_limit_ms) {
+      if ((++steps_ & 1023) == 0 && std::chrono::steady_clock::now() > deadline) {
         result_.complete = false;
         break;
       }
@@ -183,10 +181,14 @@ class TimeGridSearch {
   }
   // The earliest step after `current` with pending places, or -1.
   Step next_pending(Step current) const {
+    Step earliest = far_.empty() ? -1 : far_.begin()->first;
     if (ring_count_ > 0)
       for (Step step = current + 1; step < current + kRing; ++step)
-        if (!ring_[static_cast<std::size_t>(step % kRing)].empty()) return step;
-    return far_.empty() ? -1 : far_.begin()->first;
+        if (!ring_[static_cast<std::size_t>(step % kRing)].empty()) {
+          if (earliest < 0 || step < earliest) earliest = step;
+          break;
+        }
+    return earliest;
   }
   void take_pending(Step step, std::vector<PlaceIndex>& now) {
     auto& bucket = ring_[static_cast<std::size_t>(step % kRing)];
@@ -424,7 +426,11 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   const ChargeBound bound(graph, charging);
   if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
   TimeGridSearch upper(graph, charging, false, bound, instance.time_step_min);
-  const SearchResult found = upper.run(incumbent_arrival);
+  // One deadline for all the searches of this query.
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::microseconds(static_cast<std::int64_t>(instance.budget.time_limit_ms * 1000));
+  const SearchResult found = upper.run(incumbent_arrival, deadline);
   Plan plan;
   if (found.last.place == kNoPlace) {
     if (!found.complete) {
@@ -433,7 +439,7 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
       return plan;
     }
     // Nothing beat the incumbent bound (or nothing flies at all).
-    if (incumbent.status != Status::ok) return unreachable_plan(graph);
+    if (incumbent.status != Status::ok) return incumbent;  // no route, with W-Dij's reason
     plan = incumbent;
   } else {
     plan = polished(graph, charging, route_of(upper, instance, found.last));
@@ -449,7 +455,7 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   Minutes step = instance.time_step_min;
   for (int round = 0; round < 3; ++round, step /= 4) {
     TimeGridSearch relaxed(graph, charging, true, bound, step);
-    const SearchResult lower = relaxed.run(arrival + 1e-6);
+    const SearchResult lower = relaxed.run(arrival + 1e-6, deadline);
     labels += lower.labels;
     lower_complete = lower.complete;
     // Nothing relaxed beat the plan's own arrival: the plan is optimal to rounding.

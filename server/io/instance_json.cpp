@@ -176,7 +176,9 @@ SolveRequest check_meaning(Syntax syntax) {
   require(uav.max_flight_min > 0, "/uav/max_flight_min", "max_flight_min must be > 0");
   require(uav.full_charge_min > 0, "/uav/full_charge_min", "full_charge_min must be > 0");
   require(uav.reserve >= 0 && uav.reserve < 1, "/uav/reserve", "reserve must be in [0, 1)");
-  require(instance.start_min >= 0, "/start_min", "start_min must be >= 0");
+  // Beyond about 19 years the clock's doubles are too coarse for a 0.1-minute step.
+  require(instance.start_min >= 0 && instance.start_min <= 1e7, "/start_min",
+          "start_min must be in [0, 10,000,000] minutes");
   require(syntax.charging == "static" || syntax.charging == "dynamic", "/charging",
           "charging must be \"static\" or \"dynamic\", not \"" + syntax.charging + "\"");
   const bool dynamic = syntax.charging == "dynamic";
