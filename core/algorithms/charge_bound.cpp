@@ -129,6 +129,7 @@ ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
 // on a rung (it fills up or takes just enough for its next leg), so the lowest rung at or above
 // the battery, and climbing from there, covers every such plan.
 Energy ChargeBound::charging_here(PlaceIndex place, Energy energy) const {
+  if (place == target_ || energy >= direct_[place] - kEpsilon) return 0;
   const auto first = level_.begin() + static_cast<std::ptrdiff_t>(begin_[place]);
   const auto last = level_.begin() + static_cast<std::ptrdiff_t>(begin_[place + 1]);
   const auto rung = std::lower_bound(first, last - 1, energy - kEpsilon);

@@ -26,9 +26,10 @@ class ChargeBound {
   // The shortest flyable distance from `place` to the target; +inf if none.
   Km km_to_target(PlaceIndex place) const { return km_to_target_[place]; }
 
- private:
+  // The part of needed() that charges at `place` itself: never below needed(), and cheaper.
   Energy charging_here(PlaceIndex place, Energy energy) const;
 
+ private:
   const Graph& graph_;
   const Uav& uav_;
   std::vector<std::size_t> begin_;  // rungs of place v: begin_[v] .. begin_[v + 1] - 1

@@ -201,15 +201,23 @@ class TimeGridSearch {
     }
   }
 
-  // A lower bound on the arrival time from `place` at time t with `energy`: the battery still
-  // missing for the straight line, charged at the best place from now; and, for the upper
-  // search, the straight line's flight time. (Relaxed legs land a step early each, so the
-  // relaxed search can only use the charging part. Both assume legs of at least one step.)
-  Minutes arrival_bound(PlaceIndex place, Minutes t, Energy energy) const {
-    const Energy missing = bound_.needed(place, energy);
+  // A lower bound on the arrival time from `place` at time t when `missing` best-place energy is
+  // still to charge (ChargeBound): the earliest the best place could gather it from now; and, for
+  // the upper search, the shortest flyable distance's flight time. (Relaxed legs land a step
+  // early each, so the relaxed search can only use the charging part. Both assume legs of at
+  // least one step.)
+  Minutes arrival_bound(Minutes t, Energy missing, PlaceIndex place) const {
     if (missing == kInf) return kInf;
     const Minutes charged = charging_.earliest_gain_bound(t, missing);
     return relaxed_ ? charged : std::max(charged, t + uav_.flight_min(bound_.km_to_target(place)));
+  }
+  // True when no plan from this label can arrive before the best arrival found. The charge
+  // bound's one-leg look-ahead costs a pass over the place's legs, so it is taken only when the
+  // cheaper charge-here estimate (never below it) already says "prune".
+  bool hopeless(PlaceIndex place, Minutes t, Energy energy) const {
+    if (arrival_bound(t, bound_.charging_here(place, energy), place) < result_.arrival)
+      return false;
+    return arrival_bound(t, bound_.needed(place, energy), place) >= result_.arrival;
   }
 
   // The relaxed take-off from a label at time t stands for every real take-off at some tau in
@@ -259,7 +267,7 @@ class TimeGridSearch {
     // The bound costs two trigonometric calls: checked on every eighth step of a wait, and always
     // on a landing (pruning is only for speed; skipping a check never loses a plan).
     const bool landed = column.parent_at(step).place != place;
-    if ((landed || (step & 7) == 0) && arrival_bound(place, t, energy) >= result_.arrival) return;
+    if ((landed || (step & 7) == 0) && hopeless(place, t, energy)) return;
 
     // Take-offs that are not dominated by an earlier one along the same leg.
     Minutes unblock = kInf;  // earliest time a blocked leg may take off
