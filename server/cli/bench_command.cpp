@@ -74,8 +74,8 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
   options.add_options()("help,h", "show this help")(
       "queries,n", po::value<std::uint32_t>()->default_value(15), "random maps per row")(
       "seed", po::value<std::uint64_t>()->default_value(1), "seed of the first map")(
-      "mce", po::value<double>()->default_value(0.1), "minimum charging efficiency, in (0, 1]")(
-      "quick", "3 maps per row, no 10,000-place row");
+      "mce", po::value<double>()->default_value(0.1, "0.1"),
+      "minimum charging efficiency, in (0, 1]")("quick", "3 maps per row, no 10,000-place row");
   try {
     const po::variables_map values = parse_options(args, options);
     if (values.count("help")) {

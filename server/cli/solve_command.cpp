@@ -58,7 +58,7 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
   options.add_options()("help,h", "show this help")("instance,i", po::value<std::string>(),
                                                     "instance JSON file, or - for standard input")(
       "algorithm,a", po::value<std::string>(), "algorithm, overriding the instance's")(
-      "path", po::value<std::string>(), "fixed path for cta: ID,ID,... (source first)")(
+      "path", po::value<std::string>(), "fixed path for cta and dg-cta: ID,ID,... (source first)")(
       "batch", "JSON Lines: one instance per line in, one result per line out")(
       "pretty", "indent the output (not with --batch)");
   const int indent = -1;
