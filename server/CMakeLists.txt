@@ -15,9 +15,11 @@ add_library(sunroute_cli STATIC
   cli/options.cpp
   cli/solve_command.cpp
   cli/bench_command.cpp
+  cli/experiment_command.cpp
   cli/main_command.cpp
 )
-target_link_libraries(sunroute_cli PUBLIC sunroute_io Boost::program_options
+find_package(Threads REQUIRED)
+target_link_libraries(sunroute_cli PUBLIC sunroute_io Boost::program_options Threads::Threads
                       PRIVATE sunroute_warnings)
 
 add_executable(sunroute cli/main.cpp)

@@ -1,6 +1,8 @@
 // `sunroute solve` as a function of (arguments, streams): exit status, stdout and stderr.
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -162,4 +164,55 @@ TEST_CASE("the main command dispatches and explains itself", "[cli]") {
   CHECK(err.str().find("unknown command") != std::string::npos);
   CHECK(cli::main_command({"--help"}, in, out, err) == 0);
   CHECK(out.str().find("solve") != std::string::npos);
+}
+
+TEST_CASE("experiment --quick writes sane CSVs for figures 10 and 11", "[cli][experiment]") {
+  const auto folder = std::filesystem::temp_directory_path() / "sunroute-experiment-test";
+  std::filesystem::remove_all(folder);
+  std::ostringstream out, err;
+  REQUIRE(cli::experiment_command({"--quick", "--out", folder.string()}, out, err) == 0);
+
+  auto read_rows = [](const std::filesystem::path& file) {
+    std::ifstream in(file);
+    std::vector<std::vector<std::string>> rows;
+    for (std::string line; std::getline(in, line);) {
+      std::vector<std::string> cells;
+      std::istringstream split(line);
+      for (std::string cell; std::getline(split, cell, ',');)
+        cells.push_back(cell);
+      rows.push_back(cells);
+    }
+    return rows;
+  };
+  const auto ten = read_rows(folder / "figure10.csv");
+  REQUIRE(ten.size() == 1 + 3 * 4);  // header, 3 MCE values x (goa, exact) x (d-dij, w-dij)
+  CHECK(ten[0] == std::vector<std::string>{"places", "mce", "maps", "no_route",
+                                           "goa_budget_exceeded", "algorithm", "baseline",
+                                           "mean_saved_pct", "median_saved_pct", "max_saved_pct",
+                                           "optimal_share"});
+  std::map<std::string, double> mean_saved;  // "mce/algorithm/baseline" -> mean
+  for (std::size_t r = 1; r < ten.size(); ++r) {
+    const auto& row = ten[r];
+    INFO(ten[r][1] << " " << row[5] << " over " << row[6]);
+    CHECK(std::stoi(row[3]) < std::stoi(row[2]));  // some maps have a route
+    for (int c : {7, 8, 9}) {
+      CHECK(std::stod(row[c]) >= -1e-9);  // exact and goa never lose to a baseline
+      CHECK(std::stod(row[c]) < 100);
+    }
+    if (row[5] == "exact") CHECK(std::stod(row[10]) == 1.0);
+    mean_saved[row[1] + "/" + row[5] + "/" + row[6]] = std::stod(row[7]);
+  }
+  for (const std::string mce : {"0.1", "0.5", "0.9"})
+    for (const std::string baseline : {"d-dij", "w-dij"})
+      CHECK(mean_saved[mce + "/exact/" + baseline] >=
+            mean_saved[mce + "/goa/" + baseline] - 1e-9);  // exact is never worse than goa
+
+  const auto eleven = read_rows(folder / "figure11.csv");
+  REQUIRE(eleven.size() == 2);
+  CHECK(eleven[0][4] == "median_ratio_unpruned_goa");
+  CHECK(std::stod(eleven[1][4]) > 1.0);  // pruning pays at 40 places
+  std::filesystem::remove_all(folder);
+
+  std::ostringstream bad_out, bad_err;
+  CHECK(cli::experiment_command({"--figure", "13"}, bad_out, bad_err) == 2);
 }

@@ -14,6 +14,9 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
 // `sunroute bench [--queries N] [--seed S] [--mce X] [--quick]`
 int bench_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+// `sunroute experiment [--figure 10|11|all] [--maps N] [--seed S] [--out DIR] [--quick]`
+int experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 // `sunroute COMMAND ...`: dispatches to the commands above.
 int main_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
                  std::ostream& err);

@@ -11,7 +11,8 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  solve   plan one delivery flight, or a JSON Lines batch (sunroute solve --help)\n"
-    "  bench   time the algorithms on paper-style and dense maps (sunroute bench --help)\n";
+    "  bench   time the algorithms on paper-style and dense maps (sunroute bench --help)\n"
+    "  experiment  the paper's Section 8 experiments as CSV (sunroute experiment --help)\n";
 
 }  // namespace
 
@@ -25,6 +26,7 @@ int main_command(const std::vector<std::string>& args, std::istream& in, std::os
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (command == "solve") return solve_command(rest, in, out, err);
   if (command == "bench") return bench_command(rest, out, err);
+  if (command == "experiment") return experiment_command(rest, out, err);
   if (command == "--help" || command == "-h" || command == "help") {
     out << kUsage;
     return 0;

@@ -1,0 +1,247 @@
+// `sunroute experiment`: the paper's experiments of Section 8 on seeded random maps, one CSV per
+// figure. Figure 10: the mission time saved (Equation 28) by goa and by exact over the two
+// Dijkstra baselines, static charging. Figure 11: ER_pruning = goa-unpruned's running time over
+// goa's as maps grow, with exact's beside them. Maps run on all cores; a progress line goes to
+// standard error.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "core/algorithms/registry.hpp"
+#include "core/generator.hpp"
+#include "server/cli/commands.hpp"
+#include "server/cli/options.hpp"
+
+namespace sunroute::cli {
+namespace {
+
+namespace po = boost::program_options;
+
+struct Settings {
+  std::uint32_t maps;
+  std::uint64_t seed;
+  std::vector<std::uint32_t> sizes;
+  std::vector<double> mces;
+  std::filesystem::path out;
+  unsigned threads;
+};
+
+// One map's answers: each algorithm's status, mission time and running time.
+struct Outcome {
+  Status status = Status::no_route;
+  Minutes total = 0;
+  double ms = 0;
+};
+using MapResult = std::vector<Outcome>;  // in the order of the figure's algorithm list
+
+Outcome run(const Instance& instance, std::string_view algorithm) {
+  const auto started = std::chrono::steady_clock::now();
+  const Plan plan = solve(instance, algorithm);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  return {plan.status, plan.total_min, ms};
+}
+
+// Runs `job(i)` for i in [0, count) on `threads` threads, printing progress to `err`.
+template <typename Job>
+void parallel(std::size_t count, unsigned threads, const std::string& label, std::ostream& err,
+              const Job& job) {
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < count; i = next++) {
+      job(i);
+      const std::size_t finished = ++done;
+      if (finished % 16 == 0 || finished == count) {
+        const std::lock_guard lock(print);
+        err << "\r" << label << ": " << finished << "/" << count << " maps" << std::flush;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < std::max(1u, threads); ++t)
+    pool.emplace_back(worker);
+  for (std::thread& thread : pool)
+    thread.join();
+  err << "\n";
+}
+
+Instance map_for(const Settings& settings, std::uint32_t places, double mce, std::uint32_t index) {
+  // Every (places, mce, index) has its own seed, so a point does not depend on the others.
+  const std::uint64_t seed = settings.seed * 1'000'003 + places * 1009 +
+                             static_cast<std::uint64_t>(std::lround(mce * 100)) * 7919 + index;
+  Instance instance = paper_map({.side_km = 7,
+                                 .landing_places = places,
+                                 .min_efficiency = mce,
+                                 .seed = seed,
+                                 .monotone = true});  // Assumption 3.2.1, as in the paper
+  instance.budget.time_limit_ms = 5000;               // goa-unpruned: a bounded lower bound
+  return instance;
+}
+
+struct Summary {
+  double mean = 0, median = 0, max = 0;
+  std::size_t count = 0;
+};
+
+Summary summarize(std::vector<double> values) {
+  Summary summary;
+  summary.count = values.size();
+  if (values.empty()) return summary;
+  std::sort(values.begin(), values.end());
+  for (double value : values)
+    summary.mean += value;
+  summary.mean /= static_cast<double>(values.size());
+  const std::size_t mid = values.size() / 2;
+  summary.median = values.size() % 2 ? values[mid] : (values[mid - 1] + values[mid]) / 2;
+  summary.max = values.back();
+  return summary;
+}
+
+bool same_time(Minutes a, Minutes b) {
+  return std::abs(a - b) <= 1e-6 * std::max(1.0, b);
+}
+
+// Figure 10: Equation 28, Ef = (T_dij - T_alg) / T_dij, in percent, per (places, MCE).
+void figure_10(const Settings& settings, std::ostream& err) {
+  const std::vector<std::string> names{"d-dij", "w-dij", "goa", "exact"};
+  std::ofstream csv(settings.out / "figure10.csv");
+  csv << "places,mce,maps,no_route,goa_budget_exceeded,algorithm,baseline,mean_saved_pct,"
+         "median_saved_pct,max_saved_pct,optimal_share\n";
+  for (std::uint32_t places : settings.sizes) {
+    for (double mce : settings.mces) {
+      std::vector<MapResult> results(settings.maps);
+      std::ostringstream label;
+      label << "figure 10, " << places << " places, MCE " << mce;
+      parallel(settings.maps, settings.threads, label.str(), err, [&](std::size_t i) {
+        const Instance instance = map_for(settings, places, mce, static_cast<std::uint32_t>(i));
+        for (const std::string& name : names)
+          results[i].push_back(run(instance, name));
+      });
+      std::size_t no_route = 0, budget = 0;
+      for (const MapResult& result : results) {
+        no_route += result[3].status == Status::no_route;
+        budget += result[2].status == Status::budget_exceeded;
+      }
+      for (std::size_t algorithm : {2u, 3u}) {
+        for (std::size_t baseline : {0u, 1u}) {
+          std::vector<double> saved;
+          std::size_t optimal = 0;
+          for (const MapResult& result : results) {
+            if (result[3].status != Status::ok) continue;  // no route: counted above
+            const Minutes dij = result[baseline].total, mine = result[algorithm].total;
+            saved.push_back(100 * (dij - mine) / dij);
+            optimal += same_time(mine, result[3].total);
+          }
+          const Summary summary = summarize(saved);
+          csv << places << "," << mce << "," << settings.maps << "," << no_route << "," << budget
+              << "," << names[algorithm] << "," << names[baseline] << "," << summary.mean << ","
+              << summary.median << "," << summary.max << ","
+              << (summary.count ? static_cast<double>(optimal) / summary.count : 0.0) << "\n";
+        }
+      }
+    }
+  }
+}
+
+// Figure 11: ER_pruning = T_running(unpruned) / T_running(pruned), per number of places, at the
+// paper's hardest MCE (0.1). A goa-unpruned run stopped by its budget makes the ratio a lower
+// bound; the CSV says how many did.
+void figure_11(const Settings& settings, std::ostream& err) {
+  const std::vector<std::string> names{"goa-unpruned", "goa", "exact"};
+  std::ofstream csv(settings.out / "figure11.csv");
+  csv << "places,maps,no_route,unpruned_at_budget,median_ratio_unpruned_goa,"
+         "mean_ratio_unpruned_goa,median_ratio_goa_exact,median_ms_unpruned,median_ms_goa,"
+         "median_ms_exact,ratio_is_lower_bound\n";
+  for (std::uint32_t places : settings.sizes) {
+    std::vector<MapResult> results(settings.maps);
+    // One map at a time per core, so that the running times do not compete with each other.
+    parallel(settings.maps, 1, "figure 11, " + std::to_string(places) + " places", err,
+             [&](std::size_t i) {
+               const Instance instance =
+                   map_for(settings, places, 0.1, static_cast<std::uint32_t>(i));
+               for (const std::string& name : names)
+                 results[i].push_back(run(instance, name));
+             });
+    std::size_t no_route = 0, at_budget = 0;
+    std::vector<double> ratio, goa_exact, unpruned_ms, goa_ms, exact_ms;
+    for (const MapResult& result : results) {
+      if (result[2].status != Status::ok) {
+        ++no_route;
+        continue;
+      }
+      at_budget += result[0].status == Status::budget_exceeded;
+      ratio.push_back(result[0].ms / result[1].ms);
+      goa_exact.push_back(result[1].ms / result[2].ms);
+      unpruned_ms.push_back(result[0].ms);
+      goa_ms.push_back(result[1].ms);
+      exact_ms.push_back(result[2].ms);
+    }
+    csv << places << "," << settings.maps << "," << no_route << "," << at_budget << ","
+        << summarize(ratio).median << "," << summarize(ratio).mean << ","
+        << summarize(goa_exact).median << "," << summarize(unpruned_ms).median << ","
+        << summarize(goa_ms).median << "," << summarize(exact_ms).median << ","
+        << (at_budget > 0 ? "yes" : "no") << "\n";
+  }
+}
+
+}  // namespace
+
+int experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description options(
+      "sunroute experiment: the paper's Section 8 experiments (docs/RESULTS.md)");
+  options.add_options()("help,h", "show this help")(
+      "figure", po::value<std::string>()->default_value("all"), "10, 11 or all")(
+      "maps", po::value<std::uint32_t>()->default_value(200), "random maps per point")(
+      "seed", po::value<std::uint64_t>()->default_value(1), "seed of the experiment")(
+      "out", po::value<std::string>()->default_value("results"), "folder for the CSV files")(
+      "threads",
+      po::value<unsigned>()->default_value(std::max(1u, std::thread::hardware_concurrency())),
+      "threads for figure 10 (figure 11 times one map at a time)")(
+      "quick", "a small run: 20 maps, 40 places, MCE 0.1, 0.5 and 0.9");
+  try {
+    const po::variables_map values = parse_options(args, options);
+    if (values.count("help")) {
+      out << options;
+      return 0;
+    }
+    const std::string figure = values["figure"].as<std::string>();
+    if (figure != "10" && figure != "11" && figure != "all")
+      throw io::InputError(io::ErrorCode::invalid_argument, "--figure",
+                           "--figure must be 10, 11 or all (figure 12 comes with the next step)");
+    const bool quick = values.count("quick") > 0;
+    Settings settings{
+        quick ? 20u : values["maps"].as<std::uint32_t>(),
+        values["seed"].as<std::uint64_t>(),
+        quick ? std::vector<std::uint32_t>{40} : std::vector<std::uint32_t>{40, 60, 80},
+        quick ? std::vector<double>{0.1, 0.5, 0.9}
+              : std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9},
+        values["out"].as<std::string>(),
+        values["threads"].as<unsigned>()};
+    if (settings.maps == 0)
+      throw io::InputError(io::ErrorCode::invalid_argument, "--maps", "--maps must be >= 1");
+    std::error_code error;
+    std::filesystem::create_directories(settings.out, error);
+    if (error)
+      throw io::InputError(io::ErrorCode::io_error, "--out",
+                           "cannot create " + settings.out.string() + ": " + error.message());
+    if (figure == "10" || figure == "all") figure_10(settings, err);
+    if (figure == "11" || figure == "all") figure_11(settings, err);
+    out << "wrote " << (settings.out / "figure*.csv").string() << "\n";
+    return 0;
+  } catch (const io::InputError& error) {
+    err << error.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace sunroute::cli
