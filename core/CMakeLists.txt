@@ -13,6 +13,7 @@ add_library(sunroute_core STATIC
   algorithms/exact.cpp
   algorithms/exact_dynamic.cpp
   algorithms/charge_bound.cpp
+  algorithms/k_shortest.cpp
   algorithms/dg_cta.cpp
   algorithms/heuristic.cpp
 )

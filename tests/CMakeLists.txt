@@ -11,6 +11,7 @@ add_executable(core_tests
   test_validator.cpp
   test_dynamic_exact.cpp
   test_dynamic_cta.cpp
+  test_k_shortest.cpp
 )
 target_link_libraries(core_tests PRIVATE sunroute_core Catch2::Catch2 sunroute_warnings)
 catch_discover_tests(core_tests TEST_PREFIX "core: ")

@@ -166,7 +166,7 @@ TEST_CASE("the main command dispatches and explains itself", "[cli]") {
   CHECK(out.str().find("solve") != std::string::npos);
 }
 
-TEST_CASE("experiment --quick writes sane CSVs for figures 10 and 11", "[cli][experiment]") {
+TEST_CASE("experiment --quick writes sane CSVs for figures 10, 11 and 12", "[cli][experiment]") {
   const auto folder = std::filesystem::temp_directory_path() / "sunroute-experiment-test";
   std::filesystem::remove_all(folder);
   std::ostringstream out, err;
@@ -211,6 +211,19 @@ TEST_CASE("experiment --quick writes sane CSVs for figures 10 and 11", "[cli][ex
   REQUIRE(eleven.size() == 2);
   CHECK(eleven[0][4] == "median_ratio_unpruned_goa");
   CHECK(std::stod(eleven[1][4]) > 1.0);  // pruning pays at 40 places
+  const auto twelve = read_rows(folder / "figure12.csv");
+  REQUIRE(twelve.size() > 1);
+  CHECK(twelve[0][4] == "algorithm");
+  CHECK(twelve[0][11] == "reaches_exact_share");
+  for (std::size_t r = 1; r < twelve.size(); ++r) {
+    const auto& row = twelve[r];
+    INFO(row[1] << " " << row[4] << " over " << row[5]);
+    if (row[4] == "exact") {
+      CHECK(std::stod(row[8]) >= -1e-6);  // exact is never worse than any algorithm
+      CHECK(std::stod(row[11]) == 1.0);
+    }
+    CHECK(std::stod(row[10]) < 100);
+  }
   std::filesystem::remove_all(folder);
 
   std::ostringstream bad_out, bad_err;

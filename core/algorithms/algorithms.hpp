@@ -4,12 +4,23 @@
 #include "core/graph.hpp"
 #include "core/plan.hpp"
 
+#include <vector>
+
 namespace sunroute {
 
 // Section 8.1 baselines: a Dijkstra path, then charge to full at every stop except just enough
 // for the rest of the trip once that fits in one battery.
 Plan solve_d_dij(const Graph& graph, const ChargingModel& charging);  // edge weight: distance
 Plan solve_w_dij(const Graph& graph, const ChargingModel& charging);  // flight + recharge time
+// The charging policies on a given path (source first, target last), for comparisons on fixed
+// paths (the paper's Fig. 12): the Dijkstra baselines' "always full, just enough at the last",
+// and Algorithm 1. dg_cta_on_path (dg_cta.hpp) is Algorithm 3's.
+Plan full_charging_on_path(const Graph& graph, const ChargingModel& charging,
+                           std::vector<PlaceIndex> path);
+Plan cta_on_path(const Graph& graph, const ChargingModel& charging, std::vector<PlaceIndex> path);
+// The k simple paths of least flight distance from source to target, shortest first (Yen, 1971).
+std::vector<std::vector<PlaceIndex>> k_shortest_paths(const Graph& graph, std::size_t k);
+
 // Algorithm 1 (Section 4.1) on instance.path, or on the shortest-distance path without one.
 Plan solve_cta(const Graph& graph, const ChargingModel& charging);
 // DFS over every simple path with Algorithm 1 on each (the paper's unpruned baseline).

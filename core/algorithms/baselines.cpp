@@ -50,6 +50,23 @@ std::vector<Energy> full_charge_levels(const Graph& graph, const std::vector<Pla
   return levels;
 }
 
+}  // namespace
+
+Plan full_charging_on_path(const Graph& graph, const ChargingModel& charging,
+                           std::vector<PlaceIndex> path) {
+  if (path.empty()) return unreachable_plan(graph);
+  std::vector<Energy> levels = full_charge_levels(graph, path);
+  return finish(graph, charging, std::move(path), std::move(levels), {});
+}
+
+Plan cta_on_path(const Graph& graph, const ChargingModel& charging, std::vector<PlaceIndex> path) {
+  if (path.empty()) return unreachable_plan(graph);
+  std::vector<Energy> levels = cta_levels(graph, path);
+  return finish(graph, charging, std::move(path), std::move(levels), {});
+}
+
+namespace {
+
 Plan dijkstra_baseline(const Graph& graph, const ChargingModel& charging, const LegCost& cost,
                        const CostToGo& cost_to_go) {
   SearchStats stats;

@@ -1,8 +1,8 @@
 // `sunroute experiment`: the paper's experiments of Section 8 on seeded random maps, one CSV per
 // figure. Figure 10: the mission time saved (Equation 28) by goa and by exact over the two
 // Dijkstra baselines, static charging. Figure 11: ER_pruning = goa-unpruned's running time over
-// goa's as maps grow, with exact's beside them. Maps run on all cores; a progress line goes to
-// standard error.
+// goa's as maps grow, with exact's beside them. Figure 12: the dynamic algorithms. Maps run on
+// all cores; a progress line goes to standard error.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -11,12 +11,16 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
 
+#include "core/algorithms/algorithms.hpp"
+#include "core/algorithms/dg_cta.hpp"
 #include "core/algorithms/registry.hpp"
+#include "core/charging.hpp"
 #include "core/generator.hpp"
 #include "server/cli/commands.hpp"
 #include "server/cli/options.hpp"
@@ -194,13 +198,97 @@ void figure_11(const Settings& settings, std::ostream& err) {
   }
 }
 
+// Figure 12 (dynamic charging, Kaplanis, leaving at 06:00): on each map's ten paths of least
+// Dijkstra distance, DG-CTA against Algorithm 1 and against always charging to full; per map, the
+// heuristic against W-Dij; and the exact solver against each of them (the best of the ten paths
+// for the fixed-path policies).
+void figure_12(const Settings& settings, std::ostream& err) {
+  struct Saved {
+    std::vector<double> pct;
+    std::size_t reaches = 0;  // the algorithm's plan is as fast as exact's
+  };
+  struct MapRows {
+    bool routed = false;
+    std::map<std::string, Saved> rows;  // "algorithm/baseline/unit"
+  };
+  std::ofstream csv(settings.out / "figure12.csv");
+  csv << "places,mce,maps,no_route,algorithm,baseline,unit,count,mean_saved_pct,median_saved_pct,"
+         "max_saved_pct,reaches_exact_share\n";
+  for (std::uint32_t places : settings.sizes) {
+    for (double mce : settings.mces) {
+      std::vector<MapRows> results(settings.maps);
+      std::ostringstream label;
+      label << "figure 12, " << places << " places, MCE " << mce;
+      parallel(settings.maps, settings.threads, label.str(), err, [&](std::size_t i) {
+        Instance instance = map_for(settings, places, mce, static_cast<std::uint32_t>(i));
+        instance.charging_model = "kaplanis";
+        const Graph graph(instance);
+        const auto charging = make_charging_model(instance);
+        const Plan exact = solve_exact(graph, *charging);
+        if (exact.status != Status::ok) return;
+        MapRows& out = results[i];
+        out.routed = true;
+        auto add = [&](const std::string& key, Minutes mine, Minutes base) {
+          Saved& saved = out.rows[key];
+          saved.pct.push_back(100 * (base - mine) / base);
+          saved.reaches += same_time(mine, exact.total_min);
+        };
+        Minutes best_cta = 1e300, best_dg = 1e300, best_full = 1e300;
+        for (const auto& path : k_shortest_paths(graph, 10)) {
+          const Plan full = full_charging_on_path(graph, *charging, path);
+          const Plan cta = cta_on_path(graph, *charging, path);
+          const Plan dg = dg_cta_on_path(graph, *charging, path);
+          if (full.status != Status::ok || cta.status != Status::ok || dg.status != Status::ok)
+            continue;
+          add("dg-cta/cta/path", dg.total_min, cta.total_min);
+          add("dg-cta/full/path", dg.total_min, full.total_min);
+          best_cta = std::min(best_cta, cta.total_min);
+          best_dg = std::min(best_dg, dg.total_min);
+          best_full = std::min(best_full, full.total_min);
+        }
+        const Plan w_dij = solve_w_dij(graph, *charging);
+        const Plan heuristic = solve_heuristic(graph, *charging);
+        if (w_dij.status == Status::ok && heuristic.status != Status::no_route) {
+          add("heuristic/w-dij/map", heuristic.total_min, w_dij.total_min);
+          add("exact/w-dij/map", exact.total_min, w_dij.total_min);
+          add("exact/heuristic/map", exact.total_min, heuristic.total_min);
+        }
+        if (best_dg < 1e300) {
+          add("exact/dg-cta (best of 10 paths)/map", exact.total_min, best_dg);
+          add("exact/cta (best of 10 paths)/map", exact.total_min, best_cta);
+          add("exact/full (best of 10 paths)/map", exact.total_min, best_full);
+        }
+      });
+      std::size_t no_route = 0;
+      std::map<std::string, Saved> merged;
+      for (const MapRows& result : results) {
+        no_route += !result.routed;
+        for (const auto& [key, saved] : result.rows) {
+          Saved& into = merged[key];
+          into.pct.insert(into.pct.end(), saved.pct.begin(), saved.pct.end());
+          into.reaches += saved.reaches;
+        }
+      }
+      for (const auto& [key, saved] : merged) {
+        const std::size_t first = key.find('/'), last = key.rfind('/');
+        const Summary summary = summarize(saved.pct);
+        csv << places << "," << mce << "," << settings.maps << "," << no_route << ","
+            << key.substr(0, first) << "," << key.substr(first + 1, last - first - 1) << ","
+            << key.substr(last + 1) << "," << summary.count << "," << summary.mean << ","
+            << summary.median << "," << summary.max << ","
+            << static_cast<double>(saved.reaches) / static_cast<double>(summary.count) << "\n";
+      }
+    }
+  }
+}
+
 }  // namespace
 
 int experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   po::options_description options(
       "sunroute experiment: the paper's Section 8 experiments (docs/RESULTS.md)");
   options.add_options()("help,h", "show this help")(
-      "figure", po::value<std::string>()->default_value("all"), "10, 11 or all")(
+      "figure", po::value<std::string>()->default_value("all"), "10, 11, 12 or all")(
       "maps", po::value<std::uint32_t>()->default_value(200), "random maps per point")(
       "seed", po::value<std::uint64_t>()->default_value(1), "seed of the experiment")(
       "out", po::value<std::string>()->default_value("results"), "folder for the CSV files")(
@@ -215,9 +303,9 @@ int experiment_command(const std::vector<std::string>& args, std::ostream& out, 
       return 0;
     }
     const std::string figure = values["figure"].as<std::string>();
-    if (figure != "10" && figure != "11" && figure != "all")
+    if (figure != "10" && figure != "11" && figure != "12" && figure != "all")
       throw io::InputError(io::ErrorCode::invalid_argument, "--figure",
-                           "--figure must be 10, 11 or all (figure 12 comes with the next step)");
+                           "--figure must be 10, 11, 12 or all");
     const bool quick = values.count("quick") > 0;
     Settings settings{
         quick ? 20u : values["maps"].as<std::uint32_t>(),
@@ -236,6 +324,7 @@ int experiment_command(const std::vector<std::string>& args, std::ostream& out, 
                            "cannot create " + settings.out.string() + ": " + error.message());
     if (figure == "10" || figure == "all") figure_10(settings, err);
     if (figure == "11" || figure == "all") figure_11(settings, err);
+    if (figure == "12" || figure == "all") figure_12(settings, err);
     out << "wrote " << (settings.out / "figure*.csv").string() << "\n";
     return 0;
   } catch (const io::InputError& error) {
