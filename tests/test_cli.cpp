@@ -224,6 +224,14 @@ TEST_CASE("experiment --quick writes sane CSVs for figures 10, 11 and 12", "[cli
     }
     CHECK(std::stod(row[10]) < 100);
   }
+  // One PNG per figure, drawn by gnuplot (installed by the README's commands).
+  for (const char* name : {"figure10.png", "figure11.png", "figure12.png"}) {
+    INFO(name << ": " << err.str());
+    std::ifstream png(folder / name, std::ios::binary);
+    std::string magic(8, '\0');
+    REQUIRE(png.read(magic.data(), 8));
+    CHECK(magic == std::string("\x89PNG\r\n\x1a\n", 8));
+  }
   std::filesystem::remove_all(folder);
 
   std::ostringstream bad_out, bad_err;

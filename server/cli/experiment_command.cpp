@@ -12,10 +12,15 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/dg_cta.hpp"
@@ -282,6 +287,135 @@ void figure_12(const Settings& settings, std::ostream& err) {
   }
 }
 
+// --- Plots: one PNG per figure, drawn by gnuplot from the CSV (the paper shows maxima) ---------
+
+using Rows = std::vector<std::vector<std::string>>;
+
+Rows read_csv(const std::filesystem::path& file) {
+  Rows rows;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream split(line);
+    for (std::string cell; std::getline(split, cell, ',');)
+      cells.push_back(cell);
+    if (!rows.empty() || !cells.empty()) rows.push_back(std::move(cells));
+  }
+  if (!rows.empty()) rows.erase(rows.begin());  // the header
+  return rows;
+}
+
+struct Series {
+  std::string title;
+  std::vector<std::pair<double, double>> points;
+};
+
+// One gnuplot panel: the series as inline data blocks, drawn as lines with points.
+void panel(std::ostream& gp, const std::string& title, const std::vector<Series>& series) {
+  static int block = 0;
+  std::vector<std::string> names;
+  for (const Series& one : series) {
+    names.push_back("$d" + std::to_string(++block));
+    gp << names.back() << " << EOD\n";
+    for (const auto& [x, y] : one.points)
+      gp << x << " " << y << "\n";
+    gp << "EOD\n";
+  }
+  gp << "set title '" << title << "'\nplot ";
+  for (std::size_t i = 0; i < series.size(); ++i)
+    gp << (i ? ", " : "") << names[i] << " using 1:2 with linespoints title '" << series[i].title
+       << "'";
+  gp << "\n";
+}
+
+// The rows whose cells match `where` (column -> value), as (x, y) points.
+Series select(const Rows& rows, std::string title, std::map<std::size_t, std::string> where,
+              std::size_t x, std::size_t y) {
+  Series series{std::move(title), {}};
+  for (const auto& row : rows) {
+    bool match = row.size() > std::max(x, y);
+    for (const auto& [column, value] : where)
+      match = match && row[column] == value;
+    if (match) series.points.push_back({std::stod(row[x]), std::stod(row[y])});
+  }
+  return series;
+}
+
+// Runs gnuplot on `script` without a shell (paths come from the user); false if it cannot.
+bool run_gnuplot(const std::filesystem::path& script) {
+  const std::string path = script.string();
+  std::vector<char> program{'g', 'n', 'u', 'p', 'l', 'o', 't', '\0'};
+  std::vector<char> argument(path.begin(), path.end());
+  argument.push_back('\0');
+  char* argv[] = {program.data(), argument.data(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, "gnuplot", nullptr, nullptr, argv, environ) != 0) return false;
+  int status = 0;
+  return waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+void plot(const Settings& settings, std::ostream& err) {
+  const auto& out = settings.out;
+  std::vector<std::filesystem::path> scripts;
+  auto start = [&](const std::string& name, const std::string& size, const std::string& header) {
+    scripts.push_back(out / (name + ".gp"));
+    auto gp = std::make_unique<std::ofstream>(scripts.back());
+    *gp << "set terminal pngcairo size " << size << " font ',10'\nset output '"
+        << (out / (name + ".png")).string() << "'\nset grid\nset key top right\n"
+        << header;
+    return gp;
+  };
+  if (std::filesystem::exists(out / "figure10.csv")) {
+    const Rows rows = read_csv(out / "figure10.csv");
+    auto gp = start("figure10", "1500,450",
+                    "set multiplot layout 1,3 title 'Fig. 10: maximum time saved (Equation 28), "
+                    "static charging'\nset xlabel 'minimum charging efficiency'\n"
+                    "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
+    for (std::uint32_t places : settings.sizes) {
+      const std::string p = std::to_string(places);
+      std::vector<Series> series;
+      for (const auto& [algorithm, baseline] : std::vector<std::pair<std::string, std::string>>{
+               {"goa", "d-dij"}, {"goa", "w-dij"}, {"exact", "d-dij"}, {"exact", "w-dij"}})
+        series.push_back(select(rows, algorithm + " vs " + baseline,
+                                {{0, p}, {5, algorithm}, {6, baseline}}, 1, 9));
+      panel(*gp, p + " places", series);
+    }
+    *gp << "unset multiplot\n";
+  }
+  if (std::filesystem::exists(out / "figure11.csv")) {
+    const Rows rows = read_csv(out / "figure11.csv");
+    auto gp = start("figure11", "700,450",
+                    "set xlabel 'landing places'\nset ylabel 'ratio of running times'\n"
+                    "set logscale y\n");
+    panel(*gp, "Fig. 11: ER_pruning (>= where goa-unpruned hit its budget)",
+          {select(rows, "goa-unpruned / goa (median)", {}, 0, 4),
+           select(rows, "goa / exact (median)", {}, 0, 6)});
+  }
+  if (std::filesystem::exists(out / "figure12.csv")) {
+    const Rows rows = read_csv(out / "figure12.csv");
+    auto gp = start("figure12", "1500,450",
+                    "set multiplot layout 1,3 title 'Fig. 12: maximum time saved, dynamic "
+                    "charging'\nset xlabel 'minimum charging efficiency'\n"
+                    "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
+    for (std::uint32_t places : settings.sizes) {
+      const std::string p = std::to_string(places);
+      panel(*gp, p + " places",
+            {select(rows, "DG-CTA vs CTA", {{0, p}, {4, "dg-cta"}, {5, "cta"}}, 1, 10),
+             select(rows, "DG-CTA vs always full", {{0, p}, {4, "dg-cta"}, {5, "full"}}, 1, 10),
+             select(rows, "heuristic vs W-Dij", {{0, p}, {4, "heuristic"}, {5, "w-dij"}}, 1, 10),
+             select(rows, "exact vs W-Dij", {{0, p}, {4, "exact"}, {5, "w-dij"}}, 1, 10)});
+    }
+    *gp << "unset multiplot\n";
+  }
+  for (const auto& script : scripts) {
+    std::filesystem::path png = script;
+    png.replace_extension(".png");
+    if (!run_gnuplot(script))
+      err << "gnuplot could not draw " << png.string() << " (is gnuplot installed?); "
+          << script.string() << " is ready for it\n";
+  }
+}
+
 }  // namespace
 
 int experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -325,7 +459,8 @@ int experiment_command(const std::vector<std::string>& args, std::ostream& out, 
     if (figure == "10" || figure == "all") figure_10(settings, err);
     if (figure == "11" || figure == "all") figure_11(settings, err);
     if (figure == "12" || figure == "all") figure_12(settings, err);
-    out << "wrote " << (settings.out / "figure*.csv").string() << "\n";
+    plot(settings, err);
+    out << "wrote " << (settings.out / "figure*.csv").string() << " and .png\n";
     return 0;
   } catch (const io::InputError& error) {
     err << error.what() << "\n";
