@@ -356,6 +356,9 @@ bool run_gnuplot(const std::filesystem::path& script) {
 
 void plot(const Settings& settings, std::ostream& err) {
   const auto& out = settings.out;
+  // One panel per number of places, 500 pixels each.
+  const std::string columns = std::to_string(settings.sizes.size());
+  const std::string width = std::to_string(500 * settings.sizes.size()) + ",450";
   std::vector<std::filesystem::path> scripts;
   auto start = [&](const std::string& name, const std::string& size, const std::string& header) {
     scripts.push_back(out / (name + ".gp"));
@@ -367,10 +370,11 @@ void plot(const Settings& settings, std::ostream& err) {
   };
   if (std::filesystem::exists(out / "figure10.csv")) {
     const Rows rows = read_csv(out / "figure10.csv");
-    auto gp = start("figure10", "1500,450",
-                    "set multiplot layout 1,3 title 'Fig. 10: maximum time saved (Equation 28), "
-                    "static charging'\nset xlabel 'minimum charging efficiency'\n"
-                    "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
+    auto gp = start("figure10", width,
+                    "set multiplot layout 1," + columns +
+                        " title 'Fig. 10: maximum time saved (Equation 28), "
+                        "static charging'\nset xlabel 'minimum charging efficiency'\n"
+                        "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
     for (std::uint32_t places : settings.sizes) {
       const std::string p = std::to_string(places);
       std::vector<Series> series;
@@ -393,10 +397,11 @@ void plot(const Settings& settings, std::ostream& err) {
   }
   if (std::filesystem::exists(out / "figure12.csv")) {
     const Rows rows = read_csv(out / "figure12.csv");
-    auto gp = start("figure12", "1500,450",
-                    "set multiplot layout 1,3 title 'Fig. 12: maximum time saved, dynamic "
-                    "charging'\nset xlabel 'minimum charging efficiency'\n"
-                    "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
+    auto gp = start("figure12", width,
+                    "set multiplot layout 1," + columns +
+                        " title 'Fig. 12: maximum time saved, dynamic "
+                        "charging'\nset xlabel 'minimum charging efficiency'\n"
+                        "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
     for (std::uint32_t places : settings.sizes) {
       const std::string p = std::to_string(places);
       panel(*gp, p + " places",
