@@ -97,6 +97,24 @@ Instance map_for(const Settings& settings, std::uint32_t places, double mce, std
   return instance;
 }
 
+// For every (places, MCE) point: evaluates `per_map` on each of its maps, in parallel, then hands
+// the point's results, in map order, to `per_point`.
+template <typename Result, typename PerMap, typename PerPoint>
+void for_each_point(const Settings& settings, const std::string& figure, std::ostream& err,
+                    const PerMap& per_map, const PerPoint& per_point) {
+  for (std::uint32_t places : settings.sizes) {
+    for (double mce : settings.mces) {
+      std::vector<Result> results(settings.maps);
+      std::ostringstream label;
+      label << figure << ", " << places << " places, MCE " << mce;
+      parallel(settings.maps, settings.threads, label.str(), err, [&](std::size_t i) {
+        results[i] = per_map(map_for(settings, places, mce, static_cast<std::uint32_t>(i)));
+      });
+      per_point(places, mce, results);
+    }
+  }
+}
+
 struct Summary {
   double mean = 0, median = 0, max = 0;
   std::size_t count = 0;
@@ -126,40 +144,37 @@ void figure_10(const Settings& settings, std::ostream& err) {
   std::ofstream csv(settings.out / "figure10.csv");
   csv << "places,mce,maps,no_route,goa_budget_exceeded,algorithm,baseline,mean_saved_pct,"
          "median_saved_pct,max_saved_pct,optimal_share\n";
-  for (std::uint32_t places : settings.sizes) {
-    for (double mce : settings.mces) {
-      std::vector<MapResult> results(settings.maps);
-      std::ostringstream label;
-      label << "figure 10, " << places << " places, MCE " << mce;
-      parallel(settings.maps, settings.threads, label.str(), err, [&](std::size_t i) {
-        const Instance instance = map_for(settings, places, mce, static_cast<std::uint32_t>(i));
-        for (const std::string& name : names)
-          results[i].push_back(run(instance, name));
-      });
-      std::size_t no_route = 0, budget = 0;
-      for (const MapResult& result : results) {
-        no_route += result[3].status == Status::no_route;
-        budget += result[2].status == Status::budget_exceeded;
-      }
-      for (std::size_t algorithm : {2u, 3u}) {
-        for (std::size_t baseline : {0u, 1u}) {
-          std::vector<double> saved;
-          std::size_t optimal = 0;
-          for (const MapResult& result : results) {
-            if (result[3].status != Status::ok) continue;  // no route: counted above
-            const Minutes dij = result[baseline].total, mine = result[algorithm].total;
-            saved.push_back(100 * (dij - mine) / dij);
-            optimal += same_time(mine, result[3].total);
-          }
-          const Summary summary = summarize(saved);
-          csv << places << "," << mce << "," << settings.maps << "," << no_route << "," << budget
-              << "," << names[algorithm] << "," << names[baseline] << "," << summary.mean << ","
-              << summary.median << "," << summary.max << ","
-              << (summary.count ? static_cast<double>(optimal) / summary.count : 0.0) << "\n";
+  auto per_map = [&](const Instance& instance) {
+    MapResult result;
+    for (const std::string& name : names)
+      result.push_back(run(instance, name));
+    return result;
+  };
+  auto per_point = [&](std::uint32_t places, double mce, const std::vector<MapResult>& results) {
+    std::size_t no_route = 0, budget = 0;
+    for (const MapResult& result : results) {
+      no_route += result[3].status == Status::no_route;
+      budget += result[2].status == Status::budget_exceeded;
+    }
+    for (std::size_t algorithm : {2u, 3u}) {
+      for (std::size_t baseline : {0u, 1u}) {
+        std::vector<double> saved;
+        std::size_t optimal = 0;
+        for (const MapResult& result : results) {
+          if (result[3].status != Status::ok) continue;  // no route: counted above
+          const Minutes dij = result[baseline].total, mine = result[algorithm].total;
+          saved.push_back(100 * (dij - mine) / dij);
+          optimal += same_time(mine, result[3].total);
         }
+        const Summary summary = summarize(saved);
+        csv << places << "," << mce << "," << settings.maps << "," << no_route << "," << budget
+            << "," << names[algorithm] << "," << names[baseline] << "," << summary.mean << ","
+            << summary.median << "," << summary.max << ","
+            << (summary.count ? static_cast<double>(optimal) / summary.count : 0.0) << "\n";
       }
     }
-  }
+  };
+  for_each_point<MapResult>(settings, "figure 10", err, per_map, per_point);
 }
 
 // Figure 11: ER_pruning = T_running(unpruned) / T_running(pruned), per number of places, at the
@@ -219,72 +234,68 @@ void figure_12(const Settings& settings, std::ostream& err) {
   std::ofstream csv(settings.out / "figure12.csv");
   csv << "places,mce,maps,no_route,algorithm,baseline,unit,count,mean_saved_pct,median_saved_pct,"
          "max_saved_pct,reaches_exact_share\n";
-  for (std::uint32_t places : settings.sizes) {
-    for (double mce : settings.mces) {
-      std::vector<MapRows> results(settings.maps);
-      std::ostringstream label;
-      label << "figure 12, " << places << " places, MCE " << mce;
-      parallel(settings.maps, settings.threads, label.str(), err, [&](std::size_t i) {
-        Instance instance = map_for(settings, places, mce, static_cast<std::uint32_t>(i));
-        instance.charging_model = "kaplanis";
-        const Graph graph(instance);
-        const auto charging = make_charging_model(instance);
-        const Plan exact = solve_exact(graph, *charging);
-        if (exact.status != Status::ok) return;
-        MapRows& out = results[i];
-        out.routed = true;
-        auto add = [&](const std::string& key, Minutes mine, Minutes base) {
-          Saved& saved = out.rows[key];
-          saved.pct.push_back(100 * (base - mine) / base);
-          saved.reaches += same_time(mine, exact.total_min);
-        };
-        Minutes best_cta = 1e300, best_dg = 1e300, best_full = 1e300;
-        for (const auto& path : k_shortest_paths(graph, 10)) {
-          const Plan full = full_charging_on_path(graph, *charging, path);
-          const Plan cta = cta_on_path(graph, *charging, path);
-          const Plan dg = dg_cta_on_path(graph, *charging, path);
-          if (full.status != Status::ok || cta.status != Status::ok || dg.status != Status::ok)
-            continue;
-          add("dg-cta/cta/path", dg.total_min, cta.total_min);
-          add("dg-cta/full/path", dg.total_min, full.total_min);
-          best_cta = std::min(best_cta, cta.total_min);
-          best_dg = std::min(best_dg, dg.total_min);
-          best_full = std::min(best_full, full.total_min);
-        }
-        const Plan w_dij = solve_w_dij(graph, *charging);
-        const Plan heuristic = solve_heuristic(graph, *charging);
-        if (w_dij.status == Status::ok && heuristic.status != Status::no_route) {
-          add("heuristic/w-dij/map", heuristic.total_min, w_dij.total_min);
-          add("exact/w-dij/map", exact.total_min, w_dij.total_min);
-          add("exact/heuristic/map", exact.total_min, heuristic.total_min);
-        }
-        if (best_dg < 1e300) {
-          add("exact/dg-cta (best of 10 paths)/map", exact.total_min, best_dg);
-          add("exact/cta (best of 10 paths)/map", exact.total_min, best_cta);
-          add("exact/full (best of 10 paths)/map", exact.total_min, best_full);
-        }
-      });
-      std::size_t no_route = 0;
-      std::map<std::string, Saved> merged;
-      for (const MapRows& result : results) {
-        no_route += !result.routed;
-        for (const auto& [key, saved] : result.rows) {
-          Saved& into = merged[key];
-          into.pct.insert(into.pct.end(), saved.pct.begin(), saved.pct.end());
-          into.reaches += saved.reaches;
-        }
-      }
-      for (const auto& [key, saved] : merged) {
-        const std::size_t first = key.find('/'), last = key.rfind('/');
-        const Summary summary = summarize(saved.pct);
-        csv << places << "," << mce << "," << settings.maps << "," << no_route << ","
-            << key.substr(0, first) << "," << key.substr(first + 1, last - first - 1) << ","
-            << key.substr(last + 1) << "," << summary.count << "," << summary.mean << ","
-            << summary.median << "," << summary.max << ","
-            << static_cast<double>(saved.reaches) / static_cast<double>(summary.count) << "\n";
+  auto per_map = [&](Instance instance) {
+    MapRows out;
+    instance.charging_model = "kaplanis";
+    const Graph graph(instance);
+    const auto charging = make_charging_model(instance);
+    const Plan exact = solve_exact(graph, *charging);
+    if (exact.status != Status::ok) return out;
+    out.routed = true;
+    auto add = [&](const std::string& key, Minutes mine, Minutes base) {
+      Saved& saved = out.rows[key];
+      saved.pct.push_back(100 * (base - mine) / base);
+      saved.reaches += same_time(mine, exact.total_min);
+    };
+    Minutes best_cta = 1e300, best_dg = 1e300, best_full = 1e300;
+    for (const auto& path : k_shortest_paths(graph, 10)) {
+      const Plan full = full_charging_on_path(graph, *charging, path);
+      const Plan cta = cta_on_path(graph, *charging, path);
+      const Plan dg = dg_cta_on_path(graph, *charging, path);
+      if (full.status != Status::ok || cta.status != Status::ok || dg.status != Status::ok)
+        continue;
+      add("dg-cta/cta/path", dg.total_min, cta.total_min);
+      add("dg-cta/full/path", dg.total_min, full.total_min);
+      best_cta = std::min(best_cta, cta.total_min);
+      best_dg = std::min(best_dg, dg.total_min);
+      best_full = std::min(best_full, full.total_min);
+    }
+    const Plan w_dij = solve_w_dij(graph, *charging);
+    const Plan heuristic = solve_heuristic(graph, *charging);
+    if (w_dij.status == Status::ok && heuristic.status != Status::no_route) {
+      add("heuristic/w-dij/map", heuristic.total_min, w_dij.total_min);
+      add("exact/w-dij/map", exact.total_min, w_dij.total_min);
+      add("exact/heuristic/map", exact.total_min, heuristic.total_min);
+    }
+    if (best_dg < 1e300) {
+      add("exact/dg-cta (best of 10 paths)/map", exact.total_min, best_dg);
+      add("exact/cta (best of 10 paths)/map", exact.total_min, best_cta);
+      add("exact/full (best of 10 paths)/map", exact.total_min, best_full);
+    }
+    return out;
+  };
+  auto per_point = [&](std::uint32_t places, double mce, const std::vector<MapRows>& results) {
+    std::size_t no_route = 0;
+    std::map<std::string, Saved> merged;
+    for (const MapRows& result : results) {
+      no_route += !result.routed;
+      for (const auto& [key, saved] : result.rows) {
+        Saved& into = merged[key];
+        into.pct.insert(into.pct.end(), saved.pct.begin(), saved.pct.end());
+        into.reaches += saved.reaches;
       }
     }
-  }
+    for (const auto& [key, saved] : merged) {
+      const std::size_t first = key.find('/'), last = key.rfind('/');
+      const Summary summary = summarize(saved.pct);
+      csv << places << "," << mce << "," << settings.maps << "," << no_route << ","
+          << key.substr(0, first) << "," << key.substr(first + 1, last - first - 1) << ","
+          << key.substr(last + 1) << "," << summary.count << "," << summary.mean << ","
+          << summary.median << "," << summary.max << ","
+          << static_cast<double>(saved.reaches) / static_cast<double>(summary.count) << "\n";
+    }
+  };
+  for_each_point<MapRows>(settings, "figure 12", err, per_map, per_point);
 }
 
 // --- Plots: one PNG per figure, drawn by gnuplot from the CSV (the paper shows maxima) ---------
