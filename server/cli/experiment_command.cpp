@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -379,24 +380,32 @@ void plot(const Settings& settings, std::ostream& err) {
         << header;
     return gp;
   };
-  if (std::filesystem::exists(out / "figure10.csv")) {
-    const Rows rows = read_csv(out / "figure10.csv");
-    auto gp = start("figure10", width,
-                    "set multiplot layout 1," + columns +
-                        " title 'Fig. 10: maximum time saved (Equation 28), "
-                        "static charging'\nset xlabel 'minimum charging efficiency'\n"
-                        "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
-    for (std::uint32_t places : settings.sizes) {
-      const std::string p = std::to_string(places);
-      std::vector<Series> series;
-      for (const auto& [algorithm, baseline] : std::vector<std::pair<std::string, std::string>>{
-               {"goa", "d-dij"}, {"goa", "w-dij"}, {"exact", "d-dij"}, {"exact", "w-dij"}})
-        series.push_back(select(rows, algorithm + " vs " + baseline,
-                                {{0, p}, {5, algorithm}, {6, baseline}}, 1, 9));
-      panel(*gp, p + " places", series);
-    }
-    *gp << "unset multiplot\n";
-  }
+  // A figure of maxima against MCE, one panel per number of places.
+  auto by_places =
+      [&](const std::string& name, const std::string& title,
+          const std::function<std::vector<Series>(const Rows&, const std::string&)>& series_for) {
+        if (!std::filesystem::exists(out / (name + ".csv"))) return;
+        const Rows rows = read_csv(out / (name + ".csv"));
+        auto gp = start(name, width,
+                        "set multiplot layout 1," + columns + " title '" + title +
+                            "'\nset xlabel 'minimum charging efficiency'\n"
+                            "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
+        for (std::uint32_t places : settings.sizes) {
+          const std::string p = std::to_string(places);
+          panel(*gp, p + " places", series_for(rows, p));
+        }
+        *gp << "unset multiplot\n";
+      };
+  by_places(
+      "figure10", "Fig. 10: maximum time saved (Equation 28), static charging",
+      [](const Rows& rows, const std::string& p) {
+        std::vector<Series> series;
+        for (const auto& [algorithm, baseline] : std::vector<std::pair<std::string, std::string>>{
+                 {"goa", "d-dij"}, {"goa", "w-dij"}, {"exact", "d-dij"}, {"exact", "w-dij"}})
+          series.push_back(select(rows, algorithm + " vs " + baseline,
+                                  {{0, p}, {5, algorithm}, {6, baseline}}, 1, 9));
+        return series;
+      });
   if (std::filesystem::exists(out / "figure11.csv")) {
     const Rows rows = read_csv(out / "figure11.csv");
     auto gp = start("figure11", "700,450",
@@ -406,23 +415,15 @@ void plot(const Settings& settings, std::ostream& err) {
           {select(rows, "goa-unpruned / goa (median)", {}, 0, 4),
            select(rows, "goa / exact (median)", {}, 0, 6)});
   }
-  if (std::filesystem::exists(out / "figure12.csv")) {
-    const Rows rows = read_csv(out / "figure12.csv");
-    auto gp = start("figure12", width,
-                    "set multiplot layout 1," + columns +
-                        " title 'Fig. 12: maximum time saved, dynamic "
-                        "charging'\nset xlabel 'minimum charging efficiency'\n"
-                        "set ylabel 'max. improvement (%)'\nset yrange [0:*]\n");
-    for (std::uint32_t places : settings.sizes) {
-      const std::string p = std::to_string(places);
-      panel(*gp, p + " places",
-            {select(rows, "DG-CTA vs CTA", {{0, p}, {4, "dg-cta"}, {5, "cta"}}, 1, 10),
-             select(rows, "DG-CTA vs always full", {{0, p}, {4, "dg-cta"}, {5, "full"}}, 1, 10),
-             select(rows, "heuristic vs W-Dij", {{0, p}, {4, "heuristic"}, {5, "w-dij"}}, 1, 10),
-             select(rows, "exact vs W-Dij", {{0, p}, {4, "exact"}, {5, "w-dij"}}, 1, 10)});
-    }
-    *gp << "unset multiplot\n";
-  }
+  by_places(
+      "figure12", "Fig. 12: maximum time saved, dynamic charging",
+      [](const Rows& rows, const std::string& p) {
+        return std::vector<Series>{
+            select(rows, "DG-CTA vs CTA", {{0, p}, {4, "dg-cta"}, {5, "cta"}}, 1, 10),
+            select(rows, "DG-CTA vs always full", {{0, p}, {4, "dg-cta"}, {5, "full"}}, 1, 10),
+            select(rows, "heuristic vs W-Dij", {{0, p}, {4, "heuristic"}, {5, "w-dij"}}, 1, 10),
+            select(rows, "exact vs W-Dij", {{0, p}, {4, "exact"}, {5, "w-dij"}}, 1, 10)};
+      });
   for (const auto& script : scripts) {
     std::filesystem::path png = script;
     png.replace_extension(".png");
