@@ -2,6 +2,7 @@
 // The problem model of Sections 3.2 and 4 of the paper (Tian, Haas, Shinde, Drones 2022).
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/units.hpp"
@@ -57,12 +58,52 @@ struct SolarSite {
   Minutes utc_offset_min = 0;
 };
 
+// A span of the instance clock, [from_min, to_min).
+struct TimeWindow {
+  Minutes from_min = 0;
+  Minutes to_min = 0;
+  // True when the closed span [a, b] (a <= b; a = b is an instant) meets the window.
+  bool meets(Minutes a, Minutes b) const { return a < to_min && b >= from_min; }
+};
+
+// Time-dependent availability (Section 6.1-6.2): during `window` the UAV may not be on the ground
+// at `place`, because the place is closed or every slot of its capacity is reserved by other
+// UAVs. A stop's ground span is [arrive_min, depart_min]; the source's is [start_min, depart_min]
+// and the target's is the instant of arrival. A dispatcher leaves a UAV's own reservations out.
+struct PlaceBlock {
+  PlaceIndex place = 0;
+  TimeWindow window;
+};
+
+// A time-windowed no-fly area (Section 6.3: rain, wind) as a simple polygon in the local frame
+// (km; the ring is not repeated at its end). While the window is active no flight leg may cross
+// or touch it (a leg that flies during [take-off, landing] meets the window), so a UAV on the
+// ground inside it stays there.
+struct NoFlyZone {
+  std::vector<std::pair<Km, Km>> ring;  // (x_km, y_km), at least 3 vertices
+  TimeWindow window;
+};
+
+// A time-windowed factor on a place's charging rate (Section 6.3: cloud cover), in [0, 1]: the
+// rate of the charging model times `factor` during `window`. Overlapping factors multiply.
+struct ChargeFactor {
+  PlaceIndex place = 0;
+  TimeWindow window;
+  double factor = 1;
+};
+
 struct Instance {
   Uav uav;
   std::vector<Place> places;
   PlaceIndex source = 0;
   PlaceIndex target = 0;
-  Minutes start_min = 0;  // departure time on the instance's clock
+  Minutes start_min = 0;    // departure time on the instance's clock
+  Energy start_energy = 1;  // battery at start_min, (reserve, 1]: below full after a delivery
+  // Fleet dispatch (issue 7). Every algorithm's plan must pass the validator with these; the exact
+  // time-dependent solver is optimal under them.
+  std::vector<PlaceBlock> blocks;
+  std::vector<NoFlyZone> no_fly;
+  std::vector<ChargeFactor> charge_factors;
   bool monotone = false;  // Assumption 3.2.1: no leg flies back along the source->target axis
   // The charging model by name: "static" (Equation 3) or a time-dependent one ("kaplanis",
   // Section 3.3, or "solar-position", the sun of a real place and date: needs `site`). The JSON
