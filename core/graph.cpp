@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+#include <utility>
 
 namespace sunroute {
 
@@ -20,17 +20,17 @@ Graph::Graph(const Instance& instance)
   const double dx = t.x_km - s.x_km, dy = t.y_km - s.y_km, len = std::hypot(dx, dy);
   if (len > 0) axis_x_ = dx / len, axis_y_ = dy / len;
 
-  std::vector<PlaceIndex> order(size());
-  std::iota(order.begin(), order.end(), PlaceIndex{0});
-  std::sort(order.begin(), order.end(), [this](PlaceIndex a, PlaceIndex b) {
-    return std::pair(cell_of(a), a) < std::pair(cell_of(b), b);
-  });
+  // Each place's cell once (a floor and a division), then one sort of (cell, place) pairs.
+  std::vector<std::pair<Cell, PlaceIndex>> order(size());
+  for (PlaceIndex p = 0; p < size(); ++p)
+    order[p] = {cell_of(p), p};
+  std::sort(order.begin(), order.end());
   by_cell_.reserve(size());
   cells_.reserve(size());
-  for (PlaceIndex p : order) {
+  for (const auto& [cell, p] : order) {
     const Place& place = instance.places[p];
     by_cell_.push_back({place.x_km, place.y_km, axis_position(p), p});
-    cells_.push_back(cell_of(p));
+    cells_.push_back(cell);
   }
 }
 

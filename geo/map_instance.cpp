@@ -8,8 +8,7 @@ std::optional<PlaceIndex> MapInstance::index_of(std::string_view id) const {
   return std::nullopt;
 }
 
-MapInstance build_instance(const GeoMap& map, const LocalFrame& frame, const Uav& uav,
-                           const std::set<std::string>& left_out) {
+MapInstance build_instance(const GeoMap& map, const LocalFrame& frame, const Uav& uav) {
   MapInstance out;
   out.instance.uav = uav;
   auto add = [&out, &frame](const std::string& id, LonLat position, double rho, bool store,
@@ -24,7 +23,7 @@ MapInstance build_instance(const GeoMap& map, const LocalFrame& frame, const Uav
   for (const Store& store : map.stores)
     add(store.id, store.position, store.rho, true, store.fleet_size);
   for (const LandingPlace& place : map.places)
-    if (!left_out.count(place.id)) add(place.id, place.position, place.rho, false, place.capacity);
+    add(place.id, place.position, place.rho, false, place.capacity);
   return out;
 }
 

@@ -2,7 +2,6 @@
 // A map as the routing core sees it: stores and landing places as core places in the local
 // metric frame, with the ids and WGS84 positions to turn core results back into GIS features.
 #include <optional>
-#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,9 +22,8 @@ struct MapInstance {
   std::optional<PlaceIndex> index_of(std::string_view id) const;
 };
 
-// Every store and every landing place not in `left_out`, projected with `frame`. The instance's
-// source and target are left at 0; the caller sets them and the clock.
-MapInstance build_instance(const GeoMap& map, const LocalFrame& frame, const Uav& uav,
-                           const std::set<std::string>& left_out = {});
+// Every store, then every landing place, projected with `frame`. The instance's source and
+// target are left at 0; the caller sets them and the clock.
+MapInstance build_instance(const GeoMap& map, const LocalFrame& frame, const Uav& uav);
 
 }  // namespace sunroute::geo

@@ -33,11 +33,45 @@ const AlgorithmInfo& algorithm_for(const RouteRequest& request, bool dynamic) {
 
 }  // namespace
 
+// The projected instance without the places in `left_out` (order kept: stores first).
+MapInstance without(const MapInstance& all, const std::set<std::string>& left_out) {
+  if (left_out.empty()) return all;
+  MapInstance out;
+  out.instance = all.instance;
+  out.instance.places.clear();
+  for (std::size_t i = 0; i < all.ids.size(); ++i) {
+    if (left_out.count(all.ids[i])) continue;
+    out.instance.places.push_back(all.instance.places[i]);
+    out.ids.push_back(all.ids[i]);
+    out.positions.push_back(all.positions[i]);
+    out.is_store.push_back(all.is_store[i]);
+    out.capacity.push_back(all.capacity[i]);
+  }
+  return out;
+}
+
+RoutingMap prepare_routing_map(GeoMap map, int epsg) {
+  RoutingMap out;
+  out.epsg = epsg;
+  out.projected = build_instance(map, LocalFrame::cached_for_map(map, epsg), Uav{});
+  out.centre = centroid_of(out.projected.positions);
+  for (std::size_t i = 0; i < map.places.size(); ++i)
+    out.place_by_id.emplace(map.places[i].id, i);
+  out.map = std::move(map);
+  return out;
+}
+
 PlannedRoute plan_route(const GeoMap& map, const RouteRequest& request) {
-  const LocalFrame& frame = LocalFrame::cached_for_map(map, request.epsg);
-  std::map<std::string, const LandingPlace*> places;
-  for (const LandingPlace& place : map.places)
-    places[place.id] = &place;
+  return plan_route(prepare_routing_map(map, request.epsg), request);
+}
+
+PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) {
+  if (request.epsg != routing.epsg) return plan_route(routing.map, request);
+  const GeoMap& map = routing.map;
+  auto landing_place = [&](const std::string& id) -> const LandingPlace* {
+    const auto found = routing.place_by_id.find(id);
+    return found == routing.place_by_id.end() ? nullptr : &map.places[found->second];
+  };
 
   PlannedRoute route;
   route.clock = core_clock_for(request.depart, map.time_zone);
@@ -46,8 +80,9 @@ PlannedRoute plan_route(const GeoMap& map, const RouteRequest& request) {
   // Each round leaves out at least one more closed place, so there are at most as many rounds
   // as places with closures.
   for (;;) {
-    route.problem = build_instance(map, frame, request.uav, left_out);
+    route.problem = without(routing.projected, left_out);
     Instance& instance = route.problem.instance;
+    instance.uav = request.uav;
     const auto source = route.problem.index_of(request.from);
     const auto target = route.problem.index_of(request.to);
     if (!source)
@@ -63,7 +98,8 @@ PlannedRoute plan_route(const GeoMap& map, const RouteRequest& request) {
     instance.night_flight = request.night_flight;
     instance.time_step_min = request.time_step_min;
     instance.budget.time_limit_ms = request.time_limit_ms;
-    const LonLat centre = centroid_of(route.problem.positions);
+    // The sun of the whole map's centroid, also when closed places are left out.
+    const LonLat centre = routing.centre;
     instance.site =
         SolarSite{centre.lat, centre.lon, route.clock.origin / 60.0, route.clock.utc_offset_min};
     auto charging = make_charging_model(instance);
@@ -78,9 +114,9 @@ PlannedRoute plan_route(const GeoMap& map, const RouteRequest& request) {
     const auto& stops = route.plan.stops;
     for (std::size_t i = 1; i + 1 < stops.size(); ++i) {
       const std::string& id = route.problem.ids[stops[i].place];
-      const auto place = places.find(id);
-      if (place == places.end()) continue;  // a store
-      if (closed_during(*place->second, route.clock.to_utc(stops[i].arrive_min),
+      const LandingPlace* place = landing_place(id);
+      if (!place) continue;  // a store
+      if (closed_during(*place, route.clock.to_utc(stops[i].arrive_min),
                         route.clock.to_utc(stops[i].depart_min))) {
         left_out.insert(id);
         replan = true;
@@ -98,10 +134,9 @@ PlannedRoute plan_route(const GeoMap& map, const RouteRequest& request) {
   // The customer's place closed at arrival: the delivery still lands there (it is the customer
   // who closed it), but the dispatcher is told.
   if (route.plan.status == Status::ok) {
-    const auto target = places.find(request.to);
+    const LandingPlace* target = landing_place(request.to);
     const Minutes arrival = route.plan.stops.back().arrive_min;
-    if (target != places.end() &&
-        closed_during(*target->second, route.clock.to_utc(arrival), route.clock.to_utc(arrival)))
+    if (target && closed_during(*target, route.clock.to_utc(arrival), route.clock.to_utc(arrival)))
       route.warnings.push_back("the destination " + request.to + " is closed at the arrival");
   }
   route.runtime_ms =

@@ -5,6 +5,7 @@
 // target are never left out: a closed destination at the arrival is reported as a warning.
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/model.hpp"
@@ -37,8 +38,23 @@ struct PlannedRoute {
   double runtime_ms = 0;
 };
 
+// A map made ready for routing: every store and landing place projected once into a local frame.
+// Immutable once made, so requests on any thread share it: the server keeps one per map version,
+// and projecting is then not part of a request (it was a tenth of a static route's time).
+struct RoutingMap {
+  GeoMap map;
+  int epsg = 0;           // the frame of `projected`; 0 = UTM zone of the map's centroid
+  MapInstance projected;  // build_instance(map, frame, Uav{}): nothing left out
+  LonLat centre;          // centroid of every position: where the sun is computed
+  std::unordered_map<std::string, std::size_t> place_by_id;  // index into map.places
+};
+RoutingMap prepare_routing_map(GeoMap map, int epsg = 0);
+
 // Throws GeoError(not_found) for an unknown id, GeoError(invalid_option) for an unknown
-// algorithm or model, or one that does not fit the model (goa on dynamic charging).
+// algorithm or model, or one that does not fit the model (goa on dynamic charging). A request
+// whose epsg differs from the map's frame is projected on the fly.
+PlannedRoute plan_route(const RoutingMap& map, const RouteRequest& request);
+// The same for a map used once (the command line): prepares it in request.epsg.
 PlannedRoute plan_route(const GeoMap& map, const RouteRequest& request);
 
 // True when [from, to] (UTC) meets one of the place's closed intervals.

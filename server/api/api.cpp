@@ -256,6 +256,11 @@ void Api::observe(const Request& request, const Response& response,
 }
 
 std::shared_ptr<const geo::GeoMap> Api::map(std::int64_t id) const {
+  auto routing = routing_map(id);
+  return {routing, &routing->map};  // shares ownership of the cache entry
+}
+
+std::shared_ptr<const geo::RoutingMap> Api::routing_map(std::int64_t id) const {
   const auto version = database_.map_version(id);
   if (!version) fail(ProblemCode::NotFound, 404, "no map " + std::to_string(id));
   {
@@ -265,7 +270,8 @@ std::shared_ptr<const geo::GeoMap> Api::map(std::int64_t id) const {
   }
   auto stored = database_.load_map(id);
   if (!stored) fail(ProblemCode::NotFound, 404, "no map " + std::to_string(id));
-  auto loaded = std::make_shared<const geo::GeoMap>(std::move(stored->map));
+  auto loaded =
+      std::make_shared<const geo::RoutingMap>(geo::prepare_routing_map(std::move(stored->map)));
   std::lock_guard lock(cache_mutex_);
   cache_[id] = {stored->info.version, loaded};
   return loaded;
@@ -465,17 +471,20 @@ Response Api::patch_place(const Call& call) const {
 
 Response Api::plan_route(const Call& call) const {
   const std::int64_t map_id = id_of(call, "map");
-  const auto loaded = map(map_id);
+  const auto loaded = routing_map(map_id);
   const json body = json_body(call);
-  RouteBody route_body = read_route_body(body, *loaded, false);
+  RouteBody route_body = read_route_body(body, loaded->map, false);
   route_body.request.time_limit_ms = config_.max_time_limit_ms;  // the per-request bound
-  // The cached map itself, unless the request adds [lon, lat] points (then a copy).
-  std::optional<geo::GeoMap> extended;
-  if (route_body.from_point || route_body.to_point) extended = with_points(*loaded, route_body);
-  const geo::GeoMap& routed_map = extended ? *extended : *loaded;
+  // The cached map itself, unless the request adds [lon, lat] points (then a copy, projected
+  // for this request alone).
+  std::optional<geo::RoutingMap> extended;
+  if (route_body.from_point || route_body.to_point)
+    extended = geo::prepare_routing_map(with_points(loaded->map, route_body));
+  const geo::RoutingMap& routed = extended ? *extended : *loaded;
+  const geo::GeoMap& routed_map = routed.map;
   if (routed_map.places.size() + routed_map.stores.size() > config_.max_places)
     fail(ProblemCode::TooBig, 413, "the map is larger than this server routes");
-  const geo::PlannedRoute route = geo::plan_route(routed_map, route_body.request);
+  const geo::PlannedRoute route = geo::plan_route(routed, route_body.request);
   metrics_.observe("sunroute_routing_seconds", {{"algorithm", route_body.request.algorithm}},
                    route.runtime_ms / 1000.0);
   if (route.plan.status == Status::no_route)
@@ -489,15 +498,18 @@ Response Api::plan_route(const Call& call) const {
 }
 
 Response Api::compare_routes(const Call& call) const {
-  const auto loaded = map(id_of(call, "map"));
-  RouteBody route_body = read_route_body(json_body(call), *loaded, true);
+  const auto loaded = routing_map(id_of(call, "map"));
+  RouteBody route_body = read_route_body(json_body(call), loaded->map, true);
   // One request's bound, shared by the algorithms it compares.
   route_body.request.time_limit_ms =
       config_.max_time_limit_ms / static_cast<double>(route_body.algorithms.size());
-  // The cached map itself, unless the request adds [lon, lat] points (then a copy).
-  std::optional<geo::GeoMap> extended;
-  if (route_body.from_point || route_body.to_point) extended = with_points(*loaded, route_body);
-  const geo::GeoMap& routed_map = extended ? *extended : *loaded;
+  // The cached map itself, unless the request adds [lon, lat] points (then a copy, projected
+  // for this request alone).
+  std::optional<geo::RoutingMap> extended;
+  if (route_body.from_point || route_body.to_point)
+    extended = geo::prepare_routing_map(with_points(loaded->map, route_body));
+  const geo::RoutingMap& routed = extended ? *extended : *loaded;
+  const geo::GeoMap& routed_map = routed.map;
   ordered_json compare_request = io::route_request_json(route_body.request, routed_map);
   compare_request.erase("algorithm");
   compare_request["algorithms"] = route_body.algorithms;
@@ -505,7 +517,7 @@ Response Api::compare_routes(const Call& call) const {
   for (const std::string& algorithm : route_body.algorithms) {
     geo::RouteRequest request = route_body.request;
     request.algorithm = algorithm;
-    const geo::PlannedRoute route = geo::plan_route(routed_map, request);
+    const geo::PlannedRoute route = geo::plan_route(routed, request);
     metrics_.observe("sunroute_routing_seconds", {{"algorithm", algorithm}},
                      route.runtime_ms / 1000.0);
     ordered_json totals = io::route_totals_json(route, request);

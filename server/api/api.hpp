@@ -12,6 +12,7 @@
 #include <boost/beast/http.hpp>
 
 #include "geo/geo_map.hpp"
+#include "geo/route.hpp"
 #include "server/api/router.hpp"
 #include "server/http/metrics.hpp"
 #include "server/store/database.hpp"
@@ -42,7 +43,9 @@ class Api {
 
  private:
   void add(http::verb method, const std::string& pattern, RouteHandler handler);
-  std::shared_ptr<const geo::GeoMap> map(std::int64_t id) const;  // 404 if unknown
+  // The map's current version, projected for routing once per version; 404 if unknown.
+  std::shared_ptr<const geo::RoutingMap> routing_map(std::int64_t id) const;
+  std::shared_ptr<const geo::GeoMap> map(std::int64_t id) const;  // its GeoMap
 
   Response health(const Call& call) const;
   Response info(const Call& call) const;
@@ -65,7 +68,7 @@ class Api {
   mutable ::sunroute::http::Metrics metrics_;  // (api::http is Beast's namespace)
   struct CachedMap {
     std::int64_t version;
-    std::shared_ptr<const geo::GeoMap> map;
+    std::shared_ptr<const geo::RoutingMap> map;
   };
   mutable std::mutex cache_mutex_;
   mutable std::map<std::int64_t, CachedMap> cache_;

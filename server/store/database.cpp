@@ -1,8 +1,14 @@
 #include "server/store/database.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <mutex>
+#include <optional>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 
@@ -142,19 +148,84 @@ struct Database::Impl {
       throw StoreError(StoreErrorKind::corrupt, "PRAGMA quick_check failed: " + problems);
   }
 
-  // Runs `body(writer)` in one BEGIN IMMEDIATE transaction: it commits entirely or, on any
-  // exception (SQLITE_FULL, an I/O error, a constraint, ...), is rolled back and rethrown.
+  // Runs `body(writer)` in a BEGIN IMMEDIATE transaction and returns once that transaction has
+  // committed, or rethrows: on any exception (SQLITE_FULL, an I/O error, a constraint, ...) none
+  // of the body's changes remain.
+  //
+  // Group commit: writers that arrive while a transaction is committing queue up, and the next
+  // one of them runs the whole queue in one transaction, so concurrent writes share one WAL
+  // append and one fsync. Each body runs in its own SAVEPOINT: a body that throws undoes only its
+  // own changes; a failed COMMIT fails every body of the batch. A leader runs one batch and hands
+  // over, so no writer waits longer than the batch in progress and its own.
   template <class F>
   auto write(F&& body) {
+    using Result = std::invoke_result_t<F&, Connection&>;
+    std::optional<std::conditional_t<std::is_void_v<Result>, bool, Result>> result;
+    PendingWrite pending;
+    pending.body = [&](Connection& c) {
+      if constexpr (std::is_void_v<Result>) {
+        body(c);
+        result = true;
+      } else {
+        result.emplace(body(c));
+      }
+    };
+    submit(pending);
+    if (pending.error) std::rethrow_exception(pending.error);
+    if constexpr (!std::is_void_v<Result>) return std::move(*result);
+  }
+
+  struct PendingWrite {
+    std::function<void(Connection&)> body;
+    std::exception_ptr error;  // the body's, or the COMMIT's
+    bool done = false;         // guarded by queue_mutex
+  };
+
+  void submit(PendingWrite& pending) {
+    std::unique_lock lock(queue_mutex);
+    queue.push_back(&pending);
+    queue_changed.wait(lock, [&] { return pending.done || !leading; });
+    if (pending.done) return;
+    leading = true;
+    std::vector<PendingWrite*> batch;
+    batch.swap(queue);  // holds `pending`: it was queued and is not done
+    lock.unlock();
+    run_batch(batch);
+    lock.lock();
+    for (PendingWrite* write : batch)
+      write->done = true;
+    leading = false;
+    queue_changed.notify_all();  // the done return; one of the rest leads the next batch
+  }
+
+  void run_batch(const std::vector<PendingWrite*>& batch) {
     std::lock_guard lock(write_mutex);
-    writer.exec("BEGIN IMMEDIATE");
-    try {
-      auto result = body(writer);
-      writer.exec("COMMIT");
-      return result;
-    } catch (...) {
+    std::vector<PendingWrite*> kept;  // bodies whose changes are in the transaction
+    auto fail_all = [&](std::exception_ptr error) {
       writer.rollback_quietly();  // SQLite may already have rolled back (e.g. on SQLITE_FULL)
-      throw;
+      for (PendingWrite* write : batch)
+        if (!write->error) write->error = error;
+    };
+    try {
+      writer.exec("BEGIN IMMEDIATE");
+      for (PendingWrite* write : batch) {
+        writer.exec("SAVEPOINT one_write");
+        try {
+          write->body(writer);
+          writer.exec("RELEASE one_write");
+          kept.push_back(write);
+        } catch (...) {
+          write->error = std::current_exception();
+          // Some errors roll the whole transaction back: then the kept writes are gone too.
+          if (!writer.in_transaction()) return fail_all(write->error);
+          writer.exec("ROLLBACK TO one_write");
+          writer.exec("RELEASE one_write");
+        }
+      }
+      writer.exec("COMMIT");
+      ++commits;
+    } catch (...) {
+      fail_all(std::current_exception());
     }
   }
 
@@ -201,7 +272,12 @@ struct Database::Impl {
 
   std::string path;
   DatabaseOptions options;
+  std::mutex queue_mutex;
+  std::condition_variable queue_changed;
+  std::vector<PendingWrite*> queue;  // guarded by queue_mutex
+  bool leading = false;              // a writer is running a batch; guarded by queue_mutex
   std::mutex write_mutex;
+  std::atomic<std::uint64_t> commits{0};
   Connection writer;  // guarded by write_mutex; declared before the readers, so closed last
   std::mutex pool_mutex;
   std::vector<std::unique_ptr<Connection>> idle_readers;  // guarded by pool_mutex
@@ -440,6 +516,10 @@ bool Database::healthy() const {
 ConnectionSettings Database::writer_settings() const {
   std::lock_guard lock(impl_->write_mutex);
   return settings_of(impl_->writer);
+}
+
+std::uint64_t Database::commits() const {
+  return impl_->commits;
 }
 
 ConnectionSettings Database::reader_settings() const {

@@ -108,6 +108,9 @@ class Database {
   // A trivial query on a reader connection: false (never a throw) if it fails.
   bool healthy() const;
   ConnectionSettings writer_settings() const;
+  // Write transactions committed since open. Concurrent writes share transactions (group
+  // commit), so under load this grows slower than the number of writes.
+  std::uint64_t commits() const;
   ConnectionSettings reader_settings() const;
   const std::string& path() const;
 

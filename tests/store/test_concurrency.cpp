@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "server/store/database.hpp"
@@ -11,6 +12,7 @@
 
 using namespace sunroute;
 using store::Database;
+using store::StoreError;
 
 TEST_CASE("readers and writers on several threads: no errors, and every read is a snapshot") {
   test::TempDir dir;
@@ -110,4 +112,52 @@ TEST_CASE("readers and writers on several threads: no errors, and every read is 
   REQUIRE(stored);
   CHECK(stored->map.places[6].capacity == 120);
   CHECK(stored->map.places[6].closed.size() == 120);
+}
+
+TEST_CASE("concurrent writes share commits, and a failing one undoes only itself") {
+  test::TempDir dir;
+  Database db(dir.path("store.db"));
+  const auto map_id = db.insert_map(test::small_map(5, "main"), "{}");
+  const auto commits_before = db.commits();
+  // A large map keeps the writer busy while the route writers queue up behind it.
+  std::thread slow([&] { db.insert_map(test::small_map(20000, "slow"), "{}"); });
+  constexpr int kWriters = 16;
+  std::vector<std::int64_t> ids(kWriters, 0);
+  std::vector<std::string> failures(kWriters);
+  std::vector<std::thread> writers;
+  for (int w = 0; w < kWriters; ++w)
+    writers.emplace_back([&, w] {
+      // Every third writer names a map that does not exist: it must fail alone.
+      const std::int64_t target = w % 3 == 0 ? map_id + 1000 : map_id;
+      try {
+        ids[w] = db.insert_route(target, "{\"w\":" + std::to_string(w) + "}", "{}", "{}");
+      } catch (const StoreError& error) {
+        failures[w] = error.what();
+      }
+    });
+  slow.join();
+  for (auto& writer : writers)
+    writer.join();
+
+  std::set<std::int64_t> distinct;
+  for (int w = 0; w < kWriters; ++w) {
+    INFO("writer " << w);
+    if (w % 3 == 0) {
+      CHECK(ids[w] == 0);
+      CHECK(failures[w].find("no map") != std::string::npos);
+    } else {
+      REQUIRE(failures[w].empty());
+      const auto route = db.load_route(ids[w]);
+      REQUIRE(route);
+      CHECK(route->info.request_json == "{\"w\":" + std::to_string(w) + "}");
+      distinct.insert(ids[w]);
+    }
+  }
+  CHECK(distinct.size() == 10);  // 16 writers, 6 of them failing
+  CHECK(db.list_routes(map_id).size() == 10);
+  CHECK(db.list_maps().size() == 2);
+  // 17 writes; with 16 of them queued behind the slow one, far fewer commits.
+  const auto commits = db.commits() - commits_before;
+  CHECK(commits >= 2);
+  CHECK(commits < 17);
 }
