@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 // date.h's parse() leaves a local uninitialised on paths GCC 12 cannot rule out, and the
@@ -80,7 +81,19 @@ UtcSeconds parse_iso8601(std::string_view text_view, const std::string& time_zon
 
 std::string format_iso8601_utc(UtcSeconds time) {
   const auto whole = date::sys_seconds(std::chrono::seconds(std::llround(time)));
-  return date::format("%FT%TZ", whole);
+  const auto day = date::floor<date::days>(whole);
+  const date::year_month_day ymd(day);
+  const int year = static_cast<int>(ymd.year());
+  // date::format builds an ostream per call (a twelfth of a route's time in the server, which
+  // writes a time per stop and leg); the same text for years 0000-9999 without one.
+  if (year < 0 || year > 9999) return date::format("%FT%TZ", whole);
+  const date::hh_mm_ss<std::chrono::seconds> clock(whole - day);
+  char text[24];
+  std::snprintf(text, sizeof text, "%04d-%02u-%02uT%02d:%02d:%02dZ", year,
+                static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()),
+                static_cast<int>(clock.hours().count()), static_cast<int>(clock.minutes().count()),
+                static_cast<int>(clock.seconds().count()));
+  return text;
 }
 
 CoreClock core_clock_for(UtcSeconds departure, const std::string& time_zone) {

@@ -28,8 +28,15 @@ void append_string(std::string& out, std::string_view text) {
       out += escape;
       ++i;
     } else if (c < 0x80) {
-      out += static_cast<char>(c);
-      ++i;
+      // A run of plain ASCII at once (most of every document).
+      std::size_t end = i + 1;
+      while (end < text.size()) {
+        const auto next = static_cast<unsigned char>(text[end]);
+        if (next < 0x20 || next >= 0x80 || next == '"' || next == '\\') break;
+        ++end;
+      }
+      out.append(text.substr(i, end - i));
+      i = end;
     } else {
       // The length of a well-formed sequence starting here, or 0.
       const std::size_t length = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 ? 2 : 0;

@@ -1,5 +1,6 @@
 #include "server/api/route_request.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -91,15 +92,16 @@ RouteBody read_route_body(const json& body, const geo::GeoMap& map, bool compare
   out.to_point = point_of(body.at("to"), "/to");
   request.from = out.from_point ? "@from" : body.at("from").get<std::string>();
   request.to = out.to_point ? "@to" : body.at("to").get<std::string>();
-  std::set<std::string> stores, places;
-  for (const auto& store : map.stores)
-    stores.insert(store.id);
-  for (const auto& place : map.places)
-    places.insert(place.id);
-  if (!out.from_point && !stores.count(request.from) && !places.count(request.from))
+  // A scan, not a set built per request: a few hundred short comparisons, no allocations.
+  auto has_id = [&map](const std::string& id) {
+    auto same = [&id](const auto& feature) { return feature.id == id; };
+    return std::any_of(map.stores.begin(), map.stores.end(), same) ||
+           std::any_of(map.places.begin(), map.places.end(), same);
+  };
+  if (!out.from_point && !has_id(request.from))
     throw InputError(ErrorCode::unknown_place, "/from",
                      "no store or place \"" + request.from + "\"");
-  if (!out.to_point && !places.count(request.to) && !stores.count(request.to))
+  if (!out.to_point && !has_id(request.to))
     throw InputError(ErrorCode::unknown_place, "/to", "no landing place \"" + request.to + "\"");
   if (request.from == request.to)
     throw InputError(ErrorCode::invalid_value, "/to", "the route starts where it ends");

@@ -1,7 +1,10 @@
 // The local metric frame against geodesic distances, and the map's clock (geo/frame, geo/clock).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
+#include <ctime>
 #include <random>
+#include <vector>
 
 #include "geo/clock.hpp"
 #include "geo/frame.hpp"
@@ -88,6 +91,24 @@ TEST_CASE("the core's clock starts at 06:00 local time of the departure's day") 
       geo::core_clock_for(geo::parse_iso8601("2026-06-21T12:00:00Z", "UTC"), "Europe/London");
   CHECK(geo::format_iso8601_utc(london.origin) == "2026-06-21T05:00:00Z");
   CHECK(london.utc_offset_min == 60);
+}
+
+TEST_CASE("format_iso8601_utc writes what the C library's gmtime and strftime write") {
+  std::mt19937_64 random(20261214);
+  std::uniform_int_distribution<std::int64_t> seconds(
+      -30610224000, 253402300799);  // 1000-9999 (%Y pads no further)
+  std::vector<std::int64_t> times{0, 59, 86399, 86400, 951782400, 4102444799, 4102444800};
+  for (int i = 0; i < 2000; ++i)
+    times.push_back(seconds(random));
+  for (const std::int64_t t : times) {
+    const std::time_t time = static_cast<std::time_t>(t);
+    std::tm parts{};
+    REQUIRE(gmtime_r(&time, &parts));
+    char expected[32];
+    std::strftime(expected, sizeof expected, "%Y-%m-%dT%H:%M:%SZ", &parts);
+    INFO("t = " << t);
+    CHECK(geo::format_iso8601_utc(static_cast<double>(t)) == expected);
+  }
 }
 
 }  // namespace sunroute::test
