@@ -68,9 +68,11 @@ void append_number(std::string& out, double value) {
 
 // A coordinate: at most 7 decimals (RFC 7946 section 11.2: about 1 cm), no trailing zeros.
 void append_coordinate(std::string& out, double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.7f", value);
-  std::string_view trimmed(text);
+  // std::to_chars with a precision writes what printf("%.7f") writes ([charconv.to.chars]), with
+  // no format string to interpret (snprintf was 7% of a route's time in the server).
+  char text[400];  // room for any double in fixed notation
+  const auto end = std::to_chars(text, text + sizeof text, value, std::chars_format::fixed, 7).ptr;
+  std::string_view trimmed(text, static_cast<std::size_t>(end - text));
   if (trimmed.find('.') != std::string_view::npos) {
     while (trimmed.back() == '0')
       trimmed.remove_suffix(1);

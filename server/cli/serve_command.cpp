@@ -54,7 +54,7 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       "host", po::value<std::string>()->default_value("127.0.0.1"), "address to listen on")(
       "port", po::value<std::uint16_t>()->default_value(8080), "TCP port (0: any free one)")(
       "threads", po::value<std::size_t>()->default_value(0),
-      "worker threads for routing (0: one per core)")(
+      "worker threads for routing and database writes (0: four per core)")(
       "seed-map",
       po::value<std::string>()->default_value(SUNROUTE_DATA_DIR "/phoenix/phoenix.gpkg"),
       "map loaded into a new database (\"\": none)")(

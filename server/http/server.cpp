@@ -177,7 +177,10 @@ class Connections {
 
 std::size_t worker_count(const Config& config) {
   if (config.worker_threads > 0) return config.worker_threads;
-  return std::max(1u, std::thread::hardware_concurrency());
+  // More workers than cores: a handler that writes waits for its group commit's fsync, off the
+  // CPU. On 2 cores, 2 workers gave 2,200 static routes/s (p99 57 ms at 64 connections), 8 gave
+  // 3,600/s (p99 29 ms), 16 and 32 no more (docs/PERFORMANCE.md).
+  return kWorkersPerCore * std::max(1u, std::thread::hardware_concurrency());
 }
 
 // What the sessions share with the listener. Declaration order is destruction order reversed:

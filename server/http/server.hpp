@@ -43,11 +43,14 @@ using ErrorLog = std::function<void(std::string_view message)>;
 
 inline constexpr std::uint64_t kDefaultBodyLimit = 1024 * 1024;  // bytes
 
+// Default worker threads per hardware thread: handlers also wait on the database's commits.
+inline constexpr unsigned kWorkersPerCore = 4;
+
 struct Config {
   std::string address = "127.0.0.1";  // an IPv4 or IPv6 literal
   std::uint16_t port = 8080;          // 0: the system picks a free one; see Server::port()
   std::size_t io_threads = 1;         // run the sockets; one serves thousands of connections
-  std::size_t worker_threads = 0;     // run the handler; 0: one per hardware thread
+  std::size_t worker_threads = 0;     // run the handler; 0: kWorkersPerCore per hardware thread
   // Connections being served at once. One over it is answered 503 and closed; when as many again
   // are already being turned away, further ones are closed without an answer.
   std::size_t max_connections = 1024;

@@ -1,7 +1,11 @@
 // Routes on a real map, exported in every format and read again with GDAL (geo/layers.hpp,
 // geo/export.hpp, server/io/route_export.hpp), and closures left out of routing.
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <random>
 #include <regex>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -253,6 +257,43 @@ TEST_CASE("GeoJSON is written by RFC 7946: winding, precision, valid UTF-8, exac
   const auto layers = read_with_gdal(dir.file("shapes.geojson", text));
   REQUIRE(layers.size() == 1);
   CHECK(layers[0].features == 2);
+}
+
+TEST_CASE("GeoJSON coordinates are printf's %.7f without trailing zeros, for any position") {
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> lon(-180, 180), lat(-90, 90);
+  geo::FeatureLayer layer;
+  layer.name = "points";
+  std::vector<geo::LonLat> positions{{0, -0.0}, {-0.00000004, 0.00000005}, {179.99999996, -90}};
+  for (int i = 0; i < 500; ++i)
+    positions.push_back({lon(random), lat(random)});
+  for (const geo::LonLat& p : positions) {
+    geo::Feature feature;
+    feature.geometry.point = p;
+    layer.features.push_back(feature);
+  }
+  // The independent formatting: C's printf, then the zeros and a bare "-0" trimmed.
+  auto expected = [](double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.7f", value);
+    std::string out(text);
+    while (out.back() == '0')
+      out.pop_back();
+    if (out.back() == '.') out.pop_back();
+    return out == "-0" ? std::string("0") : out;
+  };
+  const auto collection = nlohmann::json::parse(geo::write_geojson(layer));
+  REQUIRE(collection["features"].size() == positions.size());
+  const std::string text = geo::write_geojson(layer);
+  std::size_t at = 0;
+  for (const geo::LonLat& p : positions) {
+    const std::string written = "[" + expected(p.lon) + "," + expected(p.lat) + "]";
+    at = text.find("\"coordinates\":", at);
+    REQUIRE(at != std::string::npos);
+    at += 14;
+    INFO(p.lon << ", " << p.lat);
+    CHECK(text.compare(at, written.size(), written) == 0);
+  }
 }
 
 }  // namespace sunroute::test
