@@ -25,6 +25,7 @@ add_library(sunroute_api STATIC
   api/api.cpp
   api/ogcapi.cpp
   api/openapi.cpp
+  api/static_files.cpp
 )
 target_link_libraries(sunroute_api PUBLIC sunroute_io sunroute_store sunroute_http
                       PRIVATE sunroute_warnings)
@@ -76,8 +77,14 @@ find_package(Threads REQUIRED)
 target_link_libraries(sunroute_cli PUBLIC sunroute_io sunroute_api Boost::program_options
                       Threads::Threads PRIVATE sunroute_warnings)
 # The sample city a new database is seeded with (sunroute serve --seed-map overrides it).
-target_compile_definitions(sunroute_cli PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(sunroute_cli PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                           SUNROUTE_WEB_DIR="${PROJECT_SOURCE_DIR}/web/static")
 
 add_executable(sunroute cli/main.cpp)
 target_link_libraries(sunroute PRIVATE sunroute_cli sunroute_warnings)
 set_target_properties(sunroute PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# An installed layout (cmake --install): bin/sunroute finds its page in ../share/sunroute/web.
+install(TARGETS sunroute RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/web/static/ DESTINATION share/sunroute/web
+        PATTERN README.md EXCLUDE)

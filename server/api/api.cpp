@@ -17,6 +17,7 @@
 #include "server/api/ogcapi.hpp"
 #include "server/api/openapi.hpp"
 #include "server/api/route_request.hpp"
+#include "server/api/static_files.hpp"
 #include "server/io/instance_json.hpp"
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
@@ -194,6 +195,9 @@ Api::Api(store::Database& database, ApiConfig config)
       [this](const Call& c) { return compare_routes(c); });
   add(verb::get, "/api/v1/routes/{route}", [this](const Call& c) { return get_route(c); });
   add_ogcapi_routes(router_, database_);
+  if (!config_.static_dir.empty())
+    static_files_ = std::make_shared<const StaticFiles>(
+        StaticFiles::page(config_.static_dir, config_.leaflet_dir));
   router_.internal_errors = [](const std::string& message) {
     std::cerr << ordered_json{{"level", "error"}, {"message", message}}.dump() << "\n";
   };
@@ -214,6 +218,9 @@ void Api::add(http::verb method, const std::string& pattern, RouteHandler handle
 }
 
 Response Api::operator()(const Request& request) const {
+  // The page's files are no API resources: outside the router (and so outside OpenAPI).
+  if (static_files_ && static_files_->serves(to_std(request.target())))
+    return (*static_files_)(request);
   return router_(request);
 }
 
@@ -239,6 +246,7 @@ Response Api::transport_error(unsigned status, std::string_view detail, unsigned
 void Api::observe(const Request& request, const Response& response,
                   std::chrono::microseconds duration) const {
   std::string route = router_.route_of(to_std(request.target()));
+  if (route.empty() && static_files_) route = static_files_->route_of(to_std(request.target()));
   if (route.empty()) route = "unmatched";
   const std::string status = std::to_string(response.result_int());
   metrics_.count("sunroute_http_requests_total", {{"route", route}, {"status", status}});

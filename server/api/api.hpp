@@ -19,12 +19,15 @@
 
 namespace sunroute::api {
 
+class StaticFiles;  // server/api/static_files.hpp
+
 struct ApiConfig {
   std::uint64_t json_body_limit = 1024 * 1024;         // bytes: solve, routes, patches
   std::uint64_t upload_body_limit = 64 * 1024 * 1024;  // bytes: POST /api/v1/maps
   std::size_t max_places = 20'000;    // routing work: larger instances answer 413 TooBig
   double max_time_limit_ms = 20'000;  // caps a solve's params.time_limit_ms
   std::string static_dir;             // the web page (web/static); "" = none
+  std::string leaflet_dir;            // Leaflet's files, served at /web/vendor/leaflet/
 };
 
 class Api {
@@ -65,7 +68,8 @@ class Api {
   store::Database& database_;
   ApiConfig config_;
   Router router_;
-  mutable ::sunroute::http::Metrics metrics_;  // (api::http is Beast's namespace)
+  std::shared_ptr<const StaticFiles> static_files_;  // the web page at /, if static_dir is set
+  mutable ::sunroute::http::Metrics metrics_;        // (api::http is Beast's namespace)
   struct CachedMap {
     std::int64_t version;
     std::shared_ptr<const geo::RoutingMap> map;

@@ -44,6 +44,16 @@ void seed(store::Database& database, const std::string& file, std::ostream& err)
       << imported.map.stores.size() << " stores) from " << file << "\n";
 }
 
+// The page's files: the installed layout's (bin/../share/sunroute/web) when there is one beside
+// the executable, else the source tree's web/static, as a build tree uses.
+std::string default_web_root() {
+  std::error_code error;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  const auto installed = exe.parent_path().parent_path() / "share" / "sunroute" / "web";
+  if (!error && std::filesystem::exists(installed / "index.html", error)) return installed.string();
+  return SUNROUTE_WEB_DIR;
+}
+
 }  // namespace
 
 int serve_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -73,7 +83,11 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       "time-limit", po::value<double>()->default_value(20),
       "seconds of search per routing request (a compare shares them)")(
       "drain-timeout", po::value<double>()->default_value(10),
-      "seconds requests in flight get after SIGINT/SIGTERM");
+      "seconds requests in flight get after SIGINT/SIGTERM")(
+      "web-root", po::value<std::string>()->default_value(default_web_root()),
+      "the map page's files, served at / (\"\": no page)")(
+      "leaflet-dir", po::value<std::string>()->default_value("/usr/share/javascript/leaflet"),
+      "Leaflet's files (Debian's libjs-leaflet), served at /web/vendor/leaflet/");
   return guarded(err, [&]() -> int {
     try {
       const po::variables_map values = parse_options(args, options);
@@ -91,6 +105,12 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       api_config.json_body_limit = values["json-body-limit"].as<std::uint64_t>();
       api_config.upload_body_limit = values["upload-limit"].as<std::uint64_t>();
       api_config.max_time_limit_ms = values["time-limit"].as<double>() * 1000.0;
+      api_config.static_dir = values["web-root"].as<std::string>();
+      api_config.leaflet_dir = values["leaflet-dir"].as<std::string>();
+      for (const auto& [dir, file] : {std::pair{api_config.static_dir, "index.html"},
+                                      std::pair{api_config.leaflet_dir, "leaflet.js"}})
+        if (!dir.empty() && !std::filesystem::exists(std::filesystem::path(dir) / file))
+          err << "warning: no " << file << " in " << dir << ": the map page will not work\n";
       if (!(api_config.max_time_limit_ms > 0))
         throw io::InputError(io::ErrorCode::invalid_argument, "--time-limit",
                              "--time-limit must be positive");
