@@ -41,7 +41,8 @@ export function describe(error) {
     Internal: 'The server failed:',
   }[error.code] || 'The server refused this:';
   let text = `${lead} ${stripPrefix(error.detail || error.message)}`;
-  if (error.pointer !== undefined && error.pointer !== '') {
+  // An import's detail already starts with its pointer (file, layer, feature, field).
+  if (error.pointer !== undefined && error.pointer !== '' && !text.includes(error.pointer)) {
     const where = FIELDS[error.pointer] || error.pointer;
     text += ` (at ${where})`;
   }

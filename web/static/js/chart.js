@@ -3,10 +3,11 @@
 // the charging rate (right axis, % per hour), flying spans and ground spans shaded.
 //
 // What the API gives, and so what is drawn: the battery at every landing and take-off
-// (energy_in, energy_out) and each stop's charge and wait minutes. On the ground the line goes
-// straight from the level at arrival to the level at departure; the rate is each stop's mean
-// (energy gained / charge minutes), exact under static charging, an average under the
-// time-dependent sun.
+// (energy_in, energy_out) and each stop's minutes of charging and of waiting, not their order.
+// A stop is drawn charging first (the line rising from the level at arrival to the level at
+// departure), then waiting (flat, shaded grey: a night, or a closed hour). The rate is each
+// stop's mean (energy gained / charge minutes): exact under static charging, an average under
+// the time-dependent sun.
 import { clock, day } from './format.js';
 
 const SVG = 'http://www.w3.org/2000/svg';
@@ -46,17 +47,25 @@ export function timeline(route) {
   legs.sort((a, b) => a.from - b.from);
   stops.sort((a, b) => a.seq - b.seq);
   const battery = [];
+  const ground = []; // {from, to, kind: 'charging' | 'waiting'}
   for (const stop of stops) {
+    const charged = stop.from + (stop.charge || 0) * 60000;
     battery.push([stop.from, stop.energyIn]);
+    if (stop.charge > 0) ground.push({ from: stop.from, to: Math.min(charged, stop.to), kind: 'charging' });
+    if (stop.to > charged) {
+      battery.push([charged, stop.energyOut]);
+      ground.push({ from: charged, to: stop.to, kind: 'waiting' });
+    }
     battery.push([stop.to, stop.energyOut]);
   }
   battery.sort((a, b) => a[0] - b[0]);
   const rates = stops.filter((s) => s.charge > 0).map((s) => ({
-    from: s.from, to: s.to, perHour: ((s.energyOut - s.energyIn) / s.charge) * 60 * 100,
+    from: s.from, to: s.from + s.charge * 60000,
+    perHour: ((s.energyOut - s.energyIn) / s.charge) * 60 * 100,
   }));
   const start = Math.min(...stops.map((s) => s.from), ...legs.map((l) => l.from));
   const end = Math.max(...stops.map((s) => s.to), ...legs.map((l) => l.to));
-  return { legs, stops, battery, rates, start, end };
+  return { legs, stops, ground, battery, rates, start, end };
 }
 
 // Tick spacing for a span: a round step giving about six ticks.
@@ -83,11 +92,10 @@ export function drawChart(container, legendBox, route, zoneOffsetMs) {
     spans.append(svg('rect', { x: x(leg.from), y: PAD.top, width: Math.max(1, x(leg.to) - x(leg.from)),
       height: H - PAD.top - PAD.bottom, fill: COLOURS.flying, class: 'span-flying' }));
   }
-  for (const stop of t.stops) {
-    if (!(stop.to > stop.from)) continue;
-    const kind = stop.charge > 0 ? 'charging' : 'waiting';
-    spans.append(svg('rect', { x: x(stop.from), y: PAD.top, width: Math.max(1, x(stop.to) - x(stop.from)),
-      height: H - PAD.top - PAD.bottom, fill: COLOURS[kind], class: `span-${kind}` }));
+  for (const span of t.ground) {
+    if (!(span.to > span.from)) continue;
+    spans.append(svg('rect', { x: x(span.from), y: PAD.top, width: Math.max(1, x(span.to) - x(span.from)),
+      height: H - PAD.top - PAD.bottom, fill: COLOURS[span.kind], class: `span-${span.kind}` }));
   }
   root.append(spans);
 
@@ -131,8 +139,8 @@ export function drawChart(container, legendBox, route, zoneOffsetMs) {
     ['battery level (%)', COLOURS.battery, 'line'],
     ['charging rate (%/h, mean per stop)', COLOURS.rate, 'dash'],
     ['flying', COLOURS.flying, 'box'],
-    ['on the ground, charging', COLOURS.charging, 'box'],
-    ['on the ground, waiting', COLOURS.waiting, 'box'],
+    ['charging', COLOURS.charging, 'box'],
+    ['waiting (drawn after the charging)', COLOURS.waiting, 'box'],
   ];
   for (const [label, colour, shape] of items) {
     const key = document.createElement('span');

@@ -2,7 +2,7 @@
 // (POST /api/v1/maps/{id}/routes/compare), their totals side by side and their paths drawn.
 import * as L from '/web/vendor/leaflet/leaflet.esm.min.js';
 import * as api from './api.js';
-import { duration, el, fixed } from './format.js';
+import { duration, el, fixed, shortDuration } from './format.js';
 import * as layers from './layers.js';
 import { missing, routeRequest } from './plan.js';
 import { algorithmsFor, on, state } from './state.js';
@@ -54,12 +54,12 @@ function show(body) {
   const ok = results.filter((r) => r.totals.status !== 'no_route' && Number.isFinite(r.totals.total_min));
   const best = Math.min(...ok.map((r) => r.totals.total_min));
   const columns = [
-    ['Status', (t) => t.status],
-    ['Total', (t) => duration(t.total_min)],
-    ['vs best', (t) => (Number.isFinite(t.total_min) ? `+${fixed(t.total_min - best)} min` : '')],
-    ['Flying', (t) => duration(t.flight_min)],
-    ['Charging', (t) => duration(t.charge_min)],
-    ['Waiting', (t) => duration(t.wait_min)],
+    ['Status', (t) => (t.status === 'budget_exceeded' ? 'time limit' : t.status)],
+    ['Total (h:mm)', (t) => shortDuration(t.total_min)],
+    ['vs best (min)', (t) => (Number.isFinite(t.total_min) ? `+${fixed(t.total_min - best)}` : '')],
+    ['Flying', (t) => shortDuration(t.flight_min)],
+    ['Charging', (t) => shortDuration(t.charge_min)],
+    ['Waiting', (t) => shortDuration(t.wait_min)],
     ['Distance', (t) => `${fixed(t.distance_km, 2)} km`],
     ['Stops', (t) => String(t.stops ?? '')],
     ['Search', (t) => `${fixed(t.runtime_ms)} ms`],
@@ -73,7 +73,7 @@ function show(body) {
     el('th', { scope: 'row', text: name }),
     results.map((r) => el('td', {
       class: r.totals.total_min === best ? 'best' : '',
-      dataset: { algorithm: r.algorithm, value: name === 'Total' ? String(r.totals.total_min) : undefined },
+      dataset: { algorithm: r.algorithm, value: name.startsWith('Total') ? String(r.totals.total_min) : undefined },
     }, value(r.totals))))));
   result.hidden = false;
 

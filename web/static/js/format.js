@@ -19,9 +19,12 @@ function formatter(options) {
 // "21 Jun 08:00"
 export function dateTime(iso) {
   if (!iso) return '';
-  return formatter({ day: 'numeric', month: 'short', hour: '2-digit', minute: '2-digit' }).format(
-    new Date(iso),
+  const parts = Object.fromEntries(
+    formatter({ day: 'numeric', month: 'short', hour: '2-digit', minute: '2-digit' })
+      .formatToParts(new Date(iso))
+      .map((p) => [p.type, p.value]),
   );
+  return `${parts.day} ${parts.month} ${parts.hour}:${parts.minute}`;
 }
 
 // "08:00"
@@ -57,13 +60,23 @@ export function duration(minutes) {
   return d > 0 ? `${d} d ${h} h ${m} min` : `${h} h ${m} min`;
 }
 
+// Minutes as "1d 01:37" or "2:29" (hours:minutes), for narrow side-by-side columns.
+export function shortDuration(minutes) {
+  if (!Number.isFinite(minutes)) return '';
+  const total = Math.round(minutes);
+  const d = Math.floor(total / 1440);
+  const h = Math.floor((total % 1440) / 60);
+  const m = String(total % 60).padStart(2, '0');
+  return d > 0 ? `${d}d ${String(h).padStart(2, '0')}:${m}` : `${h}:${m}`;
+}
+
 export function fixed(value, digits = 1) {
   return Number.isFinite(value) ? value.toFixed(digits) : '';
 }
 
-// A battery fraction (0..1) as "74.9 %".
+// A battery fraction (0..1) as "74.9%".
 export function percent(fraction) {
-  return Number.isFinite(fraction) ? `${(fraction * 100).toFixed(1)} %` : '';
+  return Number.isFinite(fraction) ? `${(fraction * 100).toFixed(1)}%` : '';
 }
 
 // An element with text, attributes and children: the page builds its DOM with this rather than
@@ -75,7 +88,9 @@ export function el(tag, attributes = {}, ...children) {
     if (key === 'class') node.className = value;
     else if (key === 'text') node.textContent = value;
     else if (key.startsWith('on')) node.addEventListener(key.slice(2), value);
-    else if (key === 'dataset') Object.assign(node.dataset, value);
+    else if (key === 'dataset') {
+      for (const [name, data] of Object.entries(value)) if (data !== undefined) node.dataset[name] = data;
+    }
     else node.setAttribute(key, value === true ? '' : value);
   }
   for (const child of children.flat()) {

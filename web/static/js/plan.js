@@ -146,7 +146,9 @@ function drawRoute(geojson) {
   if (routeLayer) layers.removeOverlay(routeLayer);
   routeLayer = L.geoJSON(geojson, {
     filter: (f) => f.properties.kind === 'leg' || f.properties.kind === 'stop',
-    style: () => ({ color: '#e65100', weight: 4, opacity: 0.9, className: 'route-leg' }),
+    // Lines only: a style given to the stops' circle markers would replace their class.
+    style: (f) => (f.properties.kind === 'leg'
+      ? { color: '#e65100', weight: 4, opacity: 0.9, className: 'route-leg' } : {}),
     pointToLayer: (feature, latlng) => L.circleMarker(latlng, {
       radius: feature.properties.role === 'charging' ? 7 : 9,
       color: '#212121',
@@ -198,9 +200,9 @@ function fillSchedule(geojson) {
     .map((f) => f.properties).sort((a, b) => a.seq - b.seq);
   const number = (value, text) => el('td', { class: 'num', dataset: { value: String(value) } }, text);
   const rows = stops.map((s) => el('tr', { dataset: { place: s.place_id, role: s.role } },
-    el('td', { class: 'num', text: String(s.seq) }),
-    el('th', { scope: 'row', text: s.place_id }),
-    el('td', { text: ROLE_NAMES[s.role] || s.role }),
+    el('th', { scope: 'row', title: `stop ${s.seq}: ${ROLE_NAMES[s.role] || s.role}` },
+      el('span', { class: 'swatch dot', style: `background:${ROLE_COLOURS[s.role] || '#fbc02d'}`, 'aria-hidden': 'true' }),
+      ` ${s.place_id}`, el('span', { class: 'sr-only', text: ` (${ROLE_NAMES[s.role] || s.role})` })),
     el('td', { dataset: { value: s.arrival } }, dateTime(s.arrival)),
     el('td', { dataset: { value: s.departure } }, dateTime(s.departure)),
     number(s.charge_min, fixed(s.charge_min)),
