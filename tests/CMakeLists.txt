@@ -66,6 +66,7 @@ add_subdirectory(store)
 add_subdirectory(http)
 add_subdirectory(api)
 add_subdirectory(integration)
+add_subdirectory(web)
 
 # What QGIS's Temporal Controller needs, checked with GDAL's own ogrinfo (Debian's gdal-bin).
 find_program(OGRINFO ogrinfo)

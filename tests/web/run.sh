@@ -15,4 +15,5 @@ if [ ! -x "$chromium" ]; then
   exit 1
 fi
 cd "$here"
-exec node --test --test-reporter=spec "$4"
+# No standard input: a test run from a terminal in the background must not stop on it.
+exec node --test --test-reporter=spec "$4" </dev/null

@@ -39,8 +39,10 @@ export async function detectFleet(mapId) {
   available = false;
   try {
     if (!state.openapi) state.openapi = await api.get('/openapi.json');
-    const paths = Object.keys(state.openapi.paths || {});
-    const needed = ['/api/v1/maps/{map}/uavs', '/api/v1/maps/{map}/simulations'];
+    // Compared with the parameters' names left out ({map} or {id}).
+    const shape = (path) => path.replace(/\{[^}]*\}/g, '{}');
+    const paths = Object.keys(state.openapi.paths || {}).map(shape);
+    const needed = ['/api/v1/maps/{}/uavs', '/api/v1/maps/{}/simulations'];
     if (needed.every((p) => paths.includes(p))) {
       await api.get(`/api/v1/maps/${mapId}/uavs`);
       available = true;
