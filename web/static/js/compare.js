@@ -25,6 +25,9 @@ on('charging', (mode) => {
 });
 
 on('map', () => clear());
+on('selection', ({ from, to }) => {
+  document.getElementById('compare-route').textContent = from && to ? `${from} → ${to}` : 'not chosen yet';
+});
 
 function clear() {
   if (compareLayer) layers.removeOverlay(compareLayer);

@@ -119,6 +119,13 @@ function build() {
   overlays.weather = layers.overlay('Fleet: weather', L.layerGroup());
   overlays.reservations = layers.overlay('Fleet: reservations', L.layerGroup());
   $('sim-form').addEventListener('submit', runSimulation);
+  // The report's window and the mission's release follow the day chosen for the simulation.
+  $('sim-day').addEventListener('change', () => {
+    const day = $('sim-day').value;
+    if (!day) return;
+    for (const [id, time] of [['weather-from', '10:00'], ['weather-to', '14:00'], ['mission-release', '09:00']])
+      $(id).value = `${day}T${time}`;
+  });
   $('sim-time').addEventListener('input', () => showTime(sliderTime()));
   $('sim-play').addEventListener('click', togglePlay);
   $('weather-draw').addEventListener('click', startDrawing);
@@ -191,15 +198,23 @@ function progressOf(simulation) {
   return 0;
 }
 
+// A value of a row or total as text: whole numbers as they are, others to two places, times
+// in the map's zone.
+function shown(value) {
+  if (typeof value === 'number') return Number.isInteger(value) ? String(value) : fixed(value, 2);
+  if (typeof value === 'string' && /^\d{4}-\d\d-\d\dT/.test(value)) return dateTime(value);
+  return String(value ?? '');
+}
+
 async function showSimulation(simulation, where) {
   const totals = field(simulation, 'totals') || {};
   $('sim-totals').replaceChildren(...Object.entries(totals).flatMap(([k, v]) =>
-    [el('dt', { text: k.replace(/_/g, ' ') }), el('dd', { text: typeof v === 'number' ? fixed(v, 2) : String(v) })]));
+    [el('dt', { text: k.replace(/_/g, ' ') }), el('dd', { text: shown(v) })]));
   const rows = listOf(simulation, 'missions', 'rows');
   const columns = rows.length ? Object.keys(rows[0]).filter((k) => typeof rows[0][k] !== 'object') : [];
   $('sim-missions-table').tHead.replaceChildren(el('tr', {}, columns.map((c) => el('th', { scope: 'col', text: c.replace(/_/g, ' ') }))));
   $('sim-missions-table').tBodies[0].replaceChildren(...rows.map((r) => el('tr', {},
-    columns.map((c) => el('td', { text: typeof r[c] === 'number' ? fixed(r[c], 1) : String(r[c] ?? '') })))));
+    columns.map((c) => el('td', { text: shown(r[c]) })))));
   let geojson = field(simulation, 'timeline', 'geojson');
   if (typeof geojson === 'string') geojson = await api.get(geojson); // a link to it
   if (!geojson) geojson = await api.get(`${where}${where.includes('?') ? '&' : '?'}f=geojson`);
@@ -335,6 +350,7 @@ function startDrawing() {
   clearDrawing();
   drawing = { points: [], shape: L.polygon([], { color: '#0277bd', weight: 2, dashArray: '4 4' }).addTo(overlays.weather) };
   layers.map().on('click', addCorner);
+  layers.setPicking(false);
   $('weather-finish').disabled = false;
   showInfo('Click the corners of the area on the map, then press Finish.');
 }
@@ -346,12 +362,14 @@ function addCorner(event) {
 
 function finishDrawing() {
   layers.map().off('click', addCorner);
+  layers.setPicking(true);
   $('weather-finish').disabled = true;
   if (!drawing || drawing.points.length < 3) showInfo('An area needs at least three corners: press Draw and try again.');
 }
 
 function clearDrawing() {
   layers.map().off('click', addCorner);
+  layers.setPicking(true);
   if (drawing) overlays.weather.removeLayer(drawing.shape);
   drawing = null;
 }

@@ -97,12 +97,20 @@ export function onPick(listener) {
   state.pickListeners.push(listener);
 }
 
+// Off while the map's clicks mean something else (drawing a weather area).
+let picking = true;
+export function setPicking(enabled) {
+  picking = enabled;
+}
+
 function pick(kind, id) {
+  if (!picking) return;
   for (const listener of state.pickListeners) listener(kind, id);
 }
 
 // A click beside the dots picks the nearest one within reach of a finger (24 px).
 function onMapClick(event) {
+  if (!picking) return;
   const at = state.map.latLngToContainerPoint(event.latlng);
   let best = null;
   for (const [kind, features] of [['store', state.storeFeatures], ['place', state.placeFeatures]]) {
@@ -190,6 +198,7 @@ export async function loadMapLayers(mapId) {
     const layer = L.circleMarker(latlng, { ...placeStyle(p), className: `place place-${p.id}` });
     layer.bindTooltip(() => placeTooltip(p));
     layer.on('click', (event) => {
+      if (!picking) return; // the click goes on to the map (a corner of a drawn area)
       L.DomEvent.stopPropagation(event);
       pick('place', p.id);
     });
@@ -209,6 +218,7 @@ export async function loadMapLayers(mapId) {
     });
     layer.bindTooltip(`<strong>${escape(p.id)}</strong> ${escape(p.name || '')}<br>fleet ${p.fleet_size ?? '–'}`);
     layer.on('click', (event) => {
+      if (!picking) return;
       L.DomEvent.stopPropagation(event);
       pick('store', p.id);
     });

@@ -8,7 +8,7 @@ import {
 } from './format.js';
 import * as layers from './layers.js';
 import { algorithmsFor, emit, modelsFor, on, state } from './state.js';
-import { selectTab, showInfo, withBusy } from './ui.js';
+import { showInfo, withBusy } from './ui.js';
 
 const form = document.getElementById('plan-form');
 const from = document.getElementById('plan-from');
@@ -71,6 +71,7 @@ function refreshAlgorithms() {
 
 function refreshSelection() {
   layers.showSelection(from.value, to.value);
+  emit('selection', { from: from.value, to: to.value });
 }
 
 // A new map: fill the lists, keep the form's other choices.
@@ -97,12 +98,12 @@ depart.addEventListener('change', () => {
   if (depart.value) layers.setDeparture(instantOfLocal(depart.value));
 });
 
-// A store clicked is the start, a landing place the destination.
+// A store clicked is the start, a landing place the destination, whichever tab is open (Compare
+// and the fleet's missions use them too).
 layers.onPick((kind, id) => {
   if (kind === 'store') from.value = id;
   else to.value = id;
   refreshSelection();
-  if (document.getElementById('tab-plan').getAttribute('aria-selected') !== 'true') selectTab('tab-plan');
 });
 
 form.addEventListener('submit', async (event) => {
