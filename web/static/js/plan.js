@@ -168,7 +168,11 @@ function drawRoute(geojson) {
   layers.overlay('Route', routeLayer);
   routeLayer.bringToFront();
   const bounds = routeLayer.getBounds();
-  if (bounds.isValid()) layers.map().fitBounds(bounds, { padding: [40, 40], maxZoom: 15 });
+  // Keep the route clear of the legend in the bottom-left corner when it is open.
+  const legend = document.querySelector('.legend[open]');
+  const left = legend ? legend.offsetWidth + 30 : 40;
+  if (bounds.isValid())
+    layers.map().fitBounds(bounds, { paddingTopLeft: [left, 40], paddingBottomRight: [40, 40], maxZoom: 14 });
 }
 
 function fillTotals(totals, request) {
@@ -194,6 +198,12 @@ function fillTotals(totals, request) {
     el('dd', { text: value, dataset: { total: name.toLowerCase().replace(/\W+/g, '-') } })]));
 }
 
+// "21 Jun 08:17" on two lines (day above time), so that the table fits a laptop's panel.
+function timeCell(iso) {
+  const [dayPart, timePart] = [dateTime(iso).slice(0, -6), dateTime(iso).slice(-5)];
+  return el('td', { class: 'time', dataset: { value: iso } }, el('span', { class: 'day', text: dayPart }), ' ', timePart);
+}
+
 // One row per stop, in order; the cells carry the API's raw numbers in data-value (what the
 // browser test compares against a direct API call), the text shows them rounded.
 function fillSchedule(geojson) {
@@ -204,8 +214,8 @@ function fillSchedule(geojson) {
     el('th', { scope: 'row', title: `stop ${s.seq}: ${ROLE_NAMES[s.role] || s.role}` },
       el('span', { class: 'swatch dot', style: `background:${ROLE_COLOURS[s.role] || '#fbc02d'}`, 'aria-hidden': 'true' }),
       ` ${s.place_id}`, el('span', { class: 'sr-only', text: ` (${ROLE_NAMES[s.role] || s.role})` })),
-    el('td', { dataset: { value: s.arrival } }, dateTime(s.arrival)),
-    el('td', { dataset: { value: s.departure } }, dateTime(s.departure)),
+    timeCell(s.arrival),
+    timeCell(s.departure),
     number(s.charge_min, fixed(s.charge_min)),
     number(s.wait_min, fixed(s.wait_min)),
     number(s.energy_in, percent(s.energy_in)),
