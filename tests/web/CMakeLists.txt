@@ -19,6 +19,8 @@ sunroute_web_test("planning by clicking draws the route, the schedule holds the 
 sunroute_web_test("compare shows at least three algorithms" test_compare.mjs)
 sunroute_web_test("a GeoJSON download is a valid FeatureCollection" test_download.mjs)
 sunroute_web_test("a bad upload shows its error" test_upload.mjs)
+sunroute_web_test("errors in words (no route, server gone); places closed at the departure grey"
+                  test_errors.mjs)
 sunroute_web_test("the fleet view plays a simulated day (skipped until the fleet API lands)"
                   test_fleet.mjs)
 # Until then, the fleet view's own logic against the planned shapes, answered in the browser.

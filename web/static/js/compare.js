@@ -39,13 +39,13 @@ form.addEventListener('submit', async (event) => {
   event.preventDefault();
   const lacking = missing();
   const chosen = [...boxes.querySelectorAll('input:checked')].map((b) => b.value);
-  if (lacking || chosen.length === 0) {
-    showInfo(lacking || 'Choose at least one algorithm.');
+  if (lacking || chosen.length === 0 || chosen.length > 8) {
+    showInfo(lacking || (chosen.length ? 'The server compares at most 8 algorithms at once: untick some.' : 'Choose at least one algorithm.'));
     return;
   }
   const request = routeRequest();
   delete request.algorithm;
-  request.algorithms = chosen.slice(0, 8);
+  request.algorithms = chosen;
   await withBusy(`Comparing ${chosen.length} algorithms`, [submit], async () => {
     const { body } = await api.post(`/api/v1/maps/${state.mapId}/routes/compare`, request);
     show(body);

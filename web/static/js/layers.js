@@ -127,10 +127,11 @@ function latLngOf(feature) {
   return L.latLng(lat, lon);
 }
 
-// Whether a place is closed at (or after) the departure: its first closure has not ended.
+// Whether a place is closed at the departure (by its first closure, the one the layer carries).
 function closedAt(properties, ms) {
   if (!properties.closed_from || !properties.closed_to) return false;
-  return Date.parse(properties.closed_to) > (ms ?? Date.now());
+  const at = ms ?? Date.now();
+  return Date.parse(properties.closed_from) <= at && at < Date.parse(properties.closed_to);
 }
 
 function placeStyle(properties) {
