@@ -65,6 +65,13 @@ test('the fleet view against the planned API shapes (stubbed in the browser)', {
         assert.equal(body.area.coordinates[0].length, 5);
         return route.fulfill(answer(201, { id: 1, changed: [{ id: 2, reason: 'rain over its path 10:00–14:00' }] }));
       }
+      if (path.endsWith('/missions') && request.method() === 'POST') {
+        const [mission] = request.postDataJSON().missions;
+        assert.equal(mission.to, 'P0250');
+        assert.equal(mission.release, '2026-06-21T09:00:00');
+        return route.fulfill(answer(201, { missions: [{ id: 5 }] }, { Location: '/api/v1/missions/5' }));
+      }
+      if (path === '/api/v1/missions/5') return route.fulfill(answer(200, { id: 5, state: 'planned', uav_id: 2 }));
       return route.fulfill(answer(404, { status: 404, code: 'NotFound', detail: `stub has no ${path}` }));
     });
 
@@ -101,6 +108,13 @@ test('the fleet view against the planned API shapes (stubbed in the browser)', {
     await page.waitForSelector('#reroutes li');
     assert.match(await page.textContent('#reroutes'), /mission 2: rain over its path/);
     await screenshot(page, 'fleet-stubbed-weather');
+
+    // A mission to the Plan tab's destination, picked by a click on the map.
+    await page.locator('path.place-P0250').click({ force: true });
+    assert.equal(await page.inputValue('#plan-to'), 'P0250');
+    await page.click('#mission-submit');
+    await page.waitForSelector('#missions li');
+    assert.equal(await page.textContent('#missions li'), 'mission 5 to P0250: planned, UAV 2');
     assert.ok(seen.includes('POST /api/v1/maps/1/weather'));
     assert.deepEqual(problems, []);
   });
