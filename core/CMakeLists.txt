@@ -4,6 +4,7 @@ add_library(sunroute_core STATIC
   graph.cpp
   charging.cpp
   solar_position.cpp
+  constraints.cpp
   schedule.cpp
   validator.cpp
   generator.cpp

@@ -36,7 +36,8 @@ class ChargingModel {
   // A lower bound on the time at which ANY place, charging from t, could have gained `energy`
   // (for the exact solver's pruning). +inf if never.
   virtual Minutes earliest_gain_bound(Minutes t, Energy energy) const = 0;
-  // True when rate() does not depend on time (the static algorithms of Section 4 need this).
+  // True when rate() does not depend on time (the static algorithms of Section 4 need this; they
+  // take the model through plain_static below).
   virtual bool is_static() const = 0;
 };
 
@@ -96,11 +97,68 @@ class KaplanisCharging final : public ChargingModel {
   double best_peak_rate_ = 0;
 };
 
+// Charge factors (Section 6.3: cloud cover) on any model: the base model's rate times the product
+// of the factors whose windows contain t, per place. Since every factor is in [0, 1] the base's
+// peak_rate stays an upper bound and its earliest_gain_bound a lower bound, so both are passed
+// through; so are the sun's daylight and flying hours, which clouds do not change. Energy,
+// cumulative energy and time_to_gain are exact over the pieces: on each piece the factor is a
+// constant, so they are the base's closed forms scaled. The model is static only when its base is
+// and no factor changes any rate (make_charging_model then returns the base itself).
+class FactoredCharging final : public ChargingModel {
+ public:
+  FactoredCharging(std::unique_ptr<ChargingModel> base, const Instance& instance);
+  const ChargingModel& base() const { return *base_; }
+
+  std::string_view name() const override { return base_->name(); }
+  double rate(PlaceIndex place, Minutes t) const override;
+  Energy energy_gained(PlaceIndex place, Minutes t0, Minutes t1) const override;
+  Energy cumulative_energy(PlaceIndex place, Minutes t) const override;
+  Minutes time_to_gain(PlaceIndex place, Minutes t0, Energy energy) const override;
+  Minutes daylight_minutes(Minutes t0, Minutes t1) const override {
+    return base_->daylight_minutes(t0, t1);
+  }
+  Minutes next_daylight_flight(Minutes t, Minutes flight) const override {
+    return base_->next_daylight_flight(t, flight);
+  }
+  double peak_rate(PlaceIndex place) const override { return base_->peak_rate(place); }
+  Minutes earliest_gain_bound(Minutes t, Energy energy) const override {
+    return base_->earliest_gain_bound(t, energy);
+  }
+  bool is_static() const override { return base_->is_static() && !any_piece_; }
+
+  // The product of the factors of `place` in force at t (1 outside every window).
+  double factor(PlaceIndex place, Minutes t) const;
+
+ private:
+  // A maximal span [from, to) of one place over which the product of its factors is a constant
+  // other than 1. `offset`: cumulative_energy minus the base's at `from`.
+  struct Piece {
+    Minutes from, to;
+    double factor;
+    Energy offset;
+  };
+  // The piece of `place` that contains t or is the last one before it; nullptr if none.
+  const Piece* piece_at_or_before(PlaceIndex place, Minutes t) const;
+
+  std::unique_ptr<ChargingModel> base_;
+  std::vector<std::vector<Piece>> pieces_;  // per place, sorted and disjoint
+  bool any_piece_ = false;
+};
+
+// The model without its charge factors: the base of a FactoredCharging, else the model itself.
+// The sun's daylight is the base's (the validator checks night flights against it).
+const ChargingModel& sun_model(const ChargingModel& model);
+// The static model of Equation 3 when `model` is one (possibly wrapped with factors that change
+// nothing): what the static algorithms of Section 4 need. nullptr otherwise.
+const StaticCharging* plain_static(const ChargingModel& model);
+
 // The charging models by name, for input checks and listings.
 std::span<const std::string_view> charging_model_names();
-// The model the instance names (instance.charging_model); nullptr for an unknown name. Throws
-// std::invalid_argument when the instance lacks what the model needs ("solar-position" without a
-// valid instance.site; solar_site_problem in core/solar_position.hpp says what is wrong).
+// The model the instance names (instance.charging_model), wrapped in a FactoredCharging when
+// some instance.charge_factors entry changes a rate (a factor below 1 over a non-empty window);
+// nullptr for an unknown name. Throws std::invalid_argument when the instance lacks what the
+// model needs ("solar-position" without a valid instance.site; solar_site_problem in
+// core/solar_position.hpp says what is wrong).
 std::unique_ptr<ChargingModel> make_charging_model(const Instance& instance);
 
 }  // namespace sunroute
