@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+
+#include "core/constraints.hpp"
 
 namespace sunroute {
 
@@ -26,18 +29,38 @@ Plan no_route(std::string reason) {
   return plan;
 }
 
+// The take-off time whose landing, a flight of `flight` minutes later, is `open` (a block's end)
+// and not before it: `open - flight`, nudged up where rounding would land a hair early.
+Minutes take_off_to_land_at(Minutes open, Minutes flight) {
+  Minutes departure = open - flight;
+  while (departure + flight < open)
+    departure = std::nextafter(departure, std::numeric_limits<Minutes>::infinity());
+  return departure;
+}
+
+std::string span(Minutes from, Minutes to) {
+  std::ostringstream text;
+  text << "from " << from << " to " << to << " min";
+  return text.str();
+}
+
 }  // namespace
 
-Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Route& route) {
+Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Route& route,
+                    std::span<const Minutes> depart_not_before) {
   const Instance& instance = graph.instance();
   const Uav& uav = instance.uav;
   if (route.places.empty()) return no_route("the route is empty");
   auto name = [&](PlaceIndex place) { return instance.places[place].id; };
+  const bool windows = has_time_windows(instance);
+  // Each take-off rule moves the take-off to the end of a window or to a morning, and a window
+  // can move it once only, so this many rounds always settle it.
+  const std::size_t max_rounds = 2 * (instance.no_fly.size() + instance.blocks.size()) + 4;
 
   Plan plan;
   plan.status = Status::ok;
   Minutes clock = instance.start_min;
-  Energy energy = 1.0;  // the UAV leaves the source full (Assumption 3.2.2)
+  Energy energy = instance.start_energy;  // Assumption 3.2.2 when it is 1
   for (std::size_t i = 0; i < route.places.size(); ++i) {
     const PlaceIndex place = route.places[i];
     Stop stop{place, clock, clock, 0.0, 0.0, energy, energy};
@@ -48,19 +71,60 @@ Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Rou
     const PlaceIndex next = route.places[i + 1];
     const Km km = graph.distance(place, next);
     const Minutes flight = uav.flight_min(km);
+    const std::string leg = "leg " + name(place) + " -> " + name(next);
     const Energy wanted = std::min(1.0, route.depart_energy[i]);
     const Minutes ready =
         wanted > energy + kEpsilon ? charging.time_to_gain(place, clock, wanted - energy) : clock;
     if (!std::isfinite(ready))
       return no_route("charging at " + name(place) + " never reaches the battery level needed");
-    const Minutes departure =
-        instance.night_flight ? ready : charging.next_daylight_flight(ready, flight);
-    if (!std::isfinite(departure)) {
-      std::ostringstream why;
-      why << "leg " << name(place) << " -> " << name(next) << " takes " << flight
-          << " min, longer than any daylight";
-      return no_route(why.str());
+    Minutes departure = ready;
+    if (i < depart_not_before.size()) departure = std::max(departure, depart_not_before[i]);
+    std::string waiting;  // what the take-off waits for beyond the charge, for a failure's reason
+    const std::vector<std::size_t> zones =
+        instance.no_fly.empty() ? std::vector<std::size_t>{} : zones_on_leg(instance, place, next);
+    for (std::size_t round = 0;; ++round) {
+      if (round == max_rounds)
+        return no_route(leg + ": no take-off time satisfies daylight, zones and blocks");
+      const Minutes before = departure;
+      if (!instance.night_flight) {
+        departure = charging.next_daylight_flight(departure, flight);
+        if (!std::isfinite(departure)) {
+          std::ostringstream why;
+          why << leg << " takes " << flight << " min, longer than any daylight";
+          if (before > ready) why << " after " << before << " min (waiting for " << waiting << ")";
+          return no_route(why.str());
+        }
+        if (departure > before) waiting = "daylight to fly " + leg;
+      }
+      for (const std::size_t z : zones) {
+        const TimeWindow& active = instance.no_fly[z].window;
+        if (!active.meets(departure, departure + flight)) continue;
+        departure = active.to_min;
+        waiting = "no-fly zone " + std::to_string(z) + " (" + span(active.from_min, active.to_min) +
+                  ") to clear " + leg;
+      }
+      if (windows)
+        if (const PlaceBlock* block =
+                block_meeting(instance, next, departure + flight, departure + flight)) {
+          departure = take_off_to_land_at(block->window.to_min, flight);
+          waiting = name(next) + " to open (blocked " +
+                    span(block->window.from_min, block->window.to_min) + ")";
+        }
+      if (departure == before) break;
     }
+    if (windows)
+      if (const PlaceBlock* block = block_meeting(instance, place, clock, departure)) {
+        std::ostringstream why;
+        why << name(place) << " is blocked " << span(block->window.from_min, block->window.to_min)
+            << ": ";
+        if (block->window.meets(clock, clock))
+          why << "the UAV " << (i == 0 ? "starts" : "lands") << " there at " << clock << " min";
+        else
+          why << "the UAV on the ground there since " << clock << " min cannot take off before "
+              << departure << " min ("
+              << (waiting.empty() ? "charging for " + leg : "waiting for " + waiting) << ")";
+        return no_route(why.str());
+      }
     // On the ground the panels charge whenever the sun shines, up to a full battery.
     stop.energy_out =
         std::max(energy, std::min(1.0, energy + charging.energy_gained(place, clock, departure)));
@@ -72,9 +136,8 @@ Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Rou
     const Energy landing = stop.energy_out - uav.flight_energy(km);
     if (landing < uav.reserve - kEpsilon) {
       std::ostringstream why;
-      why << "leg " << name(place) << " -> " << name(next) << " is " << km << " km: leaving with "
-          << stop.energy_out << " of the battery lands with " << landing << ", below the reserve "
-          << uav.reserve;
+      why << leg << " is " << km << " km: leaving with " << stop.energy_out
+          << " of the battery lands with " << landing << ", below the reserve " << uav.reserve;
       return no_route(why.str());
     }
     plan.charge_min += stop.charge_min;

@@ -1,5 +1,6 @@
 #include "core/validator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -51,6 +52,89 @@ double integrate(const F& f, double a, double b) {
   return total;
 }
 
+// The same, cut at `cuts` (the ends of charge factor windows, where the rate jumps): each piece
+// is smooth but for sunrise and sunset.
+template <typename F>
+double integrate(const F& f, double a, double b, std::vector<double> cuts) {
+  std::sort(cuts.begin(), cuts.end());
+  double total = 0, lo = a;
+  for (const double cut : cuts)
+    if (cut > lo && cut < b) {
+      // Each piece ends a hair before its cut, so its last sample is its own factor's (windows
+      // are half-open: the rate at the cut is the next piece's).
+      total += integrate(f, lo, std::nextafter(cut, lo));
+      lo = cut;
+    }
+  return total + integrate(f, lo, b);
+}
+
+// Time spans are compared with this much slack: touching a window within it is not a violation.
+constexpr double kSpanSlackMin = 1e-6;
+
+bool overlaps(double a, double b, const TimeWindow& window) {
+  return a < window.to_min - kSpanSlackMin && b >= window.from_min + kSpanSlackMin;
+}
+
+// The validator's own geometry, written apart from the solvers' (core/constraints.cpp): the
+// closest points of two segments by the clamped parametric solution (Ericson, Real-Time
+// Collision Detection, 5.1.9), and the winding number for an end inside.
+double closest_distance(double p1x, double p1y, double q1x, double q1y, double p2x, double p2y,
+                        double q2x, double q2y) {
+  const double d1x = q1x - p1x, d1y = q1y - p1y, d2x = q2x - p2x, d2y = q2y - p2y;
+  const double rx = p1x - p2x, ry = p1y - p2y;
+  const double a = d1x * d1x + d1y * d1y, e = d2x * d2x + d2y * d2y, f = d2x * rx + d2y * ry;
+  double s = 0, t = 0;
+  if (a <= 1e-30 && e <= 1e-30) {
+    s = t = 0;
+  } else if (a <= 1e-30) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1x * rx + d1y * ry;
+    if (e <= 1e-30) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1x * d2x + d1y * d2y, denom = a * e - b * b;
+      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  const double cx = p1x + d1x * s - (p2x + d2x * t), cy = p1y + d1y * s - (p2y + d2y * t);
+  return std::sqrt(cx * cx + cy * cy);
+}
+
+int winding_number(double px, double py, const std::vector<std::pair<Km, Km>>& ring) {
+  int winding = 0;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const auto [ax, ay] = ring[i];
+    const auto [bx, by] = ring[(i + 1) % ring.size()];
+    const double side = (bx - ax) * (py - ay) - (px - ax) * (by - ay);
+    if (ay <= py) {
+      if (by > py && side > 0) ++winding;
+    } else if (by <= py && side < 0) {
+      --winding;
+    }
+  }
+  return winding;
+}
+
+bool leg_enters(const Place& a, const Place& b, const NoFlyZone& zone) {
+  if (winding_number(a.x_km, a.y_km, zone.ring) != 0) return true;
+  for (std::size_t i = 0; i < zone.ring.size(); ++i) {
+    const auto [cx, cy] = zone.ring[i];
+    const auto [dx, dy] = zone.ring[(i + 1) % zone.ring.size()];
+    if (closest_distance(a.x_km, a.y_km, b.x_km, b.y_km, cx, cy, dx, dy) <= kEpsilon / 2)
+      return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<std::string> validate_plan(const Instance& instance, const ChargingModel& charging,
@@ -67,7 +151,15 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
   checker.check(stops.front().place == instance.source, "the first stop is not the source");
   checker.check(stops.back().place == instance.target, "the last stop is not the target");
   checker.near(stops.front().arrive_min, instance.start_min, "arrival at the source");
-  checker.near(stops.front().energy_in, 1.0, "battery at the source");
+  checker.near(stops.front().energy_in, instance.start_energy, "battery at the source");
+  // Night is the sun's: a cloud (a charge factor of 0) stops the charging, not the day.
+  const ChargingModel& sun = sun_model(charging);
+  auto span_text = [](double a, double b) {
+    std::ostringstream text;
+    text.precision(10);
+    text << a << " to " << b << " min";
+    return text.str();
+  };
 
   Minutes flight = 0, charge = 0, wait = 0;
   Km distance = 0;
@@ -81,12 +173,23 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
     checker.check(stop.wait_min >= -kEpsilon, at + ": negative waiting time");
     checker.near(stop.depart_min - stop.arrive_min, stop.charge_min + stop.wait_min,
                  at + ": time on the ground = charge + wait");
-    // The sun charges whenever it shines and the battery is not full.
+    // On the ground the whole time from landing to take-off: no block of the place may meet it.
+    for (const PlaceBlock& block : instance.blocks)
+      if (block.place == stop.place && overlaps(stop.arrive_min, stop.depart_min, block.window))
+        checker.check(false, at + ": on the ground " + span_text(stop.arrive_min, stop.depart_min) +
+                                 " while the place is blocked " +
+                                 span_text(block.window.from_min, block.window.to_min));
+    // The sun charges whenever it shines and the battery is not full, times the place's charge
+    // factors (the rate jumps at their windows' ends).
     auto rate = [&](double t) { return charging.rate(stop.place, t); };
-    const Energy gained = integrate(rate, stop.arrive_min, stop.depart_min);
+    std::vector<double> cuts;
+    for (const ChargeFactor& factor : instance.charge_factors)
+      if (factor.place == stop.place)
+        cuts.insert(cuts.end(), {factor.window.from_min, factor.window.to_min});
+    const Energy gained = integrate(rate, stop.arrive_min, stop.depart_min, cuts);
     checker.near(stop.energy_out, std::min(1.0, stop.energy_in + gained),
                  at + ": battery after charging");
-    auto daylight = [&](double t) { return rate(t) > 0 ? 1.0 : 0.0; };
+    auto daylight = [&](double t) { return sun.rate(stop.place, t) > 0 ? 1.0 : 0.0; };
     checker.check(stop.charge_min <= integrate(daylight, stop.arrive_min, stop.depart_min) + 1e-3,
                   at + ": charges longer than the sun shines");
     charge += stop.charge_min;
@@ -114,8 +217,16 @@ std::vector<std::string> validate_plan(const Instance& instance, const ChargingM
     if (!instance.night_flight) {
       bool dark = false;  // sampled strictly inside the leg: sunrise and sunset are allowed ends
       for (int k = 1; k < 16; ++k)
-        dark = dark || rate(stop.depart_min + uav.flight_min(km) * k / 16.0) <= 0;
+        dark = dark || sun.rate(stop.place, stop.depart_min + uav.flight_min(km) * k / 16.0) <= 0;
       checker.check(!dark, leg + " flies at night");
+    }
+    // No zone whose window meets the flight may touch the leg.
+    for (std::size_t z = 0; z < instance.no_fly.size(); ++z) {
+      const NoFlyZone& zone = instance.no_fly[z];
+      if (overlaps(stop.depart_min, next.arrive_min, zone.window) && leg_enters(a, b, zone))
+        checker.check(false, leg + " flies " + span_text(stop.depart_min, next.arrive_min) +
+                                 " through no-fly zone " + std::to_string(z) + " (active " +
+                                 span_text(zone.window.from_min, zone.window.to_min) + ")");
     }
     flight += uav.flight_min(km);
     distance += km;
