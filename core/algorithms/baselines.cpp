@@ -138,7 +138,7 @@ Minutes static_route_minutes(const Graph& graph, const StaticCharging& charging,
                              std::span<const PlaceIndex> path, std::span<const Energy> levels) {
   const Uav& uav = graph.instance().uav;
   Minutes total = 0;
-  Energy energy = 1.0;
+  Energy energy = graph.instance().start_energy;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     if (levels[i] > energy) {
       total += (levels[i] - energy) * charging.minutes_per_energy(path[i]);

@@ -10,6 +10,7 @@
 
 #include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/common.hpp"
+#include "core/constraints.hpp"
 #include "core/schedule.hpp"
 
 namespace sunroute {
@@ -29,7 +30,7 @@ std::vector<bool> charging_stops(const Graph& graph, std::span<const PlaceIndex>
                                  std::span<const Energy> levels) {
   const Uav& uav = graph.instance().uav;
   std::vector<bool> charges(path.size(), false);
-  Energy energy = 1.0;
+  Energy energy = graph.instance().start_energy;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     if (levels[i] > energy + kEpsilon) {
       charges[i] = true;
@@ -98,9 +99,11 @@ Plan dg_cta_on_path(const Graph& graph, const ChargingModel& charging,
   if (path.empty()) return finish(graph, charging, {}, {}, {});  // schedule_route says why
   const Uav& uav = graph.instance().uav;
   // Algorithm 1 on the path as given. A path it cannot fly (a leg beyond the battery) cannot be
-  // reduced meaningfully: report its reason.
+  // reduced meaningfully: report its reason. Under blocks and no-fly zones its schedule can also
+  // fail where the reduced path, with other landing times, still flies: then the reduced path is
+  // tried before giving up.
   Plan cta = finish(graph, charging, path, cta_levels(graph, path), {});
-  if (cta.status != Status::ok) return cta;
+  if (cta.status != Status::ok && !has_time_windows(graph.instance())) return cta;
   std::vector<Energy> levels = reduce_to_stayed(graph, path);
 
   // Section 5.3: Algorithm 1's type of every intermediate stop, fixed before any adjustment (an
@@ -112,7 +115,9 @@ Plan dg_cta_on_path(const Graph& graph, const ChargingModel& charging,
 
   SearchStats stats;
   Plan current = schedule_route(graph, charging, Route{path, levels});
-  if (current.status != Status::ok) return finish(graph, charging, path, levels, stats);
+  // The reduced path does not fly (under blocks or zones, or a straight leg longer than any
+  // daylight): Algorithm 1's plan on the given path, or its reason.
+  if (current.status != Status::ok) return cta;
 
   // Operation 5.4 on each pair (i, i+1) of intermediate stops, in order. "If the two adjacent
   // nodes were both assigned ... full ... or both ... only enough ... we could not apply any
@@ -169,7 +174,7 @@ Plan dg_cta_on_path(const Graph& graph, const ChargingModel& charging,
   // before sunset, it lets the UAV spend the night there, closer to its next stop, than at the
   // place before it (seen on about 1 in 1,300 random paths, by up to 2 minutes). Algorithm 1's plan
   // on the given path is then kept, so DG-CTA is never slower than Algorithm 1 on its input.
-  if (cta.total_min < plan.total_min - kImprovementMin) {
+  if (cta.status == Status::ok && cta.total_min < plan.total_min - kImprovementMin) {
     cta.stats = stats;
     return cta;
   }

@@ -5,7 +5,8 @@
 // up or charges just enough to land at the next place with the reserve (exchange argument; a
 // place where nothing is charged can be skipped, since a straight leg is never longer, and under
 // monotone it is still forward). So the UAV lands at v either with the reserve, or with
-// 1 - d(u,v)/d_max after filling up at u.
+// 1 - d(u,v)/d_max after filling up at u, or, leaving the source s without charging there (a
+// start battery below full, issue 7), with start_energy - d(s,v)/d_max.
 //
 // Each place u gets an energy "ladder": the levels reserve + d(u,v)/d_max at which it can leave
 // for each out-neighbour v, sorted, topped by a full battery. Climbing a rung costs the charging
@@ -23,6 +24,7 @@
 
 #include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/common.hpp"
+#include "core/constraints.hpp"
 
 namespace sunroute {
 namespace {
@@ -65,7 +67,9 @@ class ExactSearch {
 
   // Returns the target node if it can be reached, kNoNode otherwise.
   NodeId run() {
-    const NodeId start = add_node({instance_.source, Kind::landing, 0, 1.0, 0, kNoNode, false});
+    const NodeId start =
+        add_node({instance_.source, Kind::landing, 0, instance_.start_energy, 0, kNoNode, false});
+    start_ = start;
     push(start);
     while (!open_.empty()) {
       const auto [f, cost, id] = open_.top();
@@ -172,6 +176,17 @@ class ExactSearch {
     if (graph_.is_edge(place, instance_.target) &&
         uav_.reserve + uav_.flight_energy(to_target) <= level + kEpsilon)
       fly(id, instance_.target, to_target, target_node_);
+    // From the source a battery below full (issue 7) may also leave without charging for any
+    // place it reaches: elsewhere a place that charges nothing is skipped (the straight leg is no
+    // longer), but the source cannot be skipped, and its start level is on no rung.
+    if (id == start_ && level < 1.0)
+      for (const Edge& edge : graph_.out_edges(place)) {
+        if (uav_.reserve + uav_.flight_energy(edge.km) > level + kEpsilon) break;  // sorted
+        if (edge.to == instance_.target) continue;                                 // done above
+        const NodeId landing = add_node(
+            {edge.to, Kind::landing, 0, level - uav_.flight_energy(edge.km), kInf, kNoNode, false});
+        fly(id, edge.to, edge.km, landing);
+      }
   }
 
   void expand_rung(NodeId id) {
@@ -212,15 +227,20 @@ class ExactSearch {
   std::vector<NodeId> ladder_begin_;
   std::vector<NodeId> reserve_landing_;
   NodeId target_node_ = kNoNode;
+  NodeId start_ = kNoNode;  // the landing at the source with the start battery
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
   SearchStats stats_;
 };
 
 }  // namespace
 
+// The gas-station search needs rates that do not change with time and plans whose timing does
+// not matter: the plain static model, no blocks and no zones. Anything else, the static model
+// with charge factors, blocks or no-fly zones included, is the time-dependent solver's.
 Plan solve_exact(const Graph& graph, const ChargingModel& charging) {
-  if (!charging.is_static()) return solve_exact_dynamic(graph, charging);
-  return solve_exact_static(graph, dynamic_cast<const StaticCharging&>(charging));
+  const StaticCharging* plain = plain_static(charging);
+  if (!plain || has_time_windows(graph.instance())) return solve_exact_dynamic(graph, charging);
+  return solve_exact_static(graph, *plain);
 }
 
 Plan solve_exact_static(const Graph& graph, const StaticCharging& charging) {

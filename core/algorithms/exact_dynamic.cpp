@@ -18,6 +18,31 @@
 //    bound on the true optimum: lower_bound_min.
 // A label is also pruned when even the best place on the map could not charge what is missing in
 // time to beat the best arrival found (ChargingModel::earliest_gain_bound).
+//
+// Fleet dispatch (issue 7): the source starts with instance.start_energy; no label lies on a
+// place during one of its blocks (landing, waiting, the source's start included), no take-off
+// flies a leg through an active no-fly zone, and charge factors are in the charging model. Both
+// searches look the windows up in a Limits (the blocks of each place merged; per leg the merged
+// windows of the zones it crosses or touches, computed once per query), so the hot loop pays
+// for constraints only on places and legs that have them.
+//  - The upper search checks real spans: a landing at exactly l entered at the grid step s costs
+//    the ground span [l, s], each wait [s, s'], each take-off at grid time t the flight
+//    [t, t + f]. Its plans obey every rule, and replaying them with their own take-off times
+//    (schedule_route's depart_not_before) gives the same plan, which polishing can only improve.
+//  - The relaxed search must be permissive wherever it relaxes: a take-off at grid t_j stands for
+//    the real ones in (t_j - step, t_j], so a zone forbids it only when it would forbid all of
+//    them (t_j < to and t_j - step + f >= from). On the ground, a relaxed chain of labels
+//    l_r -> s_0 -> ... -> s_k stands for a real span [l, tau] with l in (l_r, l_r + step] and
+//    tau in (s_k - step, s_k], so within a step of each label lies a real ground time: a block
+//    is shrunk by a step at both ends, [from + step, to - step), before a relaxed span is
+//    tested against it, and any real plan that avoids the block keeps its relaxed chain.
+//  - Two rules skip take-offs as dominated, and both need waiting to be free: a later take-off
+//    along a leg whose landing potential is no higher (it lands later with no more than waiting
+//    after the earlier landing gives) is skipped only when no block of the place landed at lies
+//    between the two landings; and a UAV that gains nothing by waiting (a full battery, a night,
+//    a cloud of factor 0) jumps ahead only to the next time something changes: the sun, a leg's
+//    daylight, a zone that forbids a leg now ending, or a block of a place it could fly to
+//    ending (landing right after it). Jumps never pass through a block of the place itself.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,6 +56,7 @@
 #include "core/algorithms/charge_bound.hpp"
 #include "core/algorithms/common.hpp"
 #include "core/algorithms/dg_cta.hpp"
+#include "core/constraints.hpp"
 #include "core/schedule.hpp"
 
 namespace sunroute {
@@ -60,6 +86,8 @@ struct Column {
   // target's cumulative energy never falls, so until the battery has grown by more than
   // sent - potential_then the potential cannot beat `sent`, and the edge is skipped unevaluated.
   std::vector<double> checked_energy, checked_potential;
+  // With blocks only, per out-edge: the landing time of `sent` (dominance needs free waiting).
+  std::vector<double> sent_landing;
   Step cumulative_step = -1;  // cumulative_energy(place, time(cumulative_step)) is cached
   double cumulative = 0;
   bool blocked = false;  // some leg could not take off at the last expansion (sunset)
@@ -96,11 +124,79 @@ struct SearchResult {
   std::uint64_t labels = 0;
 };
 
+// The blocks and no-fly zones as the searches look them up, built once per query.
+struct Limits {
+  bool blocks = false, zones = false;
+  std::vector<std::vector<TimeWindow>> blocked;  // per place: its blocks, merged and sorted
+  // Per place, per out-edge i: zone_windows[zone_begin[place][i] .. zone_begin[place][i + 1]) are
+  // the merged windows of the zones the leg crosses or touches.
+  std::vector<std::vector<std::uint32_t>> zone_begin;
+  std::vector<TimeWindow> zone_windows;
+};
+
+Limits make_limits(const Graph& graph) {
+  const Instance& instance = graph.instance();
+  Limits limits;
+  limits.blocks = !instance.blocks.empty();
+  limits.zones = !instance.no_fly.empty();
+  if (limits.blocks) {
+    std::vector<std::vector<TimeWindow>> windows(graph.size());
+    for (const PlaceBlock& block : instance.blocks)
+      windows[block.place].push_back(block.window);
+    limits.blocked.resize(graph.size());
+    for (PlaceIndex place = 0; place < graph.size(); ++place)
+      limits.blocked[place] = merged_windows(std::move(windows[place]));
+  }
+  if (limits.zones) {
+    // Bounding boxes, grown by the touching distance: most legs are far from most zones.
+    struct Box {
+      Km lo_x, hi_x, lo_y, hi_y;
+    };
+    std::vector<Box> boxes;
+    for (const NoFlyZone& zone : instance.no_fly) {
+      Box box{kInf, -kInf, kInf, -kInf};
+      for (const auto& [x, y] : zone.ring)
+        box = {std::min(box.lo_x, x), std::max(box.hi_x, x), std::min(box.lo_y, y),
+               std::max(box.hi_y, y)};
+      boxes.push_back({box.lo_x - kZoneTouchKm, box.hi_x + kZoneTouchKm, box.lo_y - kZoneTouchKm,
+                       box.hi_y + kZoneTouchKm});
+    }
+    limits.zone_begin.resize(graph.size());
+    std::vector<TimeWindow> windows;
+    for (PlaceIndex from = 0; from < graph.size(); ++from) {
+      const Place& a = instance.places[from];
+      std::vector<std::uint32_t>& begin = limits.zone_begin[from];
+      const auto edges = graph.out_edges(from);
+      begin.reserve(edges.size() + 1);
+      begin.push_back(static_cast<std::uint32_t>(limits.zone_windows.size()));
+      for (const Edge& edge : edges) {
+        const Place& b = instance.places[edge.to];
+        windows.clear();
+        for (std::size_t z = 0; z < instance.no_fly.size(); ++z) {
+          const Box& box = boxes[z];
+          if (std::max(a.x_km, b.x_km) < box.lo_x || std::min(a.x_km, b.x_km) > box.hi_x ||
+              std::max(a.y_km, b.y_km) < box.lo_y || std::min(a.y_km, b.y_km) > box.hi_y)
+            continue;
+          if (leg_meets_zone(instance, from, edge.to, instance.no_fly[z]))
+            windows.push_back(instance.no_fly[z].window);
+        }
+        for (const TimeWindow& window : merged_windows(windows))
+          limits.zone_windows.push_back(window);
+        begin.push_back(static_cast<std::uint32_t>(limits.zone_windows.size()));
+      }
+    }
+  }
+  return limits;
+}
+
 class TimeGridSearch {
  public:
   TimeGridSearch(const Graph& graph, const ChargingModel& charging, bool relaxed,
-                 const ChargeBound& bound, Minutes step)
+                 const ChargeBound& bound, const Limits& limits, Minutes step)
       : bound_(bound),
+        limits_(limits),
+        constrained_(limits.blocks || limits.zones),
+        shrink_(relaxed ? step : 0.0),
         graph_(graph),
         instance_(graph.instance()),
         uav_(instance_.uav),
@@ -113,7 +209,9 @@ class TimeGridSearch {
   SearchResult run(Minutes upper_bound, std::chrono::steady_clock::time_point deadline) {
     result_.arrival = upper_bound;
     result_.last = {};
-    set(instance_.source, 0, 1.0, {});
+    // A source blocked at the start: no plan leaves it.
+    if (limits_.blocks && blocked(instance_.source, time(0), time(0))) return result_;
+    set(instance_.source, 0, instance_.start_energy, {});
     std::vector<PlaceIndex> now{instance_.source}, next;
     Step step = 0;
     while (true) {
@@ -146,9 +244,9 @@ class TimeGridSearch {
   }
 
   const Column& column(PlaceIndex place) const { return columns_[place]; }
+  Minutes time(Step step) const { return instance_.start_min + static_cast<double>(step) * step_; }
 
  private:
-  Minutes time(Step step) const { return instance_.start_min + static_cast<double>(step) * step_; }
   Step step_at_or_after(Minutes t) const {
     return static_cast<Step>(std::ceil((t - instance_.start_min) / step_ - 1e-9));
   }
@@ -259,6 +357,59 @@ class TimeGridSearch {
     return charging_.next_daylight_flight(t - step_, flight) <= t;
   }
 
+  // A block of `place` (merged) that the ground span [a, b] meets, or nullptr. The relaxed search
+  // tests the block shrunk to [from + step, to - step) (see the top of the file).
+  const TimeWindow* blocked(PlaceIndex place, Minutes a, Minutes b) const {
+    const std::vector<TimeWindow>& windows = limits_.blocked[place];
+    auto window =
+        std::upper_bound(windows.begin(), windows.end(), a + shrink_,
+                         [](Minutes value, const TimeWindow& w) { return value < w.to_min; });
+    for (; window != windows.end() && window->from_min + shrink_ <= b; ++window)
+      if (window->from_min + shrink_ < window->to_min - shrink_) return &*window;
+    return nullptr;
+  }
+
+  // The merged zone window that forbids out-edge `edge` of `place` to take off at t for a flight
+  // of `flight` minutes, or nullptr. Upper: the flight [t, t + f] meets it. Relaxed: every real
+  // take-off in (t - step, t] would, t < to and t - step + f >= from. Windows are disjoint and
+  // sorted, so only the first one that ends after t can.
+  const TimeWindow* zone_forbids(PlaceIndex place, std::size_t edge, Minutes t,
+                                 Minutes flight) const {
+    const std::vector<std::uint32_t>& begin = limits_.zone_begin[place];
+    const auto first = limits_.zone_windows.begin() + begin[edge];
+    const auto last = limits_.zone_windows.begin() + begin[edge + 1];
+    const auto window = std::upper_bound(
+        first, last, t, [](Minutes value, const TimeWindow& w) { return value < w.to_min; });
+    return window != last && t - shrink_ + flight >= window->from_min ? &*window : nullptr;
+  }
+
+  // With blocks or zones: the earliest time after t at which a take-off from `place` with
+  // `energy` may do better than one now: a zone that forbids a leg now ends, or a block of a
+  // place it can fly to ends after its landing (landing right after it, which waiting there
+  // could not reach). +inf if none. (In the relaxed search too: its landing l_r = t + f - step is
+  // out of a shrunk block [from + step, to - step) exactly when t >= to - f.)
+  Minutes next_event(PlaceIndex place, Minutes t, double energy) const {
+    Minutes event = kInf;
+    const auto edges = graph_.out_edges(place);
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const Edge& edge = edges[i];
+      if (energy - uav_.flight_energy(edge.km) < uav_.reserve - kEpsilon) break;
+      if (bound_.km_to_target(edge.to) == kInf) continue;
+      const Minutes flight = uav_.flight_min(edge.km);
+      if (limits_.zones)
+        if (const TimeWindow* zone = zone_forbids(place, i, t, flight))
+          event = std::min(event, zone->to_min);
+      if (limits_.blocks) {
+        const std::vector<TimeWindow>& windows = limits_.blocked[edge.to];
+        const auto window =
+            std::upper_bound(windows.begin(), windows.end(), t + flight,
+                             [](Minutes value, const TimeWindow& w) { return value < w.to_min; });
+        if (window != windows.end()) event = std::min(event, window->to_min - flight);
+      }
+    }
+    return event;
+  }
+
   void expand(PlaceIndex place, Step step, std::vector<PlaceIndex>& now,
               std::vector<PlaceIndex>& next) {
     Column& column = columns_[place];
@@ -276,6 +427,7 @@ class TimeGridSearch {
       column.sent.resize(edges.size(), -kInf);
       column.checked_energy.resize(edges.size(), 0.0);
       column.checked_potential.resize(edges.size(), kInf);  // forces the first evaluation
+      if (limits_.blocks) column.sent_landing.resize(edges.size(), -kInf);
     }
     column.blocked = false;
     std::optional<CellStart> cell;  // computed once, when a relaxed leg first needs it
@@ -292,12 +444,24 @@ class TimeGridSearch {
         break;
       }
       if (bound_.km_to_target(edge.to) == kInf) continue;  // a dead end
+      if (limits_.zones && zone_forbids(place, i, t, flight)) continue;
       const Minutes landing = t + flight - (relaxed_ ? step_ : 0.0);
+      const bool blocks_there = limits_.blocks && !limits_.blocked[edge.to].empty();
       if (edge.to == instance_.target) {
+        if (blocks_there && blocked(edge.to, landing, landing)) continue;
         if (landing < result_.arrival) result_ = {landing, {place, step}, true, result_.labels};
         continue;
       }
-      if (energy - column.checked_energy[i] + column.checked_potential[i] <= column.sent[i] + 1e-12)
+      const Step at = std::max(step, step_at_or_after(landing));
+      // On the ground from the landing to the step it enters; and an earlier landing along this
+      // leg dominates only if waiting there from it until this one (and its step) is free.
+      bool dominance = true;
+      if (blocks_there) {
+        if (blocked(edge.to, landing, time(at))) continue;
+        dominance = !blocked(edge.to, column.sent_landing[i], landing + step_);
+      }
+      if (dominance &&
+          energy - column.checked_energy[i] + column.checked_potential[i] <= column.sent[i] + 1e-12)
         continue;
       double potential = 0;
       column.checked_energy[i] = energy;
@@ -307,8 +471,8 @@ class TimeGridSearch {
         const double at_landing = charging_.cumulative_energy(edge.to, landing);
         column.checked_potential[i] =
             landing_energy - at_landing + step_ * charging_.peak_rate(place);
-        if (energy - column.checked_energy[i] + column.checked_potential[i] <=
-            column.sent[i] + 1e-12)
+        if (dominance && energy - column.checked_energy[i] + column.checked_potential[i] <=
+                             column.sent[i] + 1e-12)
           continue;
         if (!cell) cell = cell_start(place, t, energy);
         potential = relaxed_potential(*cell, edge.to, t, energy, edge.km, at_landing);
@@ -316,18 +480,23 @@ class TimeGridSearch {
         potential = landing_energy - charging_.cumulative_energy(edge.to, landing);
         column.checked_potential[i] = potential;
       }
-      if (potential <= column.sent[i] + 1e-12) continue;
+      if (dominance && potential <= column.sent[i] + 1e-12) continue;
       column.sent[i] = potential;
-      const Step at = std::max(step, step_at_or_after(landing));
+      if (blocks_there) column.sent_landing[i] = landing;
       const double charged =
           potential + charging_.cumulative_energy(edge.to, std::max(landing, time(at)));
       if (set(edge.to, at, charged, {place, step})) schedule(edge.to, at, step, now, next);
     }
     // Waiting: one step while the sun charges; over a night, straight to the next gain; when
-    // full, only until a blocked leg may take off (later take-offs are dominated).
+    // full, only until a blocked leg may take off (later take-offs are dominated). With blocks or
+    // zones a wait that gains nothing also stops at the next event (next_event), and no wait
+    // passes a block of this place: the UAV must have left before it.
     if (energy >= 1.0 - 1e-12) {
-      if (column.blocked && std::isfinite(unblock)) {
-        const Step at = std::max(step + 1, step_at_or_after(unblock));
+      Minutes until = column.blocked ? unblock : kInf;
+      if (constrained_) until = std::min(until, next_event(place, t, energy));
+      if (std::isfinite(until)) {
+        const Step at = std::max(step + 1, step_at_or_after(until));
+        if (limits_.blocks && blocked(place, t, time(at))) return;
         if (set(place, at, 1.0, {place, step})) schedule(place, at, step, now, next);
       }
       return;
@@ -338,10 +507,15 @@ class TimeGridSearch {
     double after = charging_.cumulative_energy(place, time(at));
     if (after <= before) {  // night: nothing changes until the sun charges again
       const Minutes sunrise = charging_.time_to_gain(place, t, 1e-12);
-      if (!std::isfinite(sunrise)) return;
-      at = std::max(at, step_at_or_after(sunrise) - 1);
+      const Minutes event = constrained_ ? next_event(place, t, energy) : kInf;
+      if (!std::isfinite(sunrise) && !std::isfinite(event)) return;
+      Step until =
+          std::isfinite(sunrise) ? step_at_or_after(sunrise) - 1 : std::numeric_limits<Step>::max();
+      if (std::isfinite(event)) until = std::min(until, step_at_or_after(event));
+      at = std::max(at, until);
       after = charging_.cumulative_energy(place, time(at));
     }
+    if (limits_.blocks && blocked(place, t, time(at))) return;
     column.cumulative_step = at;
     column.cumulative = after;
     const double waited = energy + (after - before);
@@ -349,6 +523,9 @@ class TimeGridSearch {
   }
 
   const ChargeBound& bound_;  // what is still to charge, and to fly, from each place
+  const Limits& limits_;
+  const bool constrained_;  // blocks or zones
+  const Minutes shrink_;    // how much blocks shrink at each end: a step when relaxed, else 0
   const Graph& graph_;
   const Instance& instance_;
   const Uav& uav_;
@@ -365,10 +542,16 @@ class TimeGridSearch {
   std::uint64_t steps_ = 0;
 };
 
-// The path and take-off levels of the upper search's best arrival.
-Route route_of(const TimeGridSearch& search, const Instance& instance, Parent last) {
+// The path, take-off levels and take-off times of the upper search's best arrival.
+struct SearchedRoute {
+  Route route;
+  std::vector<Minutes> departures;  // per place but the target: the grid take-off time
+};
+
+SearchedRoute route_of(const TimeGridSearch& search, const Instance& instance, Parent last) {
   std::vector<PlaceIndex> places{instance.target};
   std::vector<Energy> levels{0.0};
+  std::vector<Minutes> departures;
   Parent at = last;
   while (at.place != kNoPlace) {
     // `at` is a take-off: its battery is the level to leave with. Walk back through the waits to
@@ -376,6 +559,7 @@ Route route_of(const TimeGridSearch& search, const Instance& instance, Parent la
     const Column& column = search.column(at.place);
     places.push_back(at.place);
     levels.push_back(column.at(at.step));
+    departures.push_back(search.time(at.step));
     Parent label = at;
     Parent parent = column.parent[static_cast<std::size_t>(label.step - column.base)];
     while (parent.place == label.place) {
@@ -386,7 +570,8 @@ Route route_of(const TimeGridSearch& search, const Instance& instance, Parent la
   }
   std::reverse(places.begin(), places.end());
   std::reverse(levels.begin(), levels.end());
-  return {std::move(places), std::move(levels)};
+  std::reverse(departures.begin(), departures.end());
+  return {{std::move(places), std::move(levels)}, std::move(departures)};
 }
 
 // The upper search leaves only at grid times, so a stop that needs "just enough for the next leg"
@@ -413,8 +598,22 @@ void keep_better(Plan& best, Plan candidate) {
 
 // The grid plan, polished: the exact replay of its path and levels, the same with rounding
 // slivers snapped, and Algorithms 1 and 3 on its path; the fastest one flies.
-Plan polished(const Graph& graph, const ChargingModel& charging, const Route& route) {
+//
+// The replays leave as soon as the level is reached, off the grid, so without blocks and zones
+// they are never later than the grid plan. With them an earlier landing can meet a block or a
+// zone the grid plan's timing avoided; schedule_route then waits for it or fails, and honours
+// the constraints either way. So one more candidate replays the grid plan's own timing: no level
+// to reach (nothing to wait for but what the search waited for), each take-off not before the
+// search's. That replay takes off at exactly the search's times, whose spans and flights the
+// search checked with the same rules, and charges what the search's labels charged: it flies,
+// and arrives when the search did. The plan is therefore never later than the searched arrival,
+// which keeps the gap certificate, and honours every constraint the search honoured.
+Plan polished(const Graph& graph, const ChargingModel& charging, const SearchedRoute& searched) {
+  const Route& route = searched.route;
   Plan best = schedule_route(graph, charging, route);
+  keep_better(best, schedule_route(graph, charging,
+                                   {route.places, std::vector<Energy>(route.places.size(), 0.0)},
+                                   searched.departures));
   keep_better(best, schedule_route(graph, charging, snapped(graph, charging, route)));
   keep_better(best,
               schedule_route(graph, charging, {route.places, cta_levels(graph, route.places)}));
@@ -433,7 +632,8 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
 
   const ChargeBound bound(graph, charging);
   if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
-  TimeGridSearch upper(graph, charging, false, bound, instance.time_step_min);
+  const Limits limits = make_limits(graph);
+  TimeGridSearch upper(graph, charging, false, bound, limits, instance.time_step_min);
   // One deadline for all the searches of this query.
   const auto deadline =
       std::chrono::steady_clock::now() +
@@ -462,7 +662,7 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   const Minutes arrival = instance.start_min + plan.total_min;
   Minutes step = instance.time_step_min;
   for (int round = 0; round < 3; ++round, step /= 4) {
-    TimeGridSearch relaxed(graph, charging, true, bound, step);
+    TimeGridSearch relaxed(graph, charging, true, bound, limits, step);
     const SearchResult lower = relaxed.run(arrival + 1e-6, deadline);
     labels += lower.labels;
     lower_complete = lower.complete;

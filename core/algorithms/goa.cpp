@@ -4,9 +4,12 @@
 #include <chrono>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/common.hpp"
+#include "core/constraints.hpp"
+#include "core/schedule.hpp"
 
 namespace sunroute {
 namespace {
@@ -23,6 +26,7 @@ class DepthFirstSearch {
         instance_(graph.instance()),
         charging_(charging),
         rules_(rules),
+        windows_(has_time_windows(instance_)),
         on_path_(graph.size(), false),
         children_(graph.size()),
         children_ready_(graph.size(), false) {}
@@ -92,8 +96,18 @@ class DepthFirstSearch {
     return static_route_minutes(graph_, charging_, path, levels);
   }
 
+  // A complete path's mission time with Algorithm 1's levels. Under blocks and no-fly zones it
+  // is the schedule's (which waits for them, or fails: +inf), so the path kept is one whose plan
+  // honours them; the prefix bound keeps the static time, which waiting can only lengthen.
+  Minutes complete_minutes(std::span<const PlaceIndex> path) const {
+    if (!windows_) return cta_minutes(path);
+    const std::vector<PlaceIndex> places(path.begin(), path.end());
+    const Plan plan = schedule_route(graph_, charging_, Route{places, cta_levels(graph_, path)});
+    return plan.status == Status::ok ? plan.total_min : std::numeric_limits<Minutes>::infinity();
+  }
+
   void consider_complete_path() {
-    const Minutes total = cta_minutes(path_);
+    const Minutes total = complete_minutes(path_);
     // Algorithm 2 step 11 keeps a path whose time equals the bound; the unpruned search keeps
     // only strict improvements. Either way the best time is the same.
     const bool better = rules_.meft_bound ? total <= best_total_ : total < best_total_;
@@ -123,6 +137,7 @@ class DepthFirstSearch {
   const Instance& instance_;
   const StaticCharging& charging_;
   DfsRules rules_;
+  bool windows_;  // blocks or no-fly zones: complete paths are timed by the schedule
   std::vector<PlaceIndex> path_;
   std::vector<bool> on_path_;
   std::vector<std::vector<PlaceIndex>> children_;
@@ -133,20 +148,35 @@ class DepthFirstSearch {
 };
 
 Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rules) {
-  const auto& static_charging = dynamic_cast<const StaticCharging&>(charging);
-  DepthFirstSearch search(graph, static_charging, rules);
+  const StaticCharging* static_charging = plain_static(charging);
+  if (!static_charging)
+    throw std::invalid_argument(
+        "goa and goa-unpruned need the static charging model without charge factors");
+  // Lemma 4.1 replaces a detour by the direct leg. Its exchange argument needs that leg to be
+  // flyable whenever the detour is and the earlier landing to be as good, which a no-fly zone on
+  // the leg or a block at the place reached earlier can break: under blocks and zones the lemma
+  // does not prune.
+  const bool windows = has_time_windows(graph.instance());
+  rules.lemma_pruning = rules.lemma_pruning && !windows;
+  DepthFirstSearch search(graph, *static_charging, rules);
+  Plan dijkstra;
   if (rules.meft_bound) {
     // MEFT = T_total(Dijkstra): the W-Dij plan, which is also the answer if nothing beats it.
-    const Plan dijkstra = solve_w_dij(graph, charging);
-    if (dijkstra.status != Status::ok) return dijkstra;
-    std::vector<PlaceIndex> path;
-    for (const Stop& stop : dijkstra.stops)
-      path.push_back(stop.place);
-    search.set_incumbent(std::move(path), dijkstra.total_min);
+    // Without blocks and zones a W-Dij that fails means no route at all; with them, only that its
+    // schedule fails, and the search goes on without a bound.
+    dijkstra = solve_w_dij(graph, charging);
+    if (dijkstra.status != Status::ok && !windows) return dijkstra;
+    if (dijkstra.status == Status::ok) {
+      std::vector<PlaceIndex> path;
+      for (const Stop& stop : dijkstra.stops)
+        path.push_back(stop.place);
+      search.set_incumbent(std::move(path), dijkstra.total_min);
+    }
   }
   const bool complete = search.run();
   if (search.best_path().empty()) {
-    if (complete) return unreachable_plan(graph);
+    // Under blocks and zones the schedules of every path may fail: W-Dij's reason says why.
+    if (complete) return windows && !dijkstra.reason.empty() ? dijkstra : unreachable_plan(graph);
     Plan plan;
     plan.status = Status::budget_exceeded;
     plan.reason = "the search budget ran out before any route was found";
@@ -156,6 +186,14 @@ Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rul
   std::vector<PlaceIndex> path = search.best_path();
   std::vector<Energy> levels = cta_levels(graph, path);
   Plan plan = finish(graph, charging, std::move(path), std::move(levels), search.stats());
+  // The incumbent's path is kept with Algorithm 1's levels, never slower than W-Dij's own
+  // full charging without windows; with them W-Dij's plan can still be the faster (or the only)
+  // one that flies.
+  if (windows && dijkstra.status == Status::ok &&
+      (plan.status != Status::ok || dijkstra.total_min < plan.total_min - 1e-9)) {
+    dijkstra.stats = plan.stats;
+    plan = std::move(dijkstra);
+  }
   if (!complete) {
     std::ostringstream why;
     why << "the search budget (" << graph.instance().budget.max_expansions << " expansions, "

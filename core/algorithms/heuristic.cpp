@@ -29,11 +29,14 @@ struct Candidate {
 // Reading: the charging term estimates the time to recharge what the trip uses beyond one battery
 // (Equation 14, whose sum the paper sets to 0 when the trip needs no charging), so it is clamped at
 // 0: as printed it goes negative for a trip shorter than one battery and would then rank paths
-// through poor places first. A path without intermediate places charges nowhere: term 0.
+// through poor places first. A path without intermediate places charges nowhere: term 0. With a
+// start battery below full (issue 7) "one battery" is the one it starts with: T_fm times
+// start_energy in the numerator (the same ranking when it is full).
 class Eq26 {
  public:
   explicit Eq26(const Instance& instance)
       : uav_(instance.uav),
+        start_flight_min_(instance.start_energy * instance.uav.max_flight_min),
         gamma1_(instance.heuristic.gamma1),
         gamma2_(1.0 - instance.heuristic.gamma1) {}
 
@@ -50,12 +53,13 @@ class Eq26 {
 
  private:
   double cost_at(Minutes flight, Efficiency rho_avg) const {
-    const Minutes beyond = std::max(0.0, flight - uav_.max_flight_min);
+    const Minutes beyond = std::max(0.0, flight - start_flight_min_);
     return 2 * (gamma1_ * flight +
                 gamma2_ * uav_.full_charge_min * beyond / (rho_avg * uav_.max_flight_min));
   }
 
   const Uav& uav_;
+  Minutes start_flight_min_;  // flight minutes in the battery at the start
   double gamma1_, gamma2_;
 };
 

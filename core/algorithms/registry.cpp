@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/algorithms/algorithms.hpp"
+#include "core/constraints.hpp"
 
 namespace sunroute {
 namespace {
@@ -43,6 +44,8 @@ const AlgorithmInfo* find_algorithm(std::string_view name) {
 Plan solve(const Instance& instance, std::string_view algorithm) {
   const AlgorithmInfo* info = find_algorithm(algorithm);
   if (!info) throw std::invalid_argument("unknown algorithm \"" + std::string(algorithm) + "\"");
+  if (const auto problem = constraint_problem(instance))
+    throw std::invalid_argument(problem->field + ": " + problem->message);
   const auto charging = make_charging_model(instance);
   if (!charging)
     throw std::invalid_argument("unknown charging model \"" + instance.charging_model + "\"");

@@ -16,8 +16,10 @@ struct AlgorithmInfo {
   std::string_view name;
   std::string_view summary;
   SolveFunction solve;
-  bool static_charging;   // works with the static model (Section 4)
-  bool dynamic_charging;  // works with time-dependent models (Section 5)
+  // Works with the static model (Section 4). goa and goa-unpruned need it plain: charge factors
+  // (issue 7) make its rates time-dependent, and they throw std::invalid_argument.
+  bool static_charging;
+  bool dynamic_charging;  // works with time-dependent models (Section 5), factored static included
 };
 
 std::span<const AlgorithmInfo> algorithms();
@@ -25,7 +27,8 @@ const AlgorithmInfo* find_algorithm(std::string_view name);  // nullptr when unk
 
 // Convenience for callers holding only an instance: builds the graph and charging model, runs
 // the named algorithm. The instance must be valid (see the JSON reader); an unknown algorithm or
-// charging model throws std::invalid_argument.
+// charging model, or a problem constraint_problem finds (core/constraints.hpp), throws
+// std::invalid_argument.
 Plan solve(const Instance& instance, std::string_view algorithm);
 
 }  // namespace sunroute
