@@ -93,8 +93,12 @@ std::optional<ConstraintProblem> ring_problem(std::span<const std::pair<Km, Km>>
   for (std::size_t i = 0; i < n; ++i) {
     const Point a = vertex(i), b = vertex(i + 1);
     if (a.x == b.x && a.y == b.y)
-      return ConstraintProblem{at + "/ring/" + std::to_string((i + 1) % n),
-                               "the ring repeats a vertex"};
+      return ConstraintProblem{
+          at + "/ring/" + std::to_string((i + 1) % n),
+          "the ring repeats a vertex (it is not closed by repeating the first)"};
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point a = vertex(i), b = vertex(i + 1);
     for (std::size_t j = i + 1; j < n; ++j) {
       const Point c = vertex(j), d = vertex(j + 1);
       const bool next = j == i + 1, previous = i == 0 && j == n - 1;

@@ -13,6 +13,7 @@ add_executable(core_tests
   test_dynamic_cta.cpp
   test_k_shortest.cpp
   test_solar.cpp
+  test_constraints.cpp
 )
 target_link_libraries(core_tests PRIVATE sunroute_core Catch2::Catch2 sunroute_warnings)
 catch_discover_tests(core_tests TEST_PREFIX "core: ")

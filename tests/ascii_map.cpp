@@ -10,6 +10,7 @@
 
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
+#include "core/constraints.hpp"
 #include "core/graph.hpp"
 #include "core/schedule.hpp"
 #include "core/validator.hpp"
@@ -92,13 +93,19 @@ std::optional<Minutes> check_exact_dynamic(const Instance& instance) {
   const double gap = exact.total_min - *exact.stats.lower_bound_min;
   CHECK(gap >= -1e-9);
   CHECK(gap <= 0.5);
+  // Without fleet-dispatch constraints polishing recovers the off-grid timing of every path it
+  // tries, and exact is never worse than anything. Blocks, zones and factors end off the grid,
+  // where the grid plan may take off up to a step late and polishing need not recover it: exact
+  // is then within its certified gap of every plan (none beats its lower bound).
+  const bool plain = instance.blocks.empty() && instance.no_fly.empty() &&
+                     instance.charge_factors.empty() && instance.start_energy == 1;
   for (const AlgorithmInfo& info : algorithms()) {
     if (!info.dynamic_charging || info.name == "exact") continue;
     const Plan plan = solve(instance, info.name);
     INFO(info.name);
     require_valid(instance, plan);
     if (plan.status == Status::ok) {
-      CHECK(exact.total_min <= plan.total_min + 1e-6);
+      CHECK(exact.total_min <= plan.total_min + (plain ? 0.0 : gap) + 1e-6);
       CHECK(*exact.stats.lower_bound_min <= plan.total_min + 1e-6);
     }
   }
@@ -134,6 +141,68 @@ Minutes brute_force_two_stops(const Instance& instance) {
     }
   }
   return brute;
+}
+
+Minutes brute_force_grid(const Instance& instance, Minutes step, Minutes horizon_min) {
+  const Graph graph(instance);
+  const auto charging = make_charging_model(instance);
+  const Uav& uav = instance.uav;
+  const auto steps = static_cast<std::size_t>(std::ceil(horizon_min / step));
+  auto time = [&](std::size_t k) { return instance.start_min + static_cast<double>(k) * step; };
+  const std::size_t n = instance.places.size();
+  std::vector<std::vector<TimeWindow>> blocks(n);
+  for (const PlaceBlock& block : instance.blocks)
+    blocks[block.place].push_back(block.window);
+  auto blocked = [&](PlaceIndex place, Minutes a, Minutes b) {
+    for (const TimeWindow& window : blocks[place])
+      if (window.meets(a, b)) return true;
+    return false;
+  };
+  // Per leg, the windows of the zones it crosses or touches.
+  std::vector<std::vector<std::vector<TimeWindow>>> zones(n,
+                                                          std::vector<std::vector<TimeWindow>>(n));
+  for (PlaceIndex p = 0; p < n; ++p)
+    for (PlaceIndex q = 0; q < n; ++q)
+      for (const NoFlyZone& zone : instance.no_fly)
+        if (p != q && leg_meets_zone(instance, p, q, zone)) zones[p][q].push_back(zone.window);
+  std::vector<std::vector<double>> best(n, std::vector<double>(steps + 1, -1.0));
+  Minutes arrival = std::numeric_limits<Minutes>::infinity();
+  if (blocked(instance.source, instance.start_min, instance.start_min)) return arrival;
+  best[instance.source][0] = instance.start_energy;
+  for (std::size_t k = 0; k < steps; ++k) {
+    const Minutes t = time(k);
+    for (PlaceIndex p = 0; p < n; ++p) {
+      const double energy = best[p][k];
+      if (energy < 0 || p == instance.target) continue;
+      if (!blocked(p, t, time(k + 1))) {
+        const double waited = std::min(1.0, energy + charging->energy_gained(p, t, time(k + 1)));
+        best[p][k + 1] = std::max(best[p][k + 1], waited);
+      }
+      for (PlaceIndex q = 0; q < n; ++q) {
+        if (!graph.is_edge(p, q)) continue;
+        const Km km = graph.distance(p, q);
+        const double landed = energy - uav.flight_energy(km);
+        if (landed < uav.reserve - kEpsilon) continue;
+        const Minutes flight = uav.flight_min(km), landing = t + flight;
+        if (!instance.night_flight && charging->next_daylight_flight(t, flight) > t) continue;
+        bool zone = false;
+        for (const TimeWindow& window : zones[p][q])
+          zone = zone || window.meets(t, landing);
+        if (zone) continue;
+        if (q == instance.target) {
+          if (!blocked(q, landing, landing)) arrival = std::min(arrival, landing);
+          continue;
+        }
+        const auto enter =
+            static_cast<std::size_t>(std::ceil((landing - instance.start_min) / step - 1e-9));
+        if (enter > steps || blocked(q, landing, time(enter))) continue;
+        const double charged =
+            std::min(1.0, landed + charging->energy_gained(q, landing, time(enter)));
+        best[q][enter] = std::max(best[q][enter], charged);
+      }
+    }
+  }
+  return arrival - instance.start_min;
 }
 
 }  // namespace sunroute::testing

@@ -42,8 +42,9 @@ void require_valid(const Instance& instance, const Plan& plan);
 
 // For time-dependent models: solves `instance` with exact, replays it, and checks that its
 // certified gap is within [0, 0.5] min and that no other dynamic algorithm's plan (each
-// replayed too) is faster than it or below its lower bound. Returns the gap, or nothing when
-// exact finds no route.
+// replayed too) is below its lower bound, nor faster than it (with blocks, zones, factors or a
+// start battery below full: by more than the gap). Returns the gap, or nothing when exact finds
+// no route.
 std::optional<Minutes> check_exact_dynamic(const Instance& instance);
 
 // The fastest plan over every path of a monotone map with two landing places (S-D, S-A-D,
@@ -51,5 +52,14 @@ std::optional<Minutes> check_exact_dynamic(const Instance& instance);
 // path the second stop leaves with just enough for the last leg, so one scan over the first
 // stop's level (1/4000 of a battery) covers every plan. +inf if no path is flyable.
 Minutes brute_force_two_stops(const Instance& instance);
+
+// The fastest plan whose take-offs all fall on the grid start_min + k * step, within
+// `horizon_min` minutes of the start, by dynamic programming over (place, grid time) -> the most
+// battery on the ground there: exhaustive over such plans (more battery at the same place and
+// time is never worse, blocks or not), with every rule checked on real spans (start battery,
+// range, reserve, daylight, blocks on landing, waiting and arrival, zones during each flight)
+// and none of the exact solver's shortcuts: no dominance across times, no jumps, no bounds. A
+// landing at exact time l waits, charging, until the next grid time. +inf if none.
+Minutes brute_force_grid(const Instance& instance, Minutes step, Minutes horizon_min);
 
 }  // namespace sunroute::testing

@@ -98,7 +98,7 @@ Minutes walk_minutes(const Instance& instance, const Graph& graph,
   for (std::size_t i = 1; i < walk.size(); ++i)
     along[i] = along[i - 1] + graph.distance(walk[i - 1], walk[i]);
   const std::size_t last = walk.size() - 1;
-  Energy energy = 1;
+  Energy energy = instance.start_energy;  // Algorithm 1 with a start battery is still optimal
   Minutes total = 0;
   for (std::size_t i = 0; i < last; ++i) {
     const Efficiency rho = instance.places[walk[i]].rho;
@@ -390,6 +390,46 @@ TEST_CASE("exact equals the best walk found by enumeration on tiny maps", "[exac
   CHECK(routed >= 100);
   CHECK(compared >= 100);
   CHECK(with_revisit >= 5);  // the comparison covers optima that revisit a place
+}
+
+TEST_CASE("exact equals the best walk with a start battery below full", "[exact][random][start]") {
+  // Issue 7: a UAV back from a delivery starts with less than a full battery. The gas station
+  // greedy with initial fuel is still optimal on a fixed walk, so enumeration still gives the
+  // optimum; the exact solver must now also leave the source without charging for any place in
+  // reach, whose landing level is on no rung.
+  int compared = 0, left_without_charging = 0;
+  for (std::uint64_t seed = 1; seed <= 120; ++seed) {
+    PaperMapSpec spec;
+    spec.side_km = 1.8 + 0.15 * static_cast<double>(seed % 9);
+    spec.landing_places = 3 + static_cast<std::uint32_t>(seed % 3);
+    spec.seed = 7000 + seed;
+    spec.monotone = seed % 2 == 0;
+    Instance instance = paper_map(spec);
+    if (seed % 4 == 0) instance.uav.reserve = 0.05;
+    instance.start_energy = 0.3 + 0.7 * static_cast<double>(seed % 10) / 10;
+    INFO("case " << seed << ", start " << instance.start_energy);
+    const Plan exact = solve(instance, "exact");
+    require_valid(instance, exact);
+    const BestWalk best = best_walk(instance, 6);
+    if (exact.status != Status::ok) {
+      CHECK_FALSE(std::isfinite(best.minutes));
+      continue;
+    }
+    REQUIRE(std::isfinite(best.minutes));
+    CHECK(not_worse(exact.total_min, best.minutes));
+    if (exact.stops.size() - 1 <= 6) {
+      ++compared;
+      CHECK(same_total(exact.total_min, best.minutes));
+    }
+    if (exact.stops[0].charge_min == 0 && exact.stops.size() > 2) ++left_without_charging;
+    for (const char* algorithm : {"goa", "goa-unpruned", "cta", "d-dij", "w-dij"}) {
+      const Plan plan = solve(instance, algorithm);
+      require_valid(instance, plan);
+      if (plan.status == Status::ok) CHECK(not_worse(exact.total_min, plan.total_min));
+    }
+  }
+  CHECK(compared >= 60);
+  CHECK(left_without_charging >= 10);
 }
 
 TEST_CASE("the walk enumeration finds the revisit on the drawn map", "[exact][drawn]") {

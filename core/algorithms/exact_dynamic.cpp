@@ -43,6 +43,10 @@
 //    a cloud of factor 0) jumps ahead only to the next time something changes: the sun, a leg's
 //    daylight, a zone that forbids a leg now ending, or a block of a place it could fly to
 //    ending (landing right after it). Jumps never pass through a block of the place itself.
+//  - Windows also set deadlines between grid times (take off before a block of the place
+//    begins, before a zone opens on the leg, so as to land before a block there begins): the
+//    upper search also takes off just before each deadline within the next step, off the grid,
+//    so a coarse step does not lose a plan that only fits before one.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -66,6 +70,9 @@ using Step = std::int64_t;
 constexpr Minutes kTargetGapMin = 0.5;  // refine the lower bound until the gap is at most this,
 constexpr std::uint64_t kRefineLabels = 3'000'000;  // unless the searches so far took this many
 constexpr Minutes kInf = std::numeric_limits<Minutes>::infinity();
+constexpr Minutes kNaN = std::numeric_limits<Minutes>::quiet_NaN();
+// An off-grid take-off before a deadline leaves this much before it (the spans are closed).
+constexpr Minutes kDeadlineSlackMin = 1e-7;
 constexpr PlaceIndex kNoPlace = std::numeric_limits<PlaceIndex>::max();
 
 struct Parent {
@@ -122,6 +129,7 @@ struct SearchResult {
   Parent last;             // the take-off of the final leg
   bool complete = true;    // false when the time budget ended the search
   std::uint64_t labels = 0;
+  Minutes departure = kNaN;  // the final take-off's time when off the grid (see deadlines)
 };
 
 // The blocks and no-fly zones as the searches look them up, built once per query.
@@ -245,6 +253,11 @@ class TimeGridSearch {
 
   const Column& column(PlaceIndex place) const { return columns_[place]; }
   Minutes time(Step step) const { return instance_.start_min + static_cast<double>(step) * step_; }
+  // The time of the take-off that landed at label (place, step): off the grid, or its parent's.
+  Minutes departure_into(PlaceIndex place, Step step, Parent parent) const {
+    const auto found = off_grid_.find({place, step});
+    return found != off_grid_.end() ? found->second : time(parent.step);
+  }
 
  private:
   Step step_at_or_after(Minutes t) const {
@@ -252,13 +265,19 @@ class TimeGridSearch {
   }
 
   // Records a label if it improves on what the place has at that step.
-  bool set(PlaceIndex place, Step step, double energy, Parent parent) {
+  // `departure`: the time of the take-off that lands here when it is not the parent's grid time
+  // (an upper-search take-off before a deadline); NaN otherwise.
+  bool set(PlaceIndex place, Step step, double energy, Parent parent, Minutes departure = kNaN) {
     Column& column = columns_[place];
     if (energy <= column.get(step) + 1e-12) return false;
     column.reserve_step(step);
     column.at(step) = std::min(1.0, energy);
     column.parent_at(step) = parent;
     ++result_.labels;
+    if (!std::isnan(departure))
+      off_grid_[{place, step}] = departure;
+    else if (!off_grid_.empty())
+      off_grid_.erase({place, step});
     return true;
   }
 
@@ -410,6 +429,80 @@ class TimeGridSearch {
     return event;
   }
 
+  // Upper search only. A block of this place, a zone opening on a leg, or a block of the place
+  // a leg lands at can set a deadline between two grid times: the UAV must take off before it.
+  // The grid would take off at t, maybe short of charge, or at t + step, too late; so from each
+  // label, take-offs also leave just before every deadline within the next step, with the
+  // charge gathered until then. They skip the `sent` bookkeeping (they are not in time order
+  // with the grid's take-offs) and record their own time for the replay. The relaxed search
+  // needs none of this: its take-off at t + step already stands for these.
+  void take_off_before_deadlines(PlaceIndex place, Step step, double energy,
+                                 std::vector<PlaceIndex>& now, std::vector<PlaceIndex>& next) {
+    const Minutes t = time(step), t1 = time(step + 1);
+    const auto edges = graph_.out_edges(place);
+    const double most = std::min(1.0, energy + charging_.energy_gained(place, t, t1));
+    deadlines_.clear();
+    auto first_ending_after = [](const TimeWindow* first, const TimeWindow* last, Minutes at) {
+      return std::upper_bound(first, last, at,
+                              [](Minutes value, const TimeWindow& w) { return value < w.to_min; });
+    };
+    if (limits_.blocks) {
+      const std::vector<TimeWindow>& own = limits_.blocked[place];
+      const TimeWindow* window = first_ending_after(own.data(), own.data() + own.size(), t);
+      if (window != own.data() + own.size() && window->from_min > t && window->from_min <= t1)
+        deadlines_.push_back(window->from_min);
+    }
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const Edge& edge = edges[i];
+      if (most - uav_.flight_energy(edge.km) < uav_.reserve - kEpsilon) break;
+      const Minutes flight = uav_.flight_min(edge.km);
+      if (limits_.zones) {
+        const TimeWindow* first = limits_.zone_windows.data() + limits_.zone_begin[place][i];
+        const TimeWindow* last = limits_.zone_windows.data() + limits_.zone_begin[place][i + 1];
+        const TimeWindow* window = first_ending_after(first, last, t);
+        if (window != last && window->from_min - flight > t && window->from_min - flight <= t1)
+          deadlines_.push_back(window->from_min - flight);
+      }
+      if (limits_.blocks) {
+        const std::vector<TimeWindow>& there = limits_.blocked[edge.to];
+        const TimeWindow* window =
+            first_ending_after(there.data(), there.data() + there.size(), t + flight);
+        if (window != there.data() + there.size() && window->from_min - flight > t &&
+            window->from_min - flight <= t1)
+          deadlines_.push_back(window->from_min - flight);
+      }
+    }
+    std::sort(deadlines_.begin(), deadlines_.end());
+    deadlines_.erase(std::unique(deadlines_.begin(), deadlines_.end()), deadlines_.end());
+    for (const Minutes deadline : deadlines_) {
+      const Minutes tau = deadline - kDeadlineSlackMin;
+      if (!(tau > t)) continue;
+      if (limits_.blocks && blocked(place, t, tau)) break;  // it cannot stay until then
+      const double charged_until = std::min(1.0, energy + charging_.energy_gained(place, t, tau));
+      for (std::size_t i = 0; i < edges.size(); ++i) {
+        const Edge& edge = edges[i];
+        const Energy landing_energy = charged_until - uav_.flight_energy(edge.km);
+        if (landing_energy < uav_.reserve - kEpsilon) break;
+        const Minutes flight = uav_.flight_min(edge.km);
+        if (!may_take_off(tau, flight)) continue;
+        if (bound_.km_to_target(edge.to) == kInf) continue;
+        if (limits_.zones && zone_forbids(place, i, tau, flight)) continue;
+        const Minutes landing = tau + flight;
+        if (edge.to == instance_.target) {
+          if (limits_.blocks && blocked(edge.to, landing, landing)) continue;
+          if (landing < result_.arrival)
+            result_ = {landing, {place, step}, true, result_.labels, tau};
+          continue;
+        }
+        const Step at = std::max(step + 1, step_at_or_after(landing));
+        if (limits_.blocks && blocked(edge.to, landing, time(at))) continue;
+        const double charged =
+            landing_energy + charging_.energy_gained(edge.to, landing, std::max(landing, time(at)));
+        if (set(edge.to, at, charged, {place, step}, tau)) schedule(edge.to, at, step, now, next);
+      }
+    }
+  }
+
   void expand(PlaceIndex place, Step step, std::vector<PlaceIndex>& now,
               std::vector<PlaceIndex>& next) {
     Column& column = columns_[place];
@@ -449,7 +542,8 @@ class TimeGridSearch {
       const bool blocks_there = limits_.blocks && !limits_.blocked[edge.to].empty();
       if (edge.to == instance_.target) {
         if (blocks_there && blocked(edge.to, landing, landing)) continue;
-        if (landing < result_.arrival) result_ = {landing, {place, step}, true, result_.labels};
+        if (landing < result_.arrival)
+          result_ = {landing, {place, step}, true, result_.labels, kNaN};
         continue;
       }
       const Step at = std::max(step, step_at_or_after(landing));
@@ -487,6 +581,7 @@ class TimeGridSearch {
           potential + charging_.cumulative_energy(edge.to, std::max(landing, time(at)));
       if (set(edge.to, at, charged, {place, step})) schedule(edge.to, at, step, now, next);
     }
+    if (constrained_ && !relaxed_) take_off_before_deadlines(place, step, energy, now, next);
     // Waiting: one step while the sun charges; over a night, straight to the next gain; when
     // full, only until a blocked leg may take off (later take-offs are dominated). With blocks or
     // zones a wait that gains nothing also stops at the next event (next_event), and no wait
@@ -540,26 +635,35 @@ class TimeGridSearch {
   std::map<Step, std::vector<PlaceIndex>> far_;
   SearchResult result_;
   std::uint64_t steps_ = 0;
+  // Landing labels reached by a take-off off the grid (take_off_before_deadlines): its time.
+  std::map<std::pair<PlaceIndex, Step>, Minutes> off_grid_;
+  std::vector<Minutes> deadlines_;  // scratch
 };
 
 // The path, take-off levels and take-off times of the upper search's best arrival.
 struct SearchedRoute {
   Route route;
-  std::vector<Minutes> departures;  // per place but the target: the grid take-off time
+  // Per place but the target: the take-off time (on the grid, or just before a deadline).
+  std::vector<Minutes> departures;
 };
 
-SearchedRoute route_of(const TimeGridSearch& search, const Instance& instance, Parent last) {
+SearchedRoute route_of(const TimeGridSearch& search, const ChargingModel& charging,
+                       const Instance& instance, const SearchResult& found) {
   std::vector<PlaceIndex> places{instance.target};
   std::vector<Energy> levels{0.0};
   std::vector<Minutes> departures;
-  Parent at = last;
+  Parent at = found.last;
+  Minutes departure = std::isnan(found.departure) ? search.time(at.step) : found.departure;
   while (at.place != kNoPlace) {
-    // `at` is a take-off: its battery is the level to leave with. Walk back through the waits to
-    // the landing that began this visit.
+    // `at` is a take-off: its battery is the level to leave with (and what it charged until its
+    // time, when it leaves off the grid). Walk back through the waits to the landing that began
+    // this visit.
     const Column& column = search.column(at.place);
     places.push_back(at.place);
-    levels.push_back(column.at(at.step));
-    departures.push_back(search.time(at.step));
+    levels.push_back(std::min(
+        1.0,
+        column.at(at.step) + charging.energy_gained(at.place, search.time(at.step), departure)));
+    departures.push_back(departure);
     Parent label = at;
     Parent parent = column.parent[static_cast<std::size_t>(label.step - column.base)];
     while (parent.place == label.place) {
@@ -567,6 +671,7 @@ SearchedRoute route_of(const TimeGridSearch& search, const Instance& instance, P
       parent = column.parent[static_cast<std::size_t>(label.step - column.base)];
     }
     at = parent;
+    if (at.place != kNoPlace) departure = search.departure_into(label.place, label.step, at);
   }
   std::reverse(places.begin(), places.end());
   std::reverse(levels.begin(), levels.end());
@@ -611,9 +716,18 @@ void keep_better(Plan& best, Plan candidate) {
 Plan polished(const Graph& graph, const ChargingModel& charging, const SearchedRoute& searched) {
   const Route& route = searched.route;
   Plan best = schedule_route(graph, charging, route);
-  keep_better(best, schedule_route(graph, charging,
-                                   {route.places, std::vector<Energy>(route.places.size(), 0.0)},
-                                   searched.departures));
+  if (!searched.departures.empty()) {
+    keep_better(best, schedule_route(graph, charging,
+                                     {route.places, std::vector<Energy>(route.places.size(), 0.0)},
+                                     searched.departures));
+    // The grid takes off up to a step after a zone clears or a block ends; schedule_route, let
+    // loose a step before each grid take-off with the grid's levels, waits for exactly that end.
+    std::vector<Minutes> earlier = searched.departures;
+    for (Minutes& departure : earlier)
+      departure -= graph.instance().time_step_min;
+    keep_better(best, schedule_route(graph, charging, route, earlier));
+    keep_better(best, schedule_route(graph, charging, snapped(graph, charging, route), earlier));
+  }
   keep_better(best, schedule_route(graph, charging, snapped(graph, charging, route)));
   keep_better(best,
               schedule_route(graph, charging, {route.places, cta_levels(graph, route.places)}));
@@ -648,9 +762,17 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
     }
     // Nothing beat the incumbent bound (or nothing flies at all).
     if (incumbent.status != Status::ok) return incumbent;  // no route, with W-Dij's reason
-    plan = incumbent;
+    // The grid cannot beat W-Dij by a step, but Algorithms 1 and 3 on its path, off the grid,
+    // may (W-Dij fills up where Algorithm 1 takes just enough).
+    SearchedRoute path;
+    for (const Stop& stop : incumbent.stops) {
+      path.route.places.push_back(stop.place);
+      path.route.depart_energy.push_back(stop.energy_out);
+    }
+    plan = polished(graph, charging, path);
+    keep_better(plan, incumbent);
   } else {
-    plan = polished(graph, charging, route_of(upper, instance, found.last));
+    plan = polished(graph, charging, route_of(upper, charging, instance, found));
     keep_better(plan, incumbent);
   }
   // The lower bound: the relaxed search at the instance's step, and, while the gap is over half
