@@ -166,6 +166,19 @@ std::optional<ConstraintProblem> constraint_problem(const Instance& instance) {
     return ConstraintProblem{"/start_energy", "start_energy must be in (reserve, 1] = (" +
                                                   number(instance.uav.reserve) + ", 1], not " +
                                                   number(instance.start_energy)};
+  if (instance.blocks.size() > kMaxBlocks)
+    return ConstraintProblem{"/blocks", "at most " + std::to_string(kMaxBlocks) + " blocks"};
+  if (instance.no_fly.size() > kMaxZones)
+    return ConstraintProblem{"/no_fly", "at most " + std::to_string(kMaxZones) + " zones"};
+  if (instance.charge_factors.size() > kMaxChargeFactors)
+    return ConstraintProblem{"/charge_factors",
+                             "at most " + std::to_string(kMaxChargeFactors) + " charge factors"};
+  std::size_t vertices = 0;
+  for (const NoFlyZone& zone : instance.no_fly)
+    vertices += zone.ring.size();
+  if (vertices > kMaxZoneVertices)
+    return ConstraintProblem{
+        "/no_fly", "at most " + std::to_string(kMaxZoneVertices) + " ring vertices over all zones"};
   for (std::size_t i = 0; i < instance.blocks.size(); ++i) {
     const std::string at = "/blocks/" + std::to_string(i);
     if (auto problem = place_problem(instance, instance.blocks[i].place, at)) return problem;

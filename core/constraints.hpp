@@ -22,9 +22,14 @@ namespace sunroute {
 // validator uses half of it, so a plan the solvers consider clear is never flagged.
 inline constexpr Km kZoneTouchKm = kEpsilon;
 
-// The most vertices a no-fly ring may have (the input check tests that the ring is simple, which
-// is quadratic in its size).
-inline constexpr std::size_t kMaxRingVertices = 1000;
+// Bounds on the constraint lists, so that checking and precomputing them stays cheap (the input
+// check tests that each ring is simple, quadratic in its size; the solvers test every leg against
+// every zone once, and build each place's factor pieces in time quadratic in its factors).
+inline constexpr std::size_t kMaxRingVertices = 1000;   // per ring
+inline constexpr std::size_t kMaxZoneVertices = 20000;  // over all rings
+inline constexpr std::size_t kMaxZones = 1000;
+inline constexpr std::size_t kMaxBlocks = 100000;
+inline constexpr std::size_t kMaxChargeFactors = 10000;
 
 // True when the segment (ax, ay)-(bx, by) and the closed polygon `ring` (the inside and the
 // boundary) come within kZoneTouchKm of each other: an end inside, or the segment crossing or
@@ -58,7 +63,7 @@ struct ConstraintProblem {
 // The first problem, or nothing: start_energy finite in (reserve, 1]; every window finite with
 // from_min < to_min; places that exist; factors in [0, 1]; rings of 3 to kMaxRingVertices finite
 // vertices that form a simple polygon (no two edges meet except neighbours at their shared
-// vertex) of non-zero area.
+// vertex) of non-zero area; lists within the bounds above (the list itself is the field).
 std::optional<ConstraintProblem> constraint_problem(const Instance& instance);
 
 // Disjoint, sorted windows covering the union of `windows` (empty ones dropped). Meeting the

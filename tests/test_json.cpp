@@ -4,6 +4,7 @@
 
 #include "core/algorithms/registry.hpp"
 #include "server/io/instance_json.hpp"
+#include "server/io/solve.hpp"
 
 using namespace sunroute;
 using nlohmann::json;
@@ -364,4 +365,135 @@ TEST_CASE("a solar-position instance solves end to end", "[json][solar]") {
   // Nothing flies before sunrise (08:10 GMT is clock minute 130).
   CHECK(result.at("stops")[0].at("depart_min").get<double>() > 129);
   CHECK(result.at("lower_bound_min").get<double>() <= result.at("total_min").get<double>());
+}
+
+TEST_CASE("fleet-dispatch fields are read: start battery, blocks, zones, charge factors",
+          "[json][constraints]") {
+  json document = valid_instance();
+  document["start_energy"] = 0.7;
+  document["blocks"] = json::parse(R"([{"place": "L1", "from_min": 30, "to_min": 90}])");
+  document["no_fly"] = json::parse(
+      R"([{"ring": [[0.5, 3], [0.7, 3], [0.7, 4], [0.5, 4]], "from_min": 0, "to_min": 60}])");
+  document["charge_factors"] =
+      json::parse(R"([{"place": "D", "from_min": 10, "to_min": 20, "factor": 0.25}])");
+  document["algorithm"] = "cta";
+  const io::SolveRequest request = io::read_solve_request(document);
+  const Instance& instance = request.instance;
+  CHECK(instance.start_energy == 0.7);
+  REQUIRE(instance.blocks.size() == 1);
+  CHECK(instance.places[instance.blocks[0].place].id == "L1");
+  CHECK(instance.blocks[0].window.from_min == 30);
+  CHECK(instance.blocks[0].window.to_min == 90);
+  REQUIRE(instance.no_fly.size() == 1);
+  CHECK(instance.no_fly[0].ring.size() == 4);
+  CHECK(instance.no_fly[0].ring[2] == std::pair<double, double>{0.7, 4});
+  CHECK(instance.no_fly[0].window.to_min == 60);
+  REQUIRE(instance.charge_factors.size() == 1);
+  CHECK(instance.places[instance.charge_factors[0].place].id == "D");
+  CHECK(instance.charge_factors[0].factor == 0.25);
+  // And they reach the plan: solved, written, and the UAV waits out the zone.
+  const auto result = io::run_solve(request);
+  CHECK(result.at("status") == "ok");
+  CHECK(result.at("stops")[0].at("energy_in") == 0.7);
+  CHECK(result.at("stops")[0].at("depart_min").get<double>() >= 60 - 1e-9);
+}
+
+TEST_CASE("each bad fleet-dispatch field gives its code and pointer",
+          "[json][constraints][errors]") {
+  json document = valid_instance();
+  document["blocks"] = json::parse(R"([{"place": "L1", "from_min": 30, "to_min": 90}])");
+  document["no_fly"] =
+      json::parse(R"([{"ring": [[0, 0], [1, 0], [0, 1]], "from_min": 0, "to_min": 60}])");
+  document["charge_factors"] =
+      json::parse(R"([{"place": "D", "from_min": 10, "to_min": 20, "factor": 0.5}])");
+  document["algorithm"] = "cta";
+  REQUIRE(error_of(document) == Error{"no error", ""});
+  SECTION("start_energy in (reserve, 1]") {
+    document["start_energy"] = 0;
+    CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
+    document["start_energy"] = 1.2;
+    CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
+    document["start_energy"] = "full";
+    CHECK(error_of(document) == Error{"wrong_type", "/start_energy"});
+    document["start_energy"] = 0.1;
+    document["uav"]["reserve"] = 0.1;  // must be above the reserve
+    CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
+  }
+  SECTION("blocks") {
+    document["blocks"][0]["place"] = "Nowhere";
+    CHECK(error_of(document) == Error{"unknown_place", "/blocks/0/place"});
+    document["blocks"][0]["place"] = "L1";
+    document["blocks"][0]["to_min"] = 30;
+    CHECK(error_of(document) == Error{"invalid_value", "/blocks/0/to_min"});
+    document["blocks"][0].erase("from_min");
+    CHECK(error_of(document) == Error{"missing_field", "/blocks/0/from_min"});
+    document["blocks"][0] = {{"place", "L1"}, {"from_min", 1}, {"to_min", 2}, {"capacity", 3}};
+    CHECK(error_of(document) == Error{"unknown_field", "/blocks/0/capacity"});
+    document["blocks"] = json::object();
+    CHECK(error_of(document) == Error{"wrong_type", "/blocks"});
+  }
+  SECTION("no-fly zones") {
+    document["no_fly"][0]["ring"][1] = json::array({1});
+    CHECK(error_of(document) == Error{"wrong_type", "/no_fly/0/ring/1"});
+    document["no_fly"][0]["ring"][1] = json::array({1, "0"});
+    CHECK(error_of(document) == Error{"wrong_type", "/no_fly/0/ring/1/1"});
+    document["no_fly"][0]["ring"] = json::parse("[[0, 0], [1, 0]]");
+    CHECK(error_of(document) == Error{"invalid_value", "/no_fly/0/ring"});
+    document["no_fly"][0]["ring"] = json::parse("[[0, 0], [1, 1], [1, 0], [0, 1]]");
+    CHECK(error_of(document) == Error{"invalid_value", "/no_fly/0/ring"});  // not simple
+    document["no_fly"][0]["ring"] = json::parse("[[0, 0], [1, 0], [0, 1]]");
+    document["no_fly"][0]["from_min"] = 100;
+    CHECK(error_of(document) == Error{"invalid_value", "/no_fly/0/to_min"});
+    document["no_fly"][0] = 5;
+    CHECK(error_of(document) == Error{"wrong_type", "/no_fly/0"});
+  }
+  SECTION("charge factors") {
+    document["charge_factors"][0]["factor"] = 1.5;
+    CHECK(error_of(document) == Error{"invalid_value", "/charge_factors/0/factor"});
+    document["charge_factors"][0]["factor"] = -0.1;
+    CHECK(error_of(document) == Error{"invalid_value", "/charge_factors/0/factor"});
+    document["charge_factors"][0]["factor"] = 0.5;
+    document["charge_factors"][0]["place"] = "X";
+    CHECK(error_of(document) == Error{"unknown_place", "/charge_factors/0/place"});
+  }
+  SECTION("factors make static charging time-dependent: goa no, heuristic yes") {
+    document["algorithm"] = "goa";
+    CHECK(error_of(document) == Error{"invalid_value", "/algorithm"});
+    document["algorithm"] = "heuristic";
+    CHECK(error_of(document) == Error{"no error", ""});
+    document["charge_factors"][0]["factor"] = 1;  // a factor that changes nothing
+    CHECK(error_of(document) == Error{"invalid_value", "/algorithm"});
+    document["algorithm"] = "goa";
+    CHECK(error_of(document) == Error{"no error", ""});
+  }
+}
+
+TEST_CASE("write_instance writes what read_solve_request reads back", "[json][constraints]") {
+  json document = valid_instance();
+  document["charging"] = "dynamic";
+  document["start_energy"] = 0.8;
+  document["night_flight"] = true;
+  document["path"] = json::parse(R"(["S", "L1", "D"])");
+  document["params"] = {{"gamma1", 0.25}, {"nop_max", 7}, {"time_limit_ms", 1234}};
+  document["blocks"] = json::parse(R"([{"place": "L1", "from_min": 30, "to_min": 90},
+                                        {"place": "S", "from_min": 300, "to_min": 400}])");
+  document["no_fly"] =
+      json::parse(R"([{"ring": [[0.5, 3], [0.7, 3], [0.6, 4]], "from_min": -5, "to_min": 60.5}])");
+  document["charge_factors"] =
+      json::parse(R"([{"place": "D", "from_min": 10, "to_min": 20, "factor": 0}])");
+  document["algorithm"] = "dg-cta";
+  const io::SolveRequest request = io::read_solve_request(document);
+  const json written = json::parse(io::write_instance(request).dump());
+  const io::SolveRequest again = io::read_solve_request(written);
+  CHECK(json::parse(io::write_instance(again).dump()) == written);
+  CHECK(again.algorithm == "dg-cta");
+  CHECK(again.instance.start_energy == 0.8);
+  CHECK(again.instance.blocks.size() == 2);
+  CHECK(again.instance.blocks[1].place == 0);
+  CHECK(again.instance.no_fly[0].window.from_min == -5);
+  CHECK(again.instance.charge_factors[0].factor == 0);
+  CHECK(again.instance.heuristic.nop_max == 7);
+  CHECK(again.instance.path == request.instance.path);
+  // The plans agree too.
+  CHECK(io::run_solve(again).at("total_min") == io::run_solve(request).at("total_min"));
 }

@@ -10,6 +10,7 @@
 
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
+#include "core/constraints.hpp"
 #include "core/solar_position.hpp"
 
 namespace sunroute::io {
@@ -109,7 +110,64 @@ struct Syntax {
   std::optional<double> max_expansions, nop_max, max_paths;
   std::string charging;                       // "static" or "dynamic"
   std::optional<std::string> charging_model;  // a model by name
+  // The place ids of instance.blocks and instance.charge_factors, resolved in step 2.
+  std::vector<std::string> block_places, factor_places;
 };
+
+// {"from_min": a, "to_min": b} fields of a block, zone or factor object.
+TimeWindow read_window(ObjectReader& object) {
+  TimeWindow window;
+  window.from_min = object.number("from_min");
+  window.to_min = object.number("to_min");
+  return window;
+}
+
+// Fleet dispatch (issue 7): blocks, no-fly zones and charge factors, each an array of objects.
+void read_constraints(ObjectReader& top, Syntax& syntax) {
+  Instance& instance = syntax.request.instance;
+  if (top.has("blocks")) {
+    const json& blocks = array_at(top, "blocks");
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      ObjectReader block(blocks[i], "/blocks/" + std::to_string(i), "a block");
+      syntax.block_places.push_back(block.string("place"));
+      instance.blocks.push_back({0, read_window(block)});
+      block.finish();
+    }
+  }
+  if (top.has("no_fly")) {
+    const json& zones = array_at(top, "no_fly");
+    for (std::size_t i = 0; i < zones.size(); ++i) {
+      const std::string at = "/no_fly/" + std::to_string(i);
+      ObjectReader zone(zones[i], at, "a no-fly zone");
+      NoFlyZone value;
+      const json& ring = array_at(zone, "ring");
+      for (std::size_t j = 0; j < ring.size(); ++j) {
+        const std::string vertex = at + "/ring/" + std::to_string(j);
+        if (!ring[j].is_array() || ring[j].size() != 2)
+          throw InputError(
+              ErrorCode::wrong_type, vertex,
+              "a ring vertex must be an array [x_km, y_km], not " + type_name(ring[j]));
+        value.ring.emplace_back(ObjectReader::as_number(ring[j][0], vertex + "/0"),
+                                ObjectReader::as_number(ring[j][1], vertex + "/1"));
+      }
+      value.window = read_window(zone);
+      zone.finish();
+      instance.no_fly.push_back(std::move(value));
+    }
+  }
+  if (top.has("charge_factors")) {
+    const json& factors = array_at(top, "charge_factors");
+    for (std::size_t i = 0; i < factors.size(); ++i) {
+      ObjectReader factor(factors[i], "/charge_factors/" + std::to_string(i), "a charge factor");
+      syntax.factor_places.push_back(factor.string("place"));
+      ChargeFactor value;
+      value.window = read_window(factor);
+      value.factor = factor.number("factor");
+      factor.finish();
+      instance.charge_factors.push_back(value);
+    }
+  }
+}
 
 Syntax read_syntax(const json& document) {
   Syntax syntax;
@@ -129,6 +187,7 @@ Syntax read_syntax(const json& document) {
   instance.night_flight = top.boolean("night_flight", instance.night_flight);
   instance.time_step_min = top.number("time_step_min", instance.time_step_min);
   instance.start_min = top.number("start_min", instance.start_min);
+  instance.start_energy = top.number("start_energy", instance.start_energy);
   instance.monotone = top.boolean("monotone", instance.monotone);
   syntax.request.algorithm = top.string("algorithm", syntax.request.algorithm);
   syntax.source = top.string("source");
@@ -171,6 +230,7 @@ Syntax read_syntax(const json& document) {
     instance.budget.time_limit_ms = params.number("time_limit_ms", instance.budget.time_limit_ms);
     params.finish();
   }
+  read_constraints(top, syntax);
   top.finish();
   return syntax;
 }
@@ -220,8 +280,17 @@ SolveRequest check_meaning(Syntax syntax) {
     throw InputError(ErrorCode::unknown_algorithm, "/algorithm",
                      "unknown algorithm \"" + syntax.request.algorithm + "\"; known: " + known);
   }
-  require(dynamic ? algorithm->dynamic_charging : algorithm->static_charging, "/algorithm",
-          std::string(algorithm->name) + " does not work with " + syntax.charging + " charging");
+  // Charge factors make a static rate depend on time: the algorithms of Section 4 (goa) cannot
+  // use it, those of Section 5 can (make_charging_model wraps the same factors).
+  const bool factored = std::any_of(
+      instance.charge_factors.begin(), instance.charge_factors.end(),
+      [](const ChargeFactor& f) { return f.factor != 1 && f.window.to_min > f.window.from_min; });
+  require(dynamic || factored ? algorithm->dynamic_charging : algorithm->static_charging,
+          "/algorithm",
+          std::string(algorithm->name) + " does not work with " +
+              (dynamic || !factored ? syntax.charging + " charging"
+                                    : "static charging under charge_factors (the rate then "
+                                      "depends on time)"));
   auto whole = [](std::optional<double> value, const std::string& pointer, double fallback) {
     if (!value) return fallback;
     require(*value >= 1 && std::floor(*value) == *value && *value <= 1e15, pointer,
@@ -275,6 +344,16 @@ SolveRequest check_meaning(Syntax syntax) {
             "the path must end at the target");
     instance.path = std::move(path);
   }
+  for (std::size_t i = 0; i < syntax.block_places.size(); ++i)
+    instance.blocks[i].place =
+        lookup(syntax.block_places[i], "/blocks/" + std::to_string(i) + "/place");
+  for (std::size_t i = 0; i < syntax.factor_places.size(); ++i)
+    instance.charge_factors[i].place =
+        lookup(syntax.factor_places[i], "/charge_factors/" + std::to_string(i) + "/place");
+  // Ranges of the start battery and the constraints: the core's own check, so that reader and
+  // solvers agree; its field is a JSON pointer into this format.
+  if (const auto problem = constraint_problem(instance))
+    throw InputError(ErrorCode::invalid_value, problem->field, problem->message);
   return std::move(syntax.request);
 }
 
@@ -293,6 +372,78 @@ json parse_json(std::string_view text) {
 
 SolveRequest read_solve_request(const json& document) {
   return check_meaning(read_syntax(document));
+}
+
+nlohmann::ordered_json write_instance(const SolveRequest& request) {
+  using ordered = nlohmann::ordered_json;
+  const Instance& instance = request.instance;
+  auto id = [&](PlaceIndex place) { return instance.places[place].id; };
+  ordered nodes = ordered::array();
+  for (const Place& place : instance.places)
+    nodes.push_back(
+        {{"id", place.id}, {"x_km", place.x_km}, {"y_km", place.y_km}, {"rho", place.rho}});
+  ordered result = {{"uav",
+                     {{"max_range_km", instance.uav.max_range_km},
+                      {"max_flight_min", instance.uav.max_flight_min},
+                      {"full_charge_min", instance.uav.full_charge_min},
+                      {"reserve", instance.uav.reserve}}},
+                    {"charging", instance.charging_model == "static" ? "static" : "dynamic"},
+                    {"charging_model", instance.charging_model},
+                    {"start_min", instance.start_min},
+                    {"start_energy", instance.start_energy},
+                    {"night_flight", instance.night_flight},
+                    {"time_step_min", instance.time_step_min},
+                    {"monotone", instance.monotone},
+                    {"algorithm", request.algorithm},
+                    {"source", id(instance.source)},
+                    {"target", id(instance.target)},
+                    {"nodes", std::move(nodes)}};
+  if (instance.site)
+    result["site"] = {{"latitude_deg", instance.site->latitude_deg},
+                      {"longitude_deg", instance.site->longitude_deg},
+                      {"origin_utc_min", instance.site->origin_utc_min},
+                      {"utc_offset_min", instance.site->utc_offset_min}};
+  if (instance.path) {
+    ordered path = ordered::array();
+    for (const PlaceIndex place : *instance.path)
+      path.push_back(id(place));
+    result["path"] = std::move(path);
+  }
+  result["params"] = {{"max_expansions", instance.budget.max_expansions},
+                      {"time_limit_ms", instance.budget.time_limit_ms},
+                      {"gamma1", instance.heuristic.gamma1},
+                      {"nop_max", instance.heuristic.nop_max},
+                      {"max_paths", instance.heuristic.max_paths}};
+  if (!instance.blocks.empty()) {
+    ordered blocks = ordered::array();
+    for (const PlaceBlock& block : instance.blocks)
+      blocks.push_back({{"place", id(block.place)},
+                        {"from_min", block.window.from_min},
+                        {"to_min", block.window.to_min}});
+    result["blocks"] = std::move(blocks);
+  }
+  if (!instance.no_fly.empty()) {
+    ordered zones = ordered::array();
+    for (const NoFlyZone& zone : instance.no_fly) {
+      ordered ring = ordered::array();
+      for (const auto& [x, y] : zone.ring)
+        ring.push_back({x, y});
+      zones.push_back({{"ring", std::move(ring)},
+                       {"from_min", zone.window.from_min},
+                       {"to_min", zone.window.to_min}});
+    }
+    result["no_fly"] = std::move(zones);
+  }
+  if (!instance.charge_factors.empty()) {
+    ordered factors = ordered::array();
+    for (const ChargeFactor& factor : instance.charge_factors)
+      factors.push_back({{"place", id(factor.place)},
+                         {"from_min", factor.window.from_min},
+                         {"to_min", factor.window.to_min},
+                         {"factor", factor.factor}});
+    result["charge_factors"] = std::move(factors);
+  }
+  return result;
 }
 
 nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,

@@ -24,6 +24,10 @@ nlohmann::json parse_json(std::string_view text);
 // Reads and checks a solve request (both steps). The returned instance is valid for the core.
 SolveRequest read_solve_request(const nlohmann::json& document);
 
+// A solve request as JSON that read_solve_request reads back to the same request: every field
+// written out, defaults included; blocks, no_fly and charge_factors when there are any.
+nlohmann::ordered_json write_instance(const SolveRequest& request);
+
 // The result object of `sunroute solve`.
 nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
                                   std::string_view algorithm, double runtime_ms);
