@@ -546,12 +546,11 @@ class TimeGridSearch {
           result_ = {landing, {place, step}, true, result_.labels, kNaN};
         continue;
       }
-      const Step at = std::max(step, step_at_or_after(landing));
       // On the ground from the landing to the step it enters; and an earlier landing along this
       // leg dominates only if waiting there from it until this one (and its step) is free.
       bool dominance = true;
       if (blocks_there) {
-        if (blocked(edge.to, landing, time(at))) continue;
+        if (blocked(edge.to, landing, time(std::max(step, step_at_or_after(landing))))) continue;
         dominance = !blocked(edge.to, column.sent_landing[i], landing + step_);
       }
       if (dominance &&
@@ -577,6 +576,7 @@ class TimeGridSearch {
       if (dominance && potential <= column.sent[i] + 1e-12) continue;
       column.sent[i] = potential;
       if (blocks_there) column.sent_landing[i] = landing;
+      const Step at = std::max(step, step_at_or_after(landing));
       const double charged =
           potential + charging_.cumulative_energy(edge.to, std::max(landing, time(at)));
       if (set(edge.to, at, charged, {place, step})) schedule(edge.to, at, step, now, next);
