@@ -31,8 +31,6 @@ const AlgorithmInfo& algorithm_for(const RouteRequest& request, bool dynamic) {
   return *algorithm;
 }
 
-}  // namespace
-
 // The projected instance without the places in `left_out` (order kept: stores first).
 MapInstance without(const MapInstance& all, const std::set<std::string>& left_out) {
   if (left_out.empty()) return all;
@@ -49,6 +47,22 @@ MapInstance without(const MapInstance& all, const std::set<std::string>& left_ou
   }
   return out;
 }
+
+// Every closure of every landing place in `problem` but the destination, as PlaceBlocks on the
+// core clock (the customer's own closure of the destination is a warning, not a block).
+void add_closures(Instance& instance, const MapInstance& problem, const RoutingMap& routing,
+                  const CoreClock& clock) {
+  for (PlaceIndex p = 0; p < problem.ids.size(); ++p) {
+    if (problem.is_store[p] || p == instance.target) continue;
+    const auto found = routing.place_by_id.find(problem.ids[p]);
+    if (found == routing.place_by_id.end()) continue;
+    for (const ClosedInterval& closed : routing.map.places[found->second].closed)
+      instance.blocks.push_back(
+          {p, TimeWindow{clock.to_core(closed.from_utc_s), clock.to_core(closed.to_utc_s)}});
+  }
+}
+
+}  // namespace
 
 RoutingMap prepare_routing_map(GeoMap map, int epsg) {
   RoutingMap out;
@@ -77,8 +91,14 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
   route.clock = core_clock_for(request.depart, map.time_zone);
   std::set<std::string> left_out;
   const auto started = std::chrono::steady_clock::now();
-  // Each round leaves out at least one more closed place, so there are at most as many rounds
-  // as places with closures.
+  // Closures (Section 6.2). The first round ignores them: when its plan is on the ground nowhere
+  // while closed, it is optimal under them too, and static routes keep the fast static solver.
+  // Otherwise the next round gives the core every closure of every place but the destination as
+  // a PlaceBlock: the exact solver is then optimal under them (it may use a place outside its
+  // closure), and the paper's algorithms wait or fail as their schedules allow. Should a plan
+  // still meet a closure, each further round leaves the closed places out, at most as many
+  // rounds as places with closures.
+  bool blocked = false;
   for (;;) {
     route.problem = without(routing.projected, left_out);
     Instance& instance = route.problem.instance;
@@ -98,6 +118,7 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
     instance.night_flight = request.night_flight;
     instance.time_step_min = request.time_step_min;
     instance.budget.time_limit_ms = request.time_limit_ms;
+    if (blocked) add_closures(instance, route.problem, routing, route.clock);
     // The sun of the whole map's centroid, also when closed places are left out.
     const LonLat centre = routing.centre;
     instance.site =
@@ -118,11 +139,12 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
       if (!place) continue;  // a store
       if (closed_during(*place, route.clock.to_utc(stops[i].arrive_min),
                         route.clock.to_utc(stops[i].depart_min))) {
-        left_out.insert(id);
+        if (blocked) left_out.insert(id);
         replan = true;
       }
     }
     if (!replan) break;
+    blocked = true;
   }
   route.left_out.assign(left_out.begin(), left_out.end());
   if (route.plan.status == Status::no_route && !route.left_out.empty()) {

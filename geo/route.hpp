@@ -1,8 +1,9 @@
 #pragma once
 // Planning one delivery on a real map: from a store to a landing place, leaving at a real time,
-// with the core's algorithms. Places closed while the UAV would be on the ground there are left
-// out and the route is planned again (Section 6.2, "temporarily removed"). The source and the
-// target are never left out: a closed destination at the arrival is reported as a warning.
+// with the core's algorithms. Closures of landing places (Section 6.2) become the core's
+// PlaceBlocks when the first plan meets one, so the exact solver is optimal under them; a plan
+// that still meets one leaves those places out. The destination is never blocked: a closed
+// destination at the arrival is reported as a warning.
 #include <set>
 #include <string>
 #include <unordered_map>

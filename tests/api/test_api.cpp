@@ -202,7 +202,7 @@ TEST_CASE("route requests are checked field by field") {
   CHECK(to_point.result_int() == 201);
 }
 
-TEST_CASE("PATCH a landing place: closures are left out of routing") {
+TEST_CASE("PATCH a landing place: routes avoid it while it is closed") {
   const Fixture f;
   const json before = body_of(f.call(http::verb::post, f.maps("/routes"), kRoute));
   std::string first;
@@ -217,7 +217,13 @@ TEST_CASE("PATCH a landing place: closures are left out of routing") {
   CHECK(body_of(patched)["capacity"] == 3);
   CHECK(body_of(patched)["closed"][0]["from"] == "2026-06-21T07:00:00Z");
   const json after = body_of(f.call(http::verb::post, f.maps("/routes"), kRoute));
-  CHECK(after["totals"]["left_out_closed"] == json::array({first}));
+  // The exact solver honours the closure itself: nothing left out, and the place is used, if
+  // at all, only after it reopens (ISO 8601 UTC texts compare as times).
+  CHECK(after["totals"]["left_out_closed"] == json::array());
+  for (const auto& feature : after["features"])
+    if (feature["properties"]["kind"] == "stop" && feature["properties"]["place_id"] == first)
+      CHECK(feature["properties"]["arrival"].get<std::string>() >= "2026-06-23T07:00:00Z");
+  CHECK(after["totals"]["total_min"].get<double>() >= before["totals"]["total_min"].get<double>());
   require_problem(f.call(http::verb::patch, f.maps("/landing-places/NOPE"), R"({"rho":0.5})"), 404,
                   "NotFound");
   require_problem(f.call(http::verb::patch, f.maps("/landing-places/" + first), R"({"rho":0})"),

@@ -186,7 +186,9 @@ TEST_CASE("map layers export and import again unchanged") {
             .features == 15);
 }
 
-TEST_CASE("a place closed while the UAV would be there is left out, and the route re-planned") {
+TEST_CASE(
+    "a place closed while the UAV would be there is avoided while closed, and the route "
+    "re-planned") {
   const geo::RouteRequest request = downtown_to("P0250");
   const geo::PlannedRoute open = geo::plan_route(city(), request);
   REQUIRE(open.plan.stops.size() >= 3);
@@ -199,10 +201,22 @@ TEST_CASE("a place closed while the UAV would be there is left out, and the rout
           {open.clock.to_utc(first.arrive_min) - 60, open.clock.to_utc(first.depart_min) + 60}};
   const geo::PlannedRoute rerouted = geo::plan_route(closed, request);
   REQUIRE(rerouted.plan.status == Status::ok);
-  CHECK(rerouted.left_out == std::vector<std::string>{used});
+  CHECK(rerouted.left_out.empty());  // the exact solver honoured the closure itself
+  const geo::LandingPlace* closed_place = nullptr;
+  for (const auto& place : closed.places)
+    if (place.id == used) closed_place = &place;
+  REQUIRE(closed_place);
   for (const Stop& stop : rerouted.plan.stops)
-    CHECK(rerouted.problem.ids[stop.place] != used);
+    if (rerouted.problem.ids[stop.place] == used)
+      CHECK_FALSE(geo::closed_during(*closed_place, rerouted.clock.to_utc(stop.arrive_min),
+                                     rerouted.clock.to_utc(stop.depart_min)));
   CHECK(rerouted.plan.total_min >= open.plan.total_min - 1e-9);  // the optimum had it
+  // Never worse than the route that never lands there at all (the place removed from the map).
+  geo::GeoMap without = city();
+  std::erase_if(without.places, [&](const geo::LandingPlace& place) { return place.id == used; });
+  const geo::PlannedRoute avoiding = geo::plan_route(without, request);
+  REQUIRE(avoiding.plan.status == Status::ok);
+  CHECK(rerouted.plan.total_min <= avoiding.plan.total_min + 1e-6);
   // Closed on another day: nothing changes.
   for (auto& place : closed.places)
     if (place.id == used)
