@@ -71,7 +71,8 @@ Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Rou
     const PlaceIndex next = route.places[i + 1];
     const Km km = graph.distance(place, next);
     const Minutes flight = uav.flight_min(km);
-    const std::string leg = "leg " + name(place) + " -> " + name(next);
+    // Words for the reasons of a failure, built only then (this is the heuristic's inner loop).
+    auto leg = [&] { return "leg " + name(place) + " -> " + name(next); };
     const Energy wanted = std::min(1.0, route.depart_energy[i]);
     const Minutes ready =
         wanted > energy + kEpsilon ? charging.time_to_gain(place, clock, wanted - energy) : clock;
@@ -79,36 +80,57 @@ Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Rou
       return no_route("charging at " + name(place) + " never reaches the battery level needed");
     Minutes departure = ready;
     if (i < depart_not_before.size()) departure = std::max(departure, depart_not_before[i]);
-    std::string waiting;  // what the take-off waits for beyond the charge, for a failure's reason
+    // What the take-off waits for beyond the charge (the last rule that moved it), for the
+    // reason of a failure.
+    enum class Wait { charge, daylight, zone, landing } waiting = Wait::charge;
+    std::size_t waiting_zone = 0;
+    const PlaceBlock* waiting_block = nullptr;
+    auto waiting_for = [&]() -> std::string {
+      switch (waiting) {
+        case Wait::charge:
+          return "charging for " + leg();
+        case Wait::daylight:
+          return "waiting for daylight to fly " + leg();
+        case Wait::zone: {
+          const TimeWindow& active = instance.no_fly[waiting_zone].window;
+          return "waiting for no-fly zone " + std::to_string(waiting_zone) + " (" +
+                 span(active.from_min, active.to_min) + ") to clear " + leg();
+        }
+        case Wait::landing:
+          return "waiting for " + name(next) + " to open (blocked " +
+                 span(waiting_block->window.from_min, waiting_block->window.to_min) + ")";
+      }
+      return {};
+    };
     const std::vector<std::size_t> zones =
         instance.no_fly.empty() ? std::vector<std::size_t>{} : zones_on_leg(instance, place, next);
     for (std::size_t round = 0;; ++round) {
       if (round == max_rounds)
-        return no_route(leg + ": no take-off time satisfies daylight, zones and blocks");
+        return no_route(leg() + ": no take-off time satisfies daylight, zones and blocks");
       const Minutes before = departure;
       if (!instance.night_flight) {
         departure = charging.next_daylight_flight(departure, flight);
         if (!std::isfinite(departure)) {
           std::ostringstream why;
-          why << leg << " takes " << flight << " min, longer than any daylight";
-          if (before > ready) why << " after " << before << " min (waiting for " << waiting << ")";
+          why << leg() << " takes " << flight << " min, longer than any daylight";
+          if (before > ready) why << " after " << before << " min (" << waiting_for() << ")";
           return no_route(why.str());
         }
-        if (departure > before) waiting = "daylight to fly " + leg;
+        if (departure > before) waiting = Wait::daylight;
       }
       for (const std::size_t z : zones) {
         const TimeWindow& active = instance.no_fly[z].window;
         if (!active.meets(departure, departure + flight)) continue;
         departure = active.to_min;
-        waiting = "no-fly zone " + std::to_string(z) + " (" + span(active.from_min, active.to_min) +
-                  ") to clear " + leg;
+        waiting = Wait::zone;
+        waiting_zone = z;
       }
       if (windows)
         if (const PlaceBlock* block =
                 block_meeting(instance, next, departure + flight, departure + flight)) {
           departure = take_off_to_land_at(block->window.to_min, flight);
-          waiting = name(next) + " to open (blocked " +
-                    span(block->window.from_min, block->window.to_min) + ")";
+          waiting = Wait::landing;
+          waiting_block = block;
         }
       if (departure == before) break;
     }
@@ -121,8 +143,7 @@ Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Rou
           why << "the UAV " << (i == 0 ? "starts" : "lands") << " there at " << clock << " min";
         else
           why << "the UAV on the ground there since " << clock << " min cannot take off before "
-              << departure << " min ("
-              << (waiting.empty() ? "charging for " + leg : "waiting for " + waiting) << ")";
+              << departure << " min (" << waiting_for() << ")";
         return no_route(why.str());
       }
     // On the ground the panels charge whenever the sun shines, up to a full battery.
@@ -136,7 +157,7 @@ Plan schedule_route(const Graph& graph, const ChargingModel& charging, const Rou
     const Energy landing = stop.energy_out - uav.flight_energy(km);
     if (landing < uav.reserve - kEpsilon) {
       std::ostringstream why;
-      why << leg << " is " << km << " km: leaving with " << stop.energy_out
+      why << leg() << " is " << km << " km: leaving with " << stop.energy_out
           << " of the battery lands with " << landing << ", below the reserve " << uav.reserve;
       return no_route(why.str());
     }

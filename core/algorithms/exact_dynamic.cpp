@@ -197,13 +197,15 @@ Limits make_limits(const Graph& graph) {
   return limits;
 }
 
+// kWindows: the instance has blocks or zones. Without them the search is instantiated with every
+// constraint check compiled out, so that its hot loop is the one it was before issue 7.
+template <bool kWindows>
 class TimeGridSearch {
  public:
   TimeGridSearch(const Graph& graph, const ChargingModel& charging, bool relaxed,
                  const ChargeBound& bound, const Limits& limits, Minutes step)
       : bound_(bound),
         limits_(limits),
-        constrained_(limits.blocks || limits.zones),
         shrink_(relaxed ? step : 0.0),
         graph_(graph),
         instance_(graph.instance()),
@@ -218,7 +220,7 @@ class TimeGridSearch {
     result_.arrival = upper_bound;
     result_.last = {};
     // A source blocked at the start: no plan leaves it.
-    if (limits_.blocks && blocked(instance_.source, time(0), time(0))) return result_;
+    if (blocks() && blocked(instance_.source, time(0), time(0))) return result_;
     set(instance_.source, 0, instance_.start_energy, {});
     std::vector<PlaceIndex> now{instance_.source}, next;
     Step step = 0;
@@ -274,10 +276,12 @@ class TimeGridSearch {
     column.at(step) = std::min(1.0, energy);
     column.parent_at(step) = parent;
     ++result_.labels;
-    if (!std::isnan(departure))
-      off_grid_[{place, step}] = departure;
-    else if (!off_grid_.empty())
-      off_grid_.erase({place, step});
+    if constexpr (kWindows) {
+      if (!std::isnan(departure))
+        off_grid_[{place, step}] = departure;
+      else if (!off_grid_.empty())
+        off_grid_.erase({place, step});
+    }
     return true;
   }
 
@@ -376,6 +380,10 @@ class TimeGridSearch {
     return charging_.next_daylight_flight(t - step_, flight) <= t;
   }
 
+  // Whether there are blocks and zones to check: false at compile time without windows.
+  bool blocks() const { return kWindows && limits_.blocks; }
+  bool zones() const { return kWindows && limits_.zones; }
+
   // A block of `place` (merged) that the ground span [a, b] meets, or nullptr. The relaxed search
   // tests the block shrunk to [from + step, to - step) (see the top of the file).
   const TimeWindow* blocked(PlaceIndex place, Minutes a, Minutes b) const {
@@ -415,10 +423,10 @@ class TimeGridSearch {
       if (energy - uav_.flight_energy(edge.km) < uav_.reserve - kEpsilon) break;
       if (bound_.km_to_target(edge.to) == kInf) continue;
       const Minutes flight = uav_.flight_min(edge.km);
-      if (limits_.zones)
+      if (zones())
         if (const TimeWindow* zone = zone_forbids(place, i, t, flight))
           event = std::min(event, zone->to_min);
-      if (limits_.blocks) {
+      if (blocks()) {
         const std::vector<TimeWindow>& windows = limits_.blocked[edge.to];
         const auto window =
             std::upper_bound(windows.begin(), windows.end(), t + flight,
@@ -446,7 +454,7 @@ class TimeGridSearch {
       return std::upper_bound(first, last, at,
                               [](Minutes value, const TimeWindow& w) { return value < w.to_min; });
     };
-    if (limits_.blocks) {
+    if (blocks()) {
       const std::vector<TimeWindow>& own = limits_.blocked[place];
       const TimeWindow* window = first_ending_after(own.data(), own.data() + own.size(), t);
       if (window != own.data() + own.size() && window->from_min > t && window->from_min <= t1)
@@ -456,14 +464,14 @@ class TimeGridSearch {
       const Edge& edge = edges[i];
       if (most - uav_.flight_energy(edge.km) < uav_.reserve - kEpsilon) break;
       const Minutes flight = uav_.flight_min(edge.km);
-      if (limits_.zones) {
+      if (zones()) {
         const TimeWindow* first = limits_.zone_windows.data() + limits_.zone_begin[place][i];
         const TimeWindow* last = limits_.zone_windows.data() + limits_.zone_begin[place][i + 1];
         const TimeWindow* window = first_ending_after(first, last, t);
         if (window != last && window->from_min - flight > t && window->from_min - flight <= t1)
           deadlines_.push_back(window->from_min - flight);
       }
-      if (limits_.blocks) {
+      if (blocks()) {
         const std::vector<TimeWindow>& there = limits_.blocked[edge.to];
         const TimeWindow* window =
             first_ending_after(there.data(), there.data() + there.size(), t + flight);
@@ -477,7 +485,7 @@ class TimeGridSearch {
     for (const Minutes deadline : deadlines_) {
       const Minutes tau = deadline - kDeadlineSlackMin;
       if (!(tau > t)) continue;
-      if (limits_.blocks && blocked(place, t, tau)) break;  // it cannot stay until then
+      if (blocks() && blocked(place, t, tau)) break;  // it cannot stay until then
       const double charged_until = std::min(1.0, energy + charging_.energy_gained(place, t, tau));
       for (std::size_t i = 0; i < edges.size(); ++i) {
         const Edge& edge = edges[i];
@@ -486,16 +494,16 @@ class TimeGridSearch {
         const Minutes flight = uav_.flight_min(edge.km);
         if (!may_take_off(tau, flight)) continue;
         if (bound_.km_to_target(edge.to) == kInf) continue;
-        if (limits_.zones && zone_forbids(place, i, tau, flight)) continue;
+        if (zones() && zone_forbids(place, i, tau, flight)) continue;
         const Minutes landing = tau + flight;
         if (edge.to == instance_.target) {
-          if (limits_.blocks && blocked(edge.to, landing, landing)) continue;
+          if (blocks() && blocked(edge.to, landing, landing)) continue;
           if (landing < result_.arrival)
             result_ = {landing, {place, step}, true, result_.labels, tau};
           continue;
         }
         const Step at = std::max(step + 1, step_at_or_after(landing));
-        if (limits_.blocks && blocked(edge.to, landing, time(at))) continue;
+        if (blocks() && blocked(edge.to, landing, time(at))) continue;
         const double charged =
             landing_energy + charging_.energy_gained(edge.to, landing, std::max(landing, time(at)));
         if (set(edge.to, at, charged, {place, step}, tau)) schedule(edge.to, at, step, now, next);
@@ -520,7 +528,7 @@ class TimeGridSearch {
       column.sent.resize(edges.size(), -kInf);
       column.checked_energy.resize(edges.size(), 0.0);
       column.checked_potential.resize(edges.size(), kInf);  // forces the first evaluation
-      if (limits_.blocks) column.sent_landing.resize(edges.size(), -kInf);
+      if (blocks()) column.sent_landing.resize(edges.size(), -kInf);
     }
     column.blocked = false;
     std::optional<CellStart> cell;  // computed once, when a relaxed leg first needs it
@@ -537,9 +545,9 @@ class TimeGridSearch {
         break;
       }
       if (bound_.km_to_target(edge.to) == kInf) continue;  // a dead end
-      if (limits_.zones && zone_forbids(place, i, t, flight)) continue;
+      if (zones() && zone_forbids(place, i, t, flight)) continue;
       const Minutes landing = t + flight - (relaxed_ ? step_ : 0.0);
-      const bool blocks_there = limits_.blocks && !limits_.blocked[edge.to].empty();
+      const bool blocks_there = blocks() && !limits_.blocked[edge.to].empty();
       if (edge.to == instance_.target) {
         if (blocks_there && blocked(edge.to, landing, landing)) continue;
         if (landing < result_.arrival)
@@ -581,17 +589,17 @@ class TimeGridSearch {
           potential + charging_.cumulative_energy(edge.to, std::max(landing, time(at)));
       if (set(edge.to, at, charged, {place, step})) schedule(edge.to, at, step, now, next);
     }
-    if (constrained_ && !relaxed_) take_off_before_deadlines(place, step, energy, now, next);
+    if (kWindows && !relaxed_) take_off_before_deadlines(place, step, energy, now, next);
     // Waiting: one step while the sun charges; over a night, straight to the next gain; when
     // full, only until a blocked leg may take off (later take-offs are dominated). With blocks or
     // zones a wait that gains nothing also stops at the next event (next_event), and no wait
     // passes a block of this place: the UAV must have left before it.
     if (energy >= 1.0 - 1e-12) {
       Minutes until = column.blocked ? unblock : kInf;
-      if (constrained_) until = std::min(until, next_event(place, t, energy));
+      if constexpr (kWindows) until = std::min(until, next_event(place, t, energy));
       if (std::isfinite(until)) {
         const Step at = std::max(step + 1, step_at_or_after(until));
-        if (limits_.blocks && blocked(place, t, time(at))) return;
+        if (blocks() && blocked(place, t, time(at))) return;
         if (set(place, at, 1.0, {place, step})) schedule(place, at, step, now, next);
       }
       return;
@@ -602,7 +610,7 @@ class TimeGridSearch {
     double after = charging_.cumulative_energy(place, time(at));
     if (after <= before) {  // night: nothing changes until the sun charges again
       const Minutes sunrise = charging_.time_to_gain(place, t, 1e-12);
-      const Minutes event = constrained_ ? next_event(place, t, energy) : kInf;
+      const Minutes event = kWindows ? next_event(place, t, energy) : kInf;
       if (!std::isfinite(sunrise) && !std::isfinite(event)) return;
       Step until =
           std::isfinite(sunrise) ? step_at_or_after(sunrise) - 1 : std::numeric_limits<Step>::max();
@@ -610,7 +618,7 @@ class TimeGridSearch {
       at = std::max(at, until);
       after = charging_.cumulative_energy(place, time(at));
     }
-    if (limits_.blocks && blocked(place, t, time(at))) return;
+    if (blocks() && blocked(place, t, time(at))) return;
     column.cumulative_step = at;
     column.cumulative = after;
     const double waited = energy + (after - before);
@@ -619,8 +627,7 @@ class TimeGridSearch {
 
   const ChargeBound& bound_;  // what is still to charge, and to fly, from each place
   const Limits& limits_;
-  const bool constrained_;  // blocks or zones
-  const Minutes shrink_;    // how much blocks shrink at each end: a step when relaxed, else 0
+  const Minutes shrink_;  // how much blocks shrink at each end: a step when relaxed, else 0
   const Graph& graph_;
   const Instance& instance_;
   const Uav& uav_;
@@ -647,7 +654,8 @@ struct SearchedRoute {
   std::vector<Minutes> departures;
 };
 
-SearchedRoute route_of(const TimeGridSearch& search, const ChargingModel& charging,
+template <typename Search>
+SearchedRoute route_of(const Search& search, const ChargingModel& charging,
                        const Instance& instance, const SearchResult& found) {
   std::vector<PlaceIndex> places{instance.target};
   std::vector<Energy> levels{0.0};
@@ -735,19 +743,14 @@ Plan polished(const Graph& graph, const ChargingModel& charging, const SearchedR
   return best;
 }
 
-}  // namespace
-
-Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
+// The upper search, its polish and the lower bound, with or without the window checks.
+template <bool kWindows>
+Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const ChargeBound& bound,
+                      const Limits& limits, const Plan& incumbent) {
   const Instance& instance = graph.instance();
-  // An incumbent to prune with: the W-Dij plan, if it flies.
-  const Plan incumbent = solve_w_dij(graph, charging);
   const Minutes incumbent_arrival =
       incumbent.status == Status::ok ? instance.start_min + incumbent.total_min + 1e-6 : kInf;
-
-  const ChargeBound bound(graph, charging);
-  if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
-  const Limits limits = make_limits(graph);
-  TimeGridSearch upper(graph, charging, false, bound, limits, instance.time_step_min);
+  TimeGridSearch<kWindows> upper(graph, charging, false, bound, limits, instance.time_step_min);
   // One deadline for all the searches of this query.
   const auto deadline =
       std::chrono::steady_clock::now() +
@@ -784,7 +787,7 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   const Minutes arrival = instance.start_min + plan.total_min;
   Minutes step = instance.time_step_min;
   for (int round = 0; round < 3; ++round, step /= 4) {
-    TimeGridSearch relaxed(graph, charging, true, bound, limits, step);
+    TimeGridSearch<kWindows> relaxed(graph, charging, true, bound, limits, step);
     const SearchResult lower = relaxed.run(arrival + 1e-6, deadline);
     labels += lower.labels;
     lower_complete = lower.complete;
@@ -800,6 +803,20 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
     plan.reason = "the time budget ran out; the plan is the best found, the bound may be loose";
   }
   return plan;
+}
+
+}  // namespace
+
+Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
+  const Instance& instance = graph.instance();
+  // An incumbent to prune with: the W-Dij plan, if it flies.
+  const Plan incumbent = solve_w_dij(graph, charging);
+  const ChargeBound bound(graph, charging);
+  if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
+  const Limits limits = make_limits(graph);
+  if (limits.blocks || limits.zones)
+    return search_and_bound<true>(graph, charging, bound, limits, incumbent);
+  return search_and_bound<false>(graph, charging, bound, limits, incumbent);
 }
 
 }  // namespace sunroute
