@@ -307,6 +307,11 @@ TEST_CASE("schedule_route says which place and zone when waiting is impossible",
     CHECK(plan.reason.find("starts there") != std::string::npos);
     require_valid(instance, plan);
     CHECK(solve(instance, "exact").status == Status::no_route);
+    // The path searches say so too: goa with W-Dij's reason, goa-unpruned in its own words.
+    CHECK(solve(instance, "goa").reason.find("S is blocked") != std::string::npos);
+    const Plan unpruned = solve(instance, "goa-unpruned");
+    CHECK(unpruned.status == Status::no_route);
+    CHECK(unpruned.reason.find("no path's schedule honours the blocks") != std::string::npos);
   }
   SECTION("the zone keeps the UAV on the ground into a block of its place") {
     instance.no_fly = {{box(0.5, -0.1, 0.7, 0.1), {0, 60}}};

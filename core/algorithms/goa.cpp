@@ -74,6 +74,7 @@ class DepthFirstSearch {
   }
 
   const std::vector<PlaceIndex>& best_path() const { return best_path_; }
+  std::uint64_t complete_paths() const { return complete_paths_; }
   const SearchStats& stats() const { return stats_; }
 
  private:
@@ -107,6 +108,7 @@ class DepthFirstSearch {
   }
 
   void consider_complete_path() {
+    ++complete_paths_;
     const Minutes total = complete_minutes(path_);
     // Algorithm 2 step 11 keeps a path whose time equals the bound; the unpruned search keeps
     // only strict improvements. Either way the best time is the same.
@@ -144,6 +146,7 @@ class DepthFirstSearch {
   std::vector<bool> children_ready_;
   std::vector<PlaceIndex> best_path_;
   Minutes best_total_ = std::numeric_limits<Minutes>::infinity();
+  std::uint64_t complete_paths_ = 0;  // reached the target, flyable or not
   SearchStats stats_;
 };
 
@@ -176,7 +179,15 @@ Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rul
   const bool complete = search.run();
   if (search.best_path().empty()) {
     // Under blocks and zones the schedules of every path may fail: W-Dij's reason says why.
-    if (complete) return windows && !dijkstra.reason.empty() ? dijkstra : unreachable_plan(graph);
+    if (complete && windows && search.complete_paths() > 0) {
+      if (!dijkstra.reason.empty()) return dijkstra;
+      Plan plan;
+      plan.reason = "no path's schedule honours the blocks and no-fly zones (" +
+                    std::to_string(search.complete_paths()) + " paths tried)";
+      plan.stats = search.stats();
+      return plan;
+    }
+    if (complete) return unreachable_plan(graph);
     Plan plan;
     plan.status = Status::budget_exceeded;
     plan.reason = "the search budget ran out before any route was found";
