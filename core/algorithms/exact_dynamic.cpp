@@ -11,7 +11,8 @@
 //
 // Two searches share this code:
 //  - the upper search takes off only at grid times: every plan it finds is flyable, and the
-//    chosen path is then replayed exactly (schedule_route), which is never later;
+//    chosen path is then replayed exactly (schedule_route), which is never later (under blocks
+//    and zones the replay of the grid's own timing guarantees that: see polished);
 //  - the relaxed search lets a take-off at grid time t_j land as if it had left at t_j - step
 //    with the battery of t_j. Every real plan, leaving at some tau in (t_j - step, t_j], is matched
 //    by a relaxed one that lands no later with no less battery, so its earliest arrival is a lower
@@ -24,7 +25,8 @@
 // flies a leg through an active no-fly zone, and charge factors are in the charging model. Both
 // searches look the windows up in a Limits (the blocks of each place merged; per leg the merged
 // windows of the zones it crosses or touches, computed once per query), so the hot loop pays
-// for constraints only on places and legs that have them.
+// for constraints only on places and legs that have them; without blocks and zones the checks
+// are compiled out (TimeGridSearch<false>).
 //  - The upper search checks real spans: a landing at exactly l entered at the grid step s costs
 //    the ground span [l, s], each wait [s, s'], each take-off at grid time t the flight
 //    [t, t + f]. Its plans obey every rule, and replaying them with their own take-off times
