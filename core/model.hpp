@@ -78,7 +78,8 @@ struct PlaceBlock {
 // A time-windowed no-fly area (Section 6.3: rain, wind) as a simple polygon in the local frame
 // (km; the ring is not repeated at its end). While the window is active no flight leg may cross
 // or touch it (a leg that flies during [take-off, landing] meets the window), so a UAV on the
-// ground inside it stays there.
+// ground inside it stays there. "Touch" is within kZoneTouchKm, a micrometre
+// (core/constraints.hpp, which also has the input checks of all these types).
 struct NoFlyZone {
   std::vector<std::pair<Km, Km>> ring;  // (x_km, y_km), at least 3 vertices
   TimeWindow window;
@@ -100,7 +101,8 @@ struct Instance {
   Minutes start_min = 0;    // departure time on the instance's clock
   Energy start_energy = 1;  // battery at start_min, (reserve, 1]: below full after a delivery
   // Fleet dispatch (issue 7). Every algorithm's plan must pass the validator with these; the exact
-  // time-dependent solver is optimal under them.
+  // time-dependent solver is optimal under them (to its certified gap). Blocks, zones or factors
+  // make `exact` use the time-dependent solver even for static charging.
   std::vector<PlaceBlock> blocks;
   std::vector<NoFlyZone> no_fly;
   std::vector<ChargeFactor> charge_factors;
