@@ -1,0 +1,89 @@
+#pragma once
+// The dispatcher (issue 7): missions in, plans and reservations out, as a state that changes
+// only through the calls below, in the order they are made. The same calls in the same order
+// give the same state (no clocks, no randomness, threads only for independent searches), so a
+// server may persist its inputs and replay them after a restart.
+//
+// What it does (docs/FLEET.md):
+//  - dispatch: each mission gets the UAV that delivers it soonest among its region's store and
+//    the neighbouring stores (regions that share a reachable leg), counting the time until the
+//    UAV is free; it flies store -> destination, charges there if it must, flies back home;
+//  - capacity (Section 6.1): the rank protocol or the prioritized planner (RoutingSettings);
+//  - local map updating (Section 6.2): update_regions, and closures as PlaceBlocks;
+//  - weather (Section 6.3): every affected mission re-planned from where it will be.
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/dispatch/fleet.hpp"
+
+namespace sunroute::dispatch {
+
+// Where a UAV is at some time.
+struct UavStatus {
+  UavIndex uav = 0;
+  StoreIndex store = 0;
+  UavState state = UavState::idle;
+  Km x_km = 0;
+  Km y_km = 0;
+  std::optional<MissionIndex> mission;  // the mission it is busy with
+  std::optional<PlaceIndex> place;      // on the ground: where
+  Energy energy = 1;                    // battery (on the ground: now; flying: at take-off)
+};
+
+// A place that moved to another store's region (Section 6.2).
+struct RegionChange {
+  PlaceIndex place = 0;
+  StoreIndex from = 0;
+  StoreIndex to = 0;
+  Minutes mission_min = 0;  // the new store's mission time to the place at the reference time
+};
+
+// Problems with a map or settings, in words; empty when the dispatcher can use them.
+std::vector<std::string> fleet_problems(const FleetMap& map, const RoutingSettings& settings);
+
+class Dispatcher {
+ public:
+  // Throws std::invalid_argument when fleet_problems() reports anything.
+  Dispatcher(FleetMap map, RoutingSettings settings);
+  ~Dispatcher();
+  Dispatcher(Dispatcher&&) noexcept;
+  Dispatcher& operator=(Dispatcher&&) noexcept;
+
+  const FleetMap& map() const;
+  const RoutingSettings& settings() const;
+
+  // Adds missions and plans them with the configured planner at clock `now_min`: no plan departs
+  // before max(now_min, release). Missions planned before keep their plans unless the rank
+  // protocol's repair moves them. Returns the new missions' indices (in the order given).
+  std::vector<MissionIndex> add_missions(std::span<const Mission> missions, Minutes now_min);
+
+  // A report arriving at report.arrival_min: future planning honours it, and every mission it
+  // affects is re-planned from where it will be (Section 6.3). Returns the missions whose plans
+  // changed (those affected, and those whose UAV then came back too late for them).
+  std::vector<MissionIndex> report_weather(const WeatherReport& report);
+  std::vector<MissionIndex> report_closure(const ClosureReport& report);
+
+  // Section 6.2: every place moves to the store (its own or a neighbouring region's) that
+  // serves it in the shortest mission time, leaving at `at_min` with a full battery on an empty
+  // map. Missions already planned keep their stores. Returns what moved.
+  std::vector<RegionChange> update_regions(Minutes at_min);
+
+  std::span<const MissionResult> missions() const;
+  const MissionResult& mission(MissionIndex index) const;
+  // Every ground span meeting [from_min, to_min], sorted by place then time.
+  std::vector<Reservation> reservations(Minutes from_min, Minutes to_min) const;
+  std::vector<UavStatus> uavs(Minutes at_min) const;
+  std::uint32_t uav_count() const;
+  StoreIndex store_of(UavIndex uav) const;
+  std::string uav_id(UavIndex uav) const;  // "<store place id>-<k>", k from 1
+  std::uint32_t repair_rounds() const;     // rank protocol rounds so far
+
+  void set_progress(ProgressCallback progress);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace sunroute::dispatch
