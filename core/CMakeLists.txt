@@ -17,6 +17,14 @@ add_library(sunroute_core STATIC
   algorithms/k_shortest.cpp
   algorithms/dg_cta.cpp
   algorithms/heuristic.cpp
+  dispatch/fleet.cpp
+  dispatch/geometry.cpp
+  dispatch/ledger.cpp
+  dispatch/router.cpp
+  dispatch/occupancy.cpp
+  dispatch/dispatcher.cpp
+  dispatch/simulation.cpp
+  dispatch/synthetic.cpp
 )
 target_include_directories(sunroute_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sunroute_core PRIVATE sunroute_warnings)

@@ -19,6 +19,8 @@
 
 namespace sunroute::dispatch {
 
+struct RouterStats;  // core/dispatch/router.hpp
+
 // Where a UAV is at some time.
 struct UavStatus {
   UavIndex uav = 0;
@@ -69,8 +71,9 @@ class Dispatcher {
   // map. Missions already planned keep their stores. Returns what moved.
   std::vector<RegionChange> update_regions(Minutes at_min);
 
-  std::span<const MissionResult> missions() const;
+  std::size_t mission_count() const;
   const MissionResult& mission(MissionIndex index) const;
+  std::vector<MissionResult> missions() const;  // a copy of every row, by index
   // Every ground span meeting [from_min, to_min], sorted by place then time.
   std::vector<Reservation> reservations(Minutes from_min, Minutes to_min) const;
   std::vector<UavStatus> uavs(Minutes at_min) const;
@@ -80,6 +83,8 @@ class Dispatcher {
   std::uint32_t repair_rounds() const;     // rank protocol rounds so far
 
   void set_progress(ProgressCallback progress);
+  // Route searches so far: how many, and the time in the solver (for benchmarks).
+  const RouterStats& router_stats() const;
 
  private:
   struct State;
