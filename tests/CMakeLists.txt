@@ -17,6 +17,17 @@ add_executable(core_tests
 target_link_libraries(core_tests PRIVATE sunroute_core Catch2::Catch2 sunroute_warnings)
 catch_discover_tests(core_tests TEST_PREFIX "core: ")
 
+# Dispatch tests: the fleet dispatcher of core/dispatch on drawn maps and seeded synthetic days.
+add_executable(dispatch_tests
+  test_main.cpp
+  ascii_map.cpp
+  dispatch/fleet_fixtures.cpp
+  dispatch/test_dispatch.cpp
+  dispatch/test_fleet_days.cpp
+)
+target_link_libraries(dispatch_tests PRIVATE sunroute_core Catch2::Catch2 sunroute_warnings)
+catch_discover_tests(dispatch_tests TEST_PREFIX "dispatch: ")
+
 # Edge tests: JSON reading and writing, and the command line, without a process.
 add_executable(edge_tests
   test_main.cpp

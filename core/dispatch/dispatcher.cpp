@@ -61,17 +61,19 @@ struct Position {
   std::size_t stop = 0;  // grounded: the stop; flying: the stop it took off from
 };
 
+// A take-off at exactly t has not happened yet (a plan made at t may still change it); a landing
+// at exactly t has.
 Position position_at(const MissionResult& row, Minutes t) {
   const auto& out = row.outbound;
   const auto& in = row.inbound;
-  if (t < out.front().depart_min) return {Position::before, true, 0};
+  if (t <= out.front().depart_min) return {Position::before, true, 0};
   auto locate = [t](const std::vector<Stop>& stops, bool outbound, Position& found) -> bool {
     for (std::size_t k = 0; k + 1 < stops.size(); ++k) {
-      if (k > 0 && stops[k].arrive_min <= t && t < stops[k].depart_min) {
+      if (k > 0 && stops[k].arrive_min <= t && t <= stops[k].depart_min) {
         found = {Position::grounded, outbound, k};
         return true;
       }
-      if (stops[k].depart_min <= t && t < stops[k + 1].arrive_min) {
+      if (stops[k].depart_min < t && t < stops[k + 1].arrive_min) {
         found = {Position::flying, outbound, k};
         return true;
       }
@@ -80,7 +82,7 @@ Position position_at(const MissionResult& row, Minutes t) {
   };
   Position found;
   if (locate(out, true, found)) return found;
-  if (t < in.front().depart_min) return {Position::grounded, false, 0};
+  if (t <= in.front().depart_min) return {Position::grounded, false, 0};
   if (locate(in, false, found)) return found;
   return {Position::done, false, in.size() - 1};
 }
@@ -369,14 +371,25 @@ struct Dispatcher::State {
         return trip;
       }
       const Stop& last = out.stops.back();
-      Plan back = route(dest, store, last.arrive_min, last.energy_in, uav, mode, &slot.own_blocks);
+      const Minutes arrive = last.arrive_min;
+      Plan back = route(dest, store, arrive, last.energy_in, uav, mode, &slot.own_blocks);
+      const auto windows = stay_blocks(dest, uav, t, mode, slot.own_blocks);
       if (back.status != Status::ok) {
-        trip.reason = back.reason;
-        return trip;
+        // The return cannot leave before a window in which it may not be there begins: arrive
+        // after that window instead.
+        std::optional<TimeWindow> next;
+        for (const TimeWindow& w : windows)
+          if (w.to_min > arrive && (!next || w.from_min < next->from_min)) next = w;
+        if (!next) {
+          trip.reason = back.reason;
+          return trip;
+        }
+        blocks.push_back({dest, {arrive - settings.slot_margin_min, next->to_min}});
+        continue;
       }
-      const Minutes arrive = last.arrive_min, leave = back.stops.front().depart_min;
+      const Minutes leave = back.stops.front().depart_min;
       std::optional<TimeWindow> hit;
-      for (const TimeWindow& w : stay_blocks(dest, uav, t, mode, slot.own_blocks))
+      for (const TimeWindow& w : windows)
         if (w.meets(arrive, leave) && (!hit || w.from_min < hit->from_min)) hit = w;
       if (!hit) {
         trip.ok = true;
@@ -804,7 +817,7 @@ struct Dispatcher::State {
         const Stop& a = (*stops)[k];
         const Stop& b = (*stops)[k + 1];
         if (b.arrive_min <= now) continue;  // flown already
-        if (a.depart_min <= now) continue;  // in the air now: it lands first
+        if (a.depart_min < now) continue;   // in the air now: it lands first
         if (!window.meets(a.depart_min, b.arrive_min)) continue;
         const FleetPlace& pa = map.places[a.place];
         const FleetPlace& pb = map.places[b.place];

@@ -105,7 +105,9 @@ Plan Router::solve_on(const RouteRequest& request, const World& world, bool whol
                       const std::string& algorithm) const {
   Instance instance = base_;
   instance.start_min = request.start_min;
-  instance.start_energy = request.start_energy;
+  // The core takes start energies in (reserve, 1]; a UAV that landed with exactly the reserve
+  // (every "just enough" leg does) starts a hair above it.
+  instance.start_energy = std::clamp(request.start_energy, settings_.uav.reserve + 1e-9, 1.0);
   if (request.nop_max > 0) instance.heuristic.nop_max = request.nop_max;
 
   // The places of the search, and each one's index in it.
@@ -130,7 +132,7 @@ Plan Router::solve_on(const RouteRequest& request, const World& world, bool whol
   // out: it is on the ground there and leaves as its plan says.
   const Minutes from = request.start_min;
   auto block = [&](PlaceIndex fleet, const TimeWindow& window) {
-    if (window.to_min <= from) return;
+    if (window.to_min <= from || !(window.from_min < window.to_min)) return;
     if (fleet == request.source && window.meets(from, from)) return;
     instance.blocks.push_back({local[fleet], window});
   };
@@ -147,7 +149,7 @@ Plan Router::solve_on(const RouteRequest& request, const World& world, bool whol
         block(p, w);
     }
     for (const auto& [window, factor] : world.factors[p])
-      if (window.to_min > from)
+      if (window.to_min > from && window.from_min < window.to_min)
         instance.charge_factors.push_back({static_cast<PlaceIndex>(i), window, factor});
   }
   if (request.own_blocks)

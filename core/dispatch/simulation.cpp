@@ -185,14 +185,14 @@ SimulationResult simulate(const SimulationInput& input, const ProgressCallback& 
   if (input.update_regions) result.region_changes = dispatcher.update_regions(0);
 
   // Mission batches: per day at its 06:00, or per release time.
-  std::map<Minutes, std::vector<Mission>> batches;
-  for (const Mission& m : input.missions) {
-    const Minutes at = input.lookahead == Lookahead::day
-                           ? kDayMin * std::floor(m.release_min / kDayMin)
-                           : m.release_min;
-    batches[at].push_back(m);
+  std::map<Minutes, std::vector<std::size_t>> batches;  // positions in input.missions
+  for (std::size_t i = 0; i < input.missions.size(); ++i) {
+    const Minutes release = input.missions[i].release_min;
+    batches[input.lookahead == Lookahead::day ? kDayMin * std::floor(release / kDayMin) : release]
+        .push_back(i);
   }
-  std::vector<std::pair<Minutes, std::vector<Mission>>> batch_list(batches.begin(), batches.end());
+  std::vector<std::pair<Minutes, std::vector<std::size_t>>> batch_list(batches.begin(),
+                                                                       batches.end());
 
   std::priority_queue<Queued, std::vector<Queued>, std::greater<>> queue;
   std::uint64_t seq = 0;
@@ -274,12 +274,19 @@ SimulationResult simulate(const SimulationInput& input, const ProgressCallback& 
       }
       case Source::missions: {
         const auto& batch = batch_list[item.index].second;
-        const auto added = dispatcher.add_missions(batch, now);
+        std::vector<Mission> missions;
+        for (std::size_t i : batch)
+          missions.push_back(input.missions[i]);
+        const auto added = dispatcher.add_missions(missions, now);
         for (std::size_t k = 0; k < added.size(); ++k) {
           if (input_index.size() <= added[k]) input_index.resize(added[k] + 1);
-          input_index[added[k]] = position.at(&batch[k]);
-          SimEvent e{batch[k].release_min, EventKind::release,   added[k],
-                     std::nullopt,         batch[k].destination, ""};
+          input_index[added[k]] = batch[k];
+          SimEvent e{missions[k].release_min,
+                     EventKind::release,
+                     added[k],
+                     std::nullopt,
+                     missions[k].destination,
+                     ""};
           queue.push({e.t_min, 2, seq++, Source::plan, added[k], kAlways, e});
         }
         break;
