@@ -305,8 +305,10 @@ struct Dispatcher::State {
   // --- Route searches --------------------------------------------------------------------------
 
   Plan route(PlaceIndex from, PlaceIndex to, Minutes t, Energy energy, UavIndex uav,
-             const Mode& mode, const std::vector<PlaceBlock>* blocks) const {
+             const Mode& mode, const std::vector<PlaceBlock>* blocks,
+             bool free_source = false) const {
     RouteRequest request;
+    request.free_source = free_source;
     request.source = from;
     request.target = to;
     request.start_min = t;
@@ -347,14 +349,18 @@ struct Dispatcher::State {
   // is outside either search, so when it meets a window in which the UAV may not be there, the
   // outbound search is repeated with that window (stretched back by the stay) blocked at the
   // destination.
+  // The rank protocol's own blocks count only where the others' reservations are not honoured:
+  // where they are, the ledger says where the others are now.
   Trip plan_trip(MissionIndex m, UavIndex uav, PlaceIndex from, Minutes t, Energy energy,
-                 bool outbound, const Mode& mode) const {
+                 bool outbound, const Mode& mode, bool free_source = false) const {
     const Slot& slot = slots[m];
     const PlaceIndex dest = slot.mission.destination;
     const PlaceIndex store = home(uav);
+    static const std::vector<PlaceBlock> kNone;
+    const std::vector<PlaceBlock>& own = mode.honour_ledger ? kNone : slot.own_blocks;
     Trip trip;
     if (!outbound) {
-      Plan back = route(from, store, t, energy, uav, mode, &slot.own_blocks);
+      Plan back = route(from, store, t, energy, uav, mode, &own, free_source);
       if (back.status != Status::ok) {
         trip.reason = back.reason;
         return trip;
@@ -363,17 +369,17 @@ struct Dispatcher::State {
       trip.inbound = std::move(back.stops);
       return trip;
     }
-    std::vector<PlaceBlock> blocks = slot.own_blocks;
+    std::vector<PlaceBlock> blocks = own;
     for (int attempt = 0; attempt < 12; ++attempt) {
-      Plan out = route(from, dest, t, energy, uav, mode, &blocks);
+      Plan out = route(from, dest, t, energy, uav, mode, &blocks, free_source);
       if (out.status != Status::ok) {
         trip.reason = out.reason;
         return trip;
       }
       const Stop& last = out.stops.back();
       const Minutes arrive = last.arrive_min;
-      Plan back = route(dest, store, arrive, last.energy_in, uav, mode, &slot.own_blocks);
-      const auto windows = stay_blocks(dest, uav, t, mode, slot.own_blocks);
+      Plan back = route(dest, store, arrive, last.energy_in, uav, mode, &own);
+      const auto windows = stay_blocks(dest, uav, t, mode, own);
       if (back.status != Status::ok) {
         // The return cannot leave before a window in which it may not be there begins: arrive
         // after that window instead.
@@ -586,8 +592,15 @@ struct Dispatcher::State {
         break;
       }
     }
+    std::string note = detail;
     Trip trip = plan_trip(m, uav, from, t, energy, outbound, mode);
-    if (!trip.ok) return false;  // nothing better flies: the plan stands
+    if (!trip.ok && at.kind != Position::before) {
+      // On the ground there (or landing there next) and unable to leave before the place fills
+      // or closes: it stays until it can leave, and the others make room (settle()).
+      trip = plan_trip(m, uav, from, t, energy, outbound, mode, true);
+      note += "; it cannot leave " + map.places[from].id + " in time and stays until it can";
+    }
+    if (!trip.ok) return false;  // nothing flies: the plan stands
     auto stitch = [&](std::vector<Stop> kept, std::vector<Stop> fresh) {
       if (split && !fresh.empty()) fresh.front() = merged(*split, fresh.front(), now, router);
       kept.insert(kept.end(), fresh.begin(), fresh.end());
@@ -605,7 +618,7 @@ struct Dispatcher::State {
     Reroute record;
     record.at_min = now;
     record.reason = reason;
-    record.detail = detail;
+    record.detail = note;
     record.from_place = from;
     record.from_min = t;
     record.from_energy = energy;
@@ -712,67 +725,103 @@ struct Dispatcher::State {
   }
 
   bool still_over(PlaceIndex p, Minutes t) const {
-    const auto over = ledger.first_overfull(p, map.places[p].capacity);
+    const auto over = ledger.first_overfull(p, map.places[p].capacity, t);
     if (!over) return false;
     return over->at_min <= t + 1e-9 && t <= over->until_min + 1e-9;
   }
 
-  // Section 6.1's protocol, steps 2 to 6, in rounds until no place is over capacity.
+  // Section 6.1's protocol, steps 2 to 6, in rounds until no place is over capacity from `now`
+  // on (what has happened cannot be re-planned, and was within capacity when it was planned).
   void repair(Minutes now) {
     const Mode mode = planning_mode(false);
-    std::uint32_t rounds = 0;
-    for (; rounds < settings.max_repair_rounds; ++rounds) {
+    for (std::uint32_t rounds = 0; rounds < settings.max_repair_rounds; ++rounds) {
       std::vector<PlaceIndex> crowded;
       for (PlaceIndex p = 0; p < map.places.size(); ++p)
-        if (ledger.first_overfull(p, map.places[p].capacity)) crowded.push_back(p);
+        if (ledger.first_overfull(p, map.places[p].capacity, now)) crowded.push_back(p);
       if (crowded.empty()) break;
       ++repair_rounds;
       report("repair", rounds + 1, settings.max_repair_rounds, now);
+      bool moved = false;
       for (PlaceIndex p : crowded)
-        repair_place(p, now, mode);
+        moved = repair_place(p, now, mode) || moved;
+      if (!moved) break;  // the same conflicts again: left to the fall-back
     }
-    // What the rounds did not settle: the lower-ranked missions of each conflict are planned
-    // again against every reservation, which cannot conflict.
-    for (PlaceIndex p = 0; p < map.places.size(); ++p) {
-      for (int guard = 0; guard < 1000; ++guard) {
-        const auto over = ledger.first_overfull(p, map.places[p].capacity);
-        if (!over) break;
-        auto present = movable(over->present, now);
-        if (present.size() <= map.places[p].capacity) break;
-        const MissionIndex j = present.back();
-        std::ostringstream why;
-        why << map.places[p].id << " over capacity at minute " << over->at_min
-            << " after the repair rounds";
-        if (!replan(j, now, planning_mode(true), RerouteReason::capacity, why.str())) break;
-      }
-    }
+    settle(now);
   }
 
-  // The missions of `present` whose plans may still change at `now`, highest rank first.
-  std::vector<MissionIndex> movable(std::vector<MissionIndex> present, Minutes now) const {
-    std::sort(present.begin(), present.end(),
-              [this](MissionIndex a, MissionIndex b) { return before_in_rank(a, b); });
-    (void)now;
+  // Every place over capacity from `now` on: the lower-ranked missions of each conflict that
+  // can still move are planned again against every reservation, which cannot conflict. Returns
+  // the missions re-planned.
+  std::vector<MissionIndex> settle(Minutes now) {
+    std::vector<MissionIndex> moved_missions;
+    for (PlaceIndex p = 0; p < map.places.size(); ++p) {
+      for (int guard = 0; guard < 1000; ++guard) {
+        const auto over = ledger.first_overfull(p, map.places[p].capacity, now);
+        if (!over) break;
+        const auto order = keep_order(p, over->present, now);
+        if (order.size() <= map.places[p].capacity) break;
+        std::ostringstream why;
+        why << map.places[p].id << " over capacity at minute " << over->at_min;
+        bool moved = false;
+        for (std::size_t i = order.size(); i-- > map.places[p].capacity && !moved;) {
+          if (pinned_at(order[i], p, now)) continue;
+          moved = replan(order[i], now, planning_mode(true), RerouteReason::capacity, why.str());
+          if (moved) moved_missions.push_back(order[i]);
+        }
+        if (!moved) break;
+      }
+    }
+    return moved_missions;
+  }
+
+  // True when mission m's UAV is on the ground at p at `now`, or in the air to it: it will be
+  // there whatever a new plan says.
+  bool pinned_at(MissionIndex m, PlaceIndex p, Minutes now) const {
+    const MissionResult& row = slots[m].row;
+    const Position at = position_at(row, now);
+    const auto& stops = at.outbound ? row.outbound : row.inbound;
+    if (at.kind == Position::grounded) return stops[at.stop].place == p;
+    if (at.kind == Position::flying) return stops[at.stop + 1].place == p;
+    return false;
+  }
+
+  // The missions of a conflict in the order they keep their slots: those pinned there first,
+  // then by rank.
+  std::vector<MissionIndex> keep_order(PlaceIndex p, std::vector<MissionIndex> present,
+                                       Minutes now) const {
+    std::sort(present.begin(), present.end(), [&](MissionIndex a, MissionIndex b) {
+      const bool pa = pinned_at(a, p, now), pb = pinned_at(b, p, now);
+      if (pa != pb) return pa;
+      return before_in_rank(a, b);
+    });
     return present;
   }
 
-  void repair_place(PlaceIndex p, Minutes now, const Mode& mode) {
+  // Returns true when some mission was re-planned.
+  bool repair_place(PlaceIndex p, Minutes now, const Mode& mode) {
     const std::uint32_t capacity = map.places[p].capacity;
+    bool any = false;
     for (std::size_t guard = 0; guard < 4 * slots.size() + 16; ++guard) {
-      const auto over = ledger.first_overfull(p, capacity);
-      if (!over) return;
-      const auto present = movable(over->present, now);
+      const auto over = ledger.first_overfull(p, capacity, now);
+      if (!over) return any;
+      const auto present = keep_order(p, over->present, now);
       bool moved = false;
       // Keep the C highest; move the others, higher rank first, while still over capacity.
       for (std::size_t i = capacity; i < present.size(); ++i) {
         if (!still_over(p, over->at_min)) break;
         const MissionIndex j = present[i];
         Slot& slot = slots[j];
-        if (!slot.placed) continue;
+        if (!slot.placed || pinned_at(j, p, now)) continue;
         std::vector<TimeWindow> full;
         ledger.full_windows(p, capacity, slot.row.uav, -kInf, settings.slot_margin_min, full);
-        for (const TimeWindow& w : full)
-          slot.own_blocks.push_back({p, w});
+        for (const TimeWindow& w : full) {
+          const bool known =
+              std::any_of(slot.own_blocks.begin(), slot.own_blocks.end(), [&](const PlaceBlock& b) {
+                return b.place == p && b.window.from_min == w.from_min &&
+                       b.window.to_min == w.to_min;
+              });
+          if (!known) slot.own_blocks.push_back({p, w});
+        }
         std::ostringstream why;
         why << map.places[p].id << " over capacity at minute " << over->at_min;
         const std::uint32_t day = slot.day;
@@ -781,8 +830,10 @@ struct Dispatcher::State {
         moved = true;
         if (!started && day_of(slot.row.departure_min) > day) delay(j, now, mode);
       }
-      if (!moved) return;  // nothing can move: left to the fall-back after the rounds
+      if (!moved) return any;  // nothing can move: left to the fall-back after the rounds
+      any = true;
     }
+    return any;
   }
 
   // Nothing fitted on the mission's day: it moves to the next day, dispatched afresh (Section 6.1
@@ -849,6 +900,8 @@ struct Dispatcher::State {
       if (replan(order[i], now, mode, reason, detail)) changed.push_back(order[i]);
       report("reroute", i + 1, order.size(), now);
     }
+    for (MissionIndex m : settle(now))
+      changed.push_back(m);
     changed.insert(changed.end(), bumped_.begin(), bumped_.end());
     std::sort(changed.begin(), changed.end());
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());

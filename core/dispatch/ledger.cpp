@@ -91,12 +91,15 @@ void Ledger::full_windows(PlaceIndex place, std::uint32_t capacity, UavIndex uav
     if (s.to + margin >= from_min) out.push_back({s.from - margin, s.to + margin});
 }
 
-std::optional<Overfull> Ledger::first_overfull(PlaceIndex place, std::uint32_t capacity) const {
+std::optional<Overfull> Ledger::first_overfull(PlaceIndex place, std::uint32_t capacity,
+                                               Minutes from_min) const {
   const auto& entries = places_[place];
   if (entries.size() <= capacity) return std::nullopt;
   const auto over = stretches(merged_by_uav(entries, kNoUav), capacity + 1);
-  if (over.empty()) return std::nullopt;
-  Overfull found{over.front().from, over.front().to, {}};
+  const auto first = std::find_if(over.begin(), over.end(),
+                                  [from_min](const Span& s) { return s.to >= from_min; });
+  if (first == over.end()) return std::nullopt;
+  Overfull found{std::max(first->from, from_min), first->to, {}};
   for (const LedgerEntry& e : entries)
     if (e.from_min <= found.at_min && found.at_min <= e.to_min) found.present.push_back(e.mission);
   std::sort(found.present.begin(), found.present.end());

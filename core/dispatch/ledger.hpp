@@ -37,8 +37,10 @@ class Ledger {
   // windows [start - margin, end + margin).
   void full_windows(PlaceIndex place, std::uint32_t capacity, UavIndex uav, Minutes from_min,
                     Minutes margin, std::vector<TimeWindow>& out) const;
-  // The earliest moment `place` holds more than `capacity` UAVs, or nothing.
-  std::optional<Overfull> first_overfull(PlaceIndex place, std::uint32_t capacity) const;
+  // The earliest moment at or after `from_min` at which `place` holds more than `capacity` UAVs,
+  // or nothing.
+  std::optional<Overfull> first_overfull(PlaceIndex place, std::uint32_t capacity,
+                                         Minutes from_min) const;
 
  private:
   std::vector<std::vector<LedgerEntry>> places_;

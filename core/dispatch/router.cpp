@@ -109,6 +109,9 @@ Plan Router::solve_on(const RouteRequest& request, const World& world, bool whol
   // (every "just enough" leg does) starts a hair above it.
   instance.start_energy = std::clamp(request.start_energy, settings_.uav.reserve + 1e-9, 1.0);
   if (request.nop_max > 0) instance.heuristic.nop_max = request.nop_max;
+  // Algorithm 4's path DFS is exponential without Assumption 3.2.1 (legs only forward along the
+  // source-target axis, as in the paper's experiments); with it, it stays small.
+  instance.monotone = algorithm == "heuristic";
 
   // The places of the search, and each one's index in it.
   const Km leg = distance(request.source, request.target);
@@ -133,7 +136,7 @@ Plan Router::solve_on(const RouteRequest& request, const World& world, bool whol
   const Minutes from = request.start_min;
   auto block = [&](PlaceIndex fleet, const TimeWindow& window) {
     if (window.to_min <= from || !(window.from_min < window.to_min)) return;
-    if (fleet == request.source && window.meets(from, from)) return;
+    if (fleet == request.source && (request.free_source || window.meets(from, from))) return;
     instance.blocks.push_back({local[fleet], window});
   };
   std::vector<TimeWindow> windows;

@@ -39,6 +39,9 @@ struct RouteRequest {
   // The UAV's own store: it always has room there, whatever visitors reserved.
   PlaceIndex home = static_cast<PlaceIndex>(-1);
   bool fallback_to_exact = true;  // a heuristic that finds nothing is followed by exact
+  // The UAV is on the ground at the source (or lands there next) and cannot leave in time for a
+  // block there: no block at the source applies, it leaves when it can.
+  bool free_source = false;
 };
 
 struct RouterStats {
