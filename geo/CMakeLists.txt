@@ -17,6 +17,8 @@ add_library(sunroute_geo STATIC
   export.cpp
   geojson_writer.cpp
   layers.cpp
+  fleet.cpp
+  missions.cpp
 )
 target_include_directories(sunroute_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sunroute_geo PUBLIC sunroute_core

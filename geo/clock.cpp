@@ -1,8 +1,10 @@
 #include "geo/clock.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 // date.h's parse() leaves a local uninitialised on paths GCC 12 cannot rule out, and the
@@ -94,6 +96,19 @@ std::string format_iso8601_utc(UtcSeconds time) {
                 static_cast<int>(clock.hours().count()), static_cast<int>(clock.minutes().count()),
                 static_cast<int>(clock.seconds().count()));
   return text;
+}
+
+std::string format_iso8601_local(UtcSeconds time, const std::string& time_zone) {
+  const auto whole = date::sys_seconds(std::chrono::seconds(std::llround(time)));
+  const auto* tz = zone(time_zone);
+  const auto offset = std::chrono::duration_cast<std::chrono::minutes>(tz->get_info(whole).offset);
+  const auto local = tz->to_local(whole);
+  // Offsets are within +-18 h, so the two numbers have two digits each.
+  const int minutes = static_cast<int>(std::clamp<long long>(offset.count(), -1080, 1080));
+  char suffix[16];
+  std::snprintf(suffix, sizeof suffix, "%c%02d:%02d", minutes < 0 ? '-' : '+',
+                std::abs(minutes) / 60, std::abs(minutes) % 60);
+  return date::format("%FT%T", local) + suffix;
 }
 
 CoreClock core_clock_for(UtcSeconds departure, const std::string& time_zone) {

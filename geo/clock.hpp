@@ -20,6 +20,10 @@ UtcSeconds parse_iso8601(std::string_view text, const std::string& time_zone);
 // "2026-06-21T16:30:00Z", to the whole second (the core's minutes carry no more precision).
 std::string format_iso8601_utc(UtcSeconds time);
 
+// "2026-06-21T09:30:00-07:00": the local time in `time_zone` with its offset, to the whole
+// second (for files people read, such as mission files). Throws like check_time_zone.
+std::string format_iso8601_local(UtcSeconds time, const std::string& time_zone);
+
 // The core's clock for a trip that departs at `departure` in `time_zone`: day 0 is the local
 // day of (departure - 6 h), so that a departure before 06:00 lies in the night of day 0.
 struct CoreClock {

@@ -13,6 +13,7 @@ add_library(sunroute_io STATIC
   io/route_export.cpp
   io/solve.cpp
   io/map_json.cpp
+  io/fleet_json.cpp
 )
 target_link_libraries(sunroute_io PUBLIC sunroute_core sunroute_geo nlohmann_json::nlohmann_json
                       PRIVATE sunroute_warnings)
@@ -71,6 +72,8 @@ add_library(sunroute_cli STATIC
   cli/gis_commands.cpp
   cli/bench_city.cpp
   cli/serve_command.cpp
+  cli/fleet_settings.cpp
+  cli/fleet_commands.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(sunroute_cli PUBLIC sunroute_io sunroute_api Boost::program_options

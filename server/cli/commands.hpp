@@ -32,6 +32,14 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
 // `sunroute export --map FILE... [--layer NAME] --format F -o FILE`
 int export_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+// `sunroute missions --map FILE --count N --seed S [--date D] --out FILE`: a generated day.
+int missions_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+// `sunroute simulate --map FILE --missions FILE [--weather FILE] [--out DIR] ...`: a day of
+// fleet dispatch as a discrete-event simulation (docs/FLEET.md). Exit status 1 if the final
+// plans break a capacity (a bug).
+int simulate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 // `sunroute serve [--db FILE] [--host H] [--port P] [--threads N]`: the HTTP API until a signal.
 int serve_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 

@@ -16,6 +16,8 @@ constexpr const char* kUsage =
     "  import  check and summarise a GIS dataset (sunroute import --help)\n"
     "  route   plan a delivery on a GIS map and export it (sunroute route --help)\n"
     "  export  export a map's layers, with service regions (sunroute export --help)\n"
+    "  missions  generate a day of deliveries for a map (sunroute missions --help)\n"
+    "  simulate  simulate a day of fleet dispatch (sunroute simulate --help)\n"
     "  serve   the HTTP API and map page (sunroute serve --help)\n";
 
 }  // namespace
@@ -34,6 +36,8 @@ int main_command(const std::vector<std::string>& args, std::istream& in, std::os
   if (command == "import") return import_command(rest, out, err);
   if (command == "route") return route_command(rest, out, err);
   if (command == "export") return export_command(rest, out, err);
+  if (command == "missions") return missions_command(rest, out, err);
+  if (command == "simulate") return simulate_command(rest, out, err);
   if (command == "serve") return serve_command(rest, out, err);
   if (command == "--help" || command == "-h" || command == "help") {
     out << kUsage;

@@ -7,6 +7,7 @@
 #include <boost/program_options.hpp>
 
 #include "geo/geo_error.hpp"
+#include "geo/import.hpp"
 #include "server/io/errors.hpp"
 #include "server/io/instance_json.hpp"
 #include "server/io/route_export.hpp"
@@ -18,6 +19,19 @@ namespace sunroute::cli {
 boost::program_options::variables_map parse_options(
     const std::vector<std::string>& args,
     const boost::program_options::options_description& options);
+
+// The import options every GIS command takes (--mapping, --default-rho, --time-zone,
+// --source-crs, --reject-invalid, --epsg), and what they say.
+boost::program_options::options_description import_options();
+geo::ImportOptions read_import_options(const boost::program_options::variables_map& values);
+
+// Writes `bytes` to `path` through a temporary file and a rename, so that a failed run never
+// leaves a half-written file; "-" or "" is standard output.
+void write_output(const std::string& path, const std::string& bytes, std::ostream& out);
+
+// The files of a repeatable option (--map a.gpkg --map b.geojson); at least one.
+std::vector<std::string> files_of(const boost::program_options::variables_map& values,
+                                  const char* key);
 
 // Runs a command body, turning the errors of the input and GIS layers into one JSON line on
 // `err` and exit status 2 (the command line's edge: nothing deeper catches them).

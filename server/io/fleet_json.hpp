@@ -1,0 +1,92 @@
+#pragma once
+// Fleet dispatch in files and JSON (docs/FLEET.md): mission files (CSV, JSON Lines), weather
+// reports (GeoJSON), the per-mission rows and totals of a day, and the fleet's own snapshot that
+// the server persists. Reading checks syntax (fields, types) before meaning (times, ranges), and
+// every error names where it is: "missions.csv, line 4, field release" in a file, a JSON pointer
+// ("/missions/3/release") in a request body.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/dispatch/fleet.hpp"
+#include "geo/fleet.hpp"
+#include "server/io/errors.hpp"
+
+namespace sunroute::io {
+
+// Where a value is: in a request body (`pointer` is a JSON pointer to the object) or in a file
+// (`file` names the file and `pointer` is "line 4" or "feature 2").
+struct Where {
+  std::string file;     // "" for a request body
+  std::string pointer;  // "/missions/3", "line 4", "feature 2" or ""
+  // The location of `field` of that object, for InputError's pointer.
+  std::string at(const std::string& field) const;
+  // The object's own location (no field).
+  std::string here() const;
+};
+
+// ---- Missions -------------------------------------------------------------------------------
+// A mission object: {"id": "M1", "to": "P0250" | [lon, lat], "release": ISO 8601, "weight": 1,
+// "store": "S01"}; "to" and "release" are required, "id" when `id_required`.
+void check_mission_syntax(const nlohmann::json& mission, const Where& where, bool id_required);
+// Reads a mission whose syntax was checked; a release without an offset is local time in
+// `time_zone`. Throws InputError(invalid_value) for a bad time, weight or position.
+geo::MissionSpec read_mission(const nlohmann::json& mission, const Where& where,
+                              const std::string& time_zone);
+
+// A mission file by its extension: .csv (a header row; columns id, to, lon, lat, release,
+// weight, store), .jsonl or .ndjson (one mission object per line), .json (an array of mission
+// objects, or {"missions": [...]}). Ids are required and unique. Throws InputError(io_error)
+// when it cannot be read, invalid_data naming file, line and field otherwise.
+std::vector<geo::MissionSpec> read_mission_file(const std::string& path,
+                                                const std::string& time_zone);
+// The same, from text already read, with `name` for messages (a file name with its extension).
+std::vector<geo::MissionSpec> read_missions(const std::string& text, const std::string& name,
+                                            const std::string& time_zone);
+// A mission file's bytes: CSV with a header, or JSON Lines; times in local time with the
+// offset.
+std::string write_missions_csv(const std::vector<geo::MissionSpec>& missions,
+                               const std::string& time_zone);
+std::string write_missions_jsonl(const std::vector<geo::MissionSpec>& missions,
+                                 const std::string& time_zone);
+
+// ---- Weather --------------------------------------------------------------------------------
+// A GeoJSON Feature or FeatureCollection of Polygons or MultiPolygons (lon, lat) whose properties
+// are kind (cloud, rain or wind), from, to (ISO 8601), optionally arrival (ISO 8601; without it
+// the area's arrival is left empty for the caller to fill), factor (cloud only, in [0, 1],
+// required for it) and id (else "W1", "W2", ... by position). Syntax first, then meaning.
+std::vector<geo::WeatherArea> read_weather(const nlohmann::json& document, const Where& where,
+                                           const std::string& time_zone);
+std::vector<geo::WeatherArea> read_weather_file(const std::string& path,
+                                                const std::string& time_zone);
+nlohmann::ordered_json weather_json(const geo::WeatherArea& area);  // a GeoJSON Feature
+
+// ---- Results --------------------------------------------------------------------------------
+// One mission's row: its times in UTC, durations in minutes, the reroutes and the stops of the
+// outbound and return flights (place, position, arrive, depart, charge, wait, battery; arrive_min
+// and depart_min on the fleet's clock, exact). `uav_ids[u]` names UAV u.
+nlohmann::ordered_json mission_row_json(const geo::FleetGeoMap& map,
+                                        const dispatch::MissionResult& row,
+                                        const std::vector<std::string>& uav_ids);
+// Every row as CSV, one line per mission (docs/FLEET.md lists the columns).
+std::string mission_rows_csv(const geo::FleetGeoMap& map,
+                             const std::vector<dispatch::MissionResult>& rows,
+                             const std::vector<std::string>& uav_ids);
+// The totals of a day: Equation 7's total mission time, mean and 95th percentile delivery time,
+// missions delayed, the most UAVs at once per place (places that held any), UAV utilisation.
+nlohmann::ordered_json totals_json(const geo::FleetGeoMap& map, const dispatch::Totals& totals);
+
+// ---- The fleet's own state (what the server persists to replay it) -------------------------
+nlohmann::ordered_json settings_json(const dispatch::RoutingSettings& settings);
+dispatch::RoutingSettings read_settings_json(const nlohmann::json& json);
+nlohmann::ordered_json fleet_map_json(const geo::FleetGeoMap& map);
+geo::FleetGeoMap read_fleet_map_json(const nlohmann::json& json);
+nlohmann::ordered_json core_mission_json(const dispatch::Mission& mission);
+dispatch::Mission read_core_mission_json(const nlohmann::json& json);
+nlohmann::ordered_json core_weather_json(const dispatch::WeatherReport& report);
+dispatch::WeatherReport read_core_weather_json(const nlohmann::json& json);
+nlohmann::ordered_json core_closure_json(const dispatch::ClosureReport& report);
+dispatch::ClosureReport read_core_closure_json(const nlohmann::json& json);
+
+}  // namespace sunroute::io
