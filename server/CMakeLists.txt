@@ -26,6 +26,10 @@ add_library(sunroute_api STATIC
   api/api.cpp
   api/ogcapi.cpp
   api/openapi.cpp
+  api/json_body.cpp
+  api/fleet_service.cpp
+  api/simulations.cpp
+  api/fleet_api.cpp
 )
 target_link_libraries(sunroute_api PUBLIC sunroute_io sunroute_store sunroute_http
                       PRIVATE sunroute_warnings)

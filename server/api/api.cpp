@@ -14,6 +14,8 @@
 #include "geo/import.hpp"
 #include "geo/layers.hpp"
 #include "geo/route.hpp"
+#include "server/api/fleet_api.hpp"
+#include "server/api/json_body.hpp"
 #include "server/api/ogcapi.hpp"
 #include "server/api/openapi.hpp"
 #include "server/api/route_request.hpp"
@@ -38,21 +40,6 @@ std::int64_t id_of(const Call& call, const std::string& name) {
   if (error != std::errc() || end != text.data() + text.size() || id <= 0)
     fail(ProblemCode::NotFound, 404, "no " + name + " \"" + text + "\"");
   return id;
-}
-
-// A JSON request body. It must say it is JSON: a browser sends text/plain or form bodies from
-// any page without a CORS preflight, so accepting them would let any web page write here.
-json json_body(const Call& call) {
-  std::string type(to_std(call.request[http::field::content_type]));
-  type = type.substr(0, type.find(';'));
-  for (char& c : type)
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const bool is_json = type == "application/json" ||
-                       (type.size() > 5 && type.compare(type.size() - 5, 5, "+json") == 0);
-  if (!is_json)
-    fail(ProblemCode::Unsupported, 415,
-         "send the body as Content-Type: application/json (got \"" + type + "\")");
-  return io::parse_json(call.request.body());
 }
 
 // The store's and the GIS layer's errors, as the API answers them.
@@ -193,11 +180,18 @@ Api::Api(store::Database& database, ApiConfig config)
   add(verb::post, "/api/v1/maps/{map}/routes/compare",
       [this](const Call& c) { return compare_routes(c); });
   add(verb::get, "/api/v1/routes/{route}", [this](const Call& c) { return get_route(c); });
+  fleet_ = std::make_unique<FleetApi>(
+      database_, [this](std::int64_t id) { return routing_map(id); }, config_.fleet);
+  fleet_->add_routes([this](http::verb method, const std::string& pattern, RouteHandler handler) {
+    add(method, pattern, std::move(handler));
+  });
   add_ogcapi_routes(router_, database_);
   router_.internal_errors = [](const std::string& message) {
     std::cerr << ordered_json{{"level", "error"}, {"message", message}}.dump() << "\n";
   };
 }
+
+Api::~Api() = default;
 
 void Api::add(http::verb method, const std::string& pattern, RouteHandler handler) {
   router_.add(method, pattern, [handler = std::move(handler)](const Call& call) {

@@ -13,6 +13,7 @@
 
 #include "geo/geo_map.hpp"
 #include "geo/route.hpp"
+#include "server/api/fleet_service.hpp"
 #include "server/api/router.hpp"
 #include "server/http/metrics.hpp"
 #include "server/store/database.hpp"
@@ -25,7 +26,10 @@ struct ApiConfig {
   std::size_t max_places = 20'000;    // routing work: larger instances answer 413 TooBig
   double max_time_limit_ms = 20'000;  // caps a solve's params.time_limit_ms
   std::string static_dir;             // the web page (web/static); "" = none
+  FleetConfig fleet;                  // fleet dispatch: settings of new fleets, bounds
 };
+
+class FleetApi;
 
 class Api {
  public:
@@ -40,6 +44,8 @@ class Api {
   void observe(const Request& request, const Response& response,
                std::chrono::microseconds duration) const;
   const Router& router() const { return router_; }
+  FleetApi& fleet() const { return *fleet_; }
+  ~Api();
 
  private:
   void add(http::verb method, const std::string& pattern, RouteHandler handler);
@@ -72,6 +78,7 @@ class Api {
   };
   mutable std::mutex cache_mutex_;
   mutable std::map<std::int64_t, CachedMap> cache_;
+  std::unique_ptr<FleetApi> fleet_;  // last: its simulation worker uses the cache
 };
 
 }  // namespace sunroute::api

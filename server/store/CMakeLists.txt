@@ -8,6 +8,7 @@ add_library(sunroute_store STATIC
   wkb.cpp
   schema.cpp
   database.cpp
+  fleet_store.cpp
 )
 # The store uses geo/geo_map.hpp only, a header without GDAL: the include path is enough, and
 # the store does not pull GDAL into what links it.

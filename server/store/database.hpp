@@ -65,6 +65,126 @@ struct PlacePatch {
   std::optional<std::vector<geo::ClosedInterval>> closed;  // replaces the whole list
 };
 
+// ---- Fleet dispatch (issue 7). Missions, events and reservations name the dispatcher's own
+// indices (mission_index, uav_index); the store turns them into its ids. docs/STORE.md. ----
+
+struct FleetInfo {
+  std::int64_t map_id = 0;
+  std::int64_t map_version = 0;  // the map's version the fleet was made from
+  std::string snapshot_json;
+  double clock_utc_s = 0;
+  std::int64_t inputs = 0;  // length of the input log
+};
+
+struct FleetInput {
+  std::int64_t seq = 0;
+  std::string kind;  // missions, weather, closure
+  double now_min = 0;
+  std::string payload_json;
+};
+
+struct UavRecord {
+  std::int64_t id = 0;  // the store's (0 when writing)
+  std::int64_t uav_index = 0;
+  std::string store_id;
+  std::string name;
+};
+
+struct MissionRecord {
+  std::int64_t id = 0;  // the store's; when writing, 0 for a new mission (else it is updated)
+  std::int64_t mission_index = 0;
+  std::string client_ref;                 // "" when writing: "m<id>" is made up
+  std::string dest_place_id;              // or "" for a point
+  std::optional<geo::LonLat> dest_point;  // a point destination
+  double release_utc_s = 0;
+  double weight = 1;
+  std::string fixed_store_id;  // "" = none
+  std::string status;          // planned, undeliverable
+  std::string store_id;        // "" until planned
+  std::optional<std::int64_t> uav_index;
+  std::string uav_name;  // read only
+  std::optional<double> departure_utc_s, delivery_utc_s, return_utc_s;
+  std::string plan_json;
+  std::int64_t created_utc_s = 0, updated_utc_s = 0;  // read only
+};
+
+struct MissionEvent {
+  std::int64_t mission_index = 0;  // when writing
+  std::int64_t seq = 0;            // read only
+  double at_utc_s = 0;
+  std::string kind;  // created, planned, rerouted, delayed, undeliverable, replanned
+  std::string reason;
+  std::string detail;
+  std::string plan_json;  // "" = none
+};
+
+struct ReservationRecord {
+  std::string place_id;
+  std::int64_t mission_index = 0;  // writing; reading: the mission's id in mission_id
+  std::int64_t uav_index = 0;
+  double from_utc_s = 0, to_utc_s = 0;
+  // read only
+  std::int64_t mission_id = 0;
+  std::string mission_ref;
+  std::string uav_name;
+};
+
+struct WeatherRecord {
+  std::int64_t id = 0;  // the store's
+  std::string client_ref;
+  std::string kind;              // cloud, rain, wind
+  std::optional<double> factor;  // cloud only
+  double from_utc_s = 0, to_utc_s = 0, arrival_utc_s = 0;
+  std::vector<geo::Polygon> area;                     // lon/lat
+  std::vector<std::int64_t> changed_mission_indices;  // writing
+  std::string changed_json;                           // reading: the missions' ids, as JSON
+  std::int64_t received_utc_s = 0;                    // read only
+};
+
+// Everything one dispatcher call changed, committed in one transaction with the call itself
+// appended to the fleet's input log.
+struct FleetWrite {
+  std::int64_t map_id = 0;
+  // The first write of a map's fleet makes it: from this map version, with these UAVs.
+  std::optional<std::int64_t> create_from_version;
+  std::vector<UavRecord> uavs;
+  std::int64_t expected_inputs = 0;  // the log's length before this write: else conflict
+  std::string snapshot_json;         // the fleet's snapshot after the call ("" = unchanged)
+  double clock_utc_s = 0;
+  FleetInput input;                     // seq is expected_inputs
+  std::vector<MissionRecord> missions;  // new (id 0) or changed (their id)
+  std::vector<MissionEvent> events;     // appended to each mission's history
+  // The missions whose reservations are replaced by those of `reservations` that name them.
+  std::vector<std::int64_t> replace_reservations_of;
+  std::vector<ReservationRecord> reservations;
+  std::vector<WeatherRecord> weather;  // new reports
+};
+
+struct FleetWritten {
+  std::vector<std::int64_t> mission_ids;  // per FleetWrite::missions
+  std::vector<std::int64_t> weather_ids;  // per FleetWrite::weather
+};
+
+struct StoredMission {
+  std::int64_t map_id = 0;
+  MissionRecord mission;
+  std::vector<MissionEvent> history;  // by seq
+};
+
+struct SimulationRecord {
+  std::int64_t id = 0;
+  std::int64_t map_id = 0;
+  std::string state;  // queued, running, done, failed
+  std::string request_json;
+  std::string progress_json;
+  std::string result_json;  // "" until done
+  std::string geojson;
+  std::string csv;
+  std::string error;
+  std::int64_t created_utc_s = 0;
+  std::optional<std::int64_t> started_utc_s, finished_utc_s;
+};
+
 // One connection's settings as SQLite reports them (for /health details and tests).
 struct ConnectionSettings {
   std::string journal_mode;  // "wal"
@@ -104,6 +224,34 @@ class Database {
                             const std::string& geojson, const std::string& totals_json);
   std::optional<StoredRoute> load_route(std::int64_t id) const;
   std::vector<RouteInfo> list_routes(std::int64_t map_id) const;  // by id; empty if no map
+
+  // Fleets. write_fleet throws StoreError(not_found) for an unknown map, conflict when the
+  // fleet's log is not `expected_inputs` long (another writer got there first) or a
+  // client_ref repeats, invalid for a value out of range; nothing is stored then.
+  FleetWritten write_fleet(const FleetWrite& write);
+  std::optional<FleetInfo> fleet(std::int64_t map_id) const;
+  std::vector<FleetInput> fleet_inputs(std::int64_t map_id) const;  // by seq
+  std::vector<UavRecord> fleet_uavs(std::int64_t map_id) const;     // by uav_index
+  // A mission by the store's id, with its history.
+  std::optional<StoredMission> load_mission(std::int64_t id) const;
+  // A map's missions by mission_index, without history: `limit` from `offset`.
+  std::vector<MissionRecord> list_missions(std::int64_t map_id, std::int64_t limit = -1,
+                                           std::int64_t offset = 0) const;
+  std::int64_t count_missions(std::int64_t map_id) const;
+  // The planned missions whose [departure, return] meets [from, to], by UAV then departure.
+  std::vector<MissionRecord> active_missions(std::int64_t map_id, double from_utc_s,
+                                             double to_utc_s) const;
+  // Ground spans meeting [from, to], by place then time.
+  std::vector<ReservationRecord> reservations(std::int64_t map_id, double from_utc_s,
+                                              double to_utc_s) const;
+  std::vector<WeatherRecord> weather_reports(std::int64_t map_id) const;  // by id
+
+  // Simulations (run apart from fleets). update_simulation changes the given fields.
+  std::int64_t insert_simulation(std::int64_t map_id, const std::string& request_json);
+  void update_simulation(const SimulationRecord& record);
+  std::optional<SimulationRecord> load_simulation(std::int64_t id, bool with_result = true) const;
+  // Queued and running ones, oldest first (to run again after a restart).
+  std::vector<SimulationRecord> unfinished_simulations() const;
 
   // A trivial query on a reader connection: false (never a throw) if it fails.
   bool healthy() const;

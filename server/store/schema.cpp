@@ -183,9 +183,154 @@ CREATE TABLE weather_reports (
 CREATE INDEX weather_by_map ON weather_reports (map_id, from_utc_s);
 )sql";
 
+// The fleet as the dispatcher (core/dispatch) persists it (issue 7). The v2 fleet tables had no
+// writer (no code ever inserted into them), so they are replaced by tables that fit: a fleet per
+// map with its snapshot (the map in km on the fleet's clock, the settings) and the log of every
+// call made to its dispatcher, replayed in order at start-up; the missions with their plans and
+// history, the reservations and the weather reports as they came out of those calls, so that
+// reads answer from here. Simulations run apart from the fleets and keep their results.
+constexpr const char* kDispatch = R"sql(
+DROP TABLE reservations;
+DROP TABLE mission_events;
+DROP TABLE missions;
+DROP TABLE uavs;
+DROP TABLE weather_reports;
+
+CREATE TABLE fleets (
+  map_id        INTEGER PRIMARY KEY REFERENCES maps (id) ON DELETE CASCADE,
+  map_version   INTEGER NOT NULL,  -- maps.version when the fleet began (its snapshot's source)
+  snapshot_json TEXT    NOT NULL,  -- places in km, stores, regions, clock, settings
+  clock_utc_s   REAL    NOT NULL,  -- the fleet's clock: the latest instant any write was at
+  created_utc_s INTEGER NOT NULL,
+  updated_utc_s INTEGER NOT NULL
+) STRICT;
+
+-- Every call made to a fleet's dispatcher, in order; replaying them rebuilds its state.
+CREATE TABLE fleet_inputs (
+  map_id        INTEGER NOT NULL REFERENCES fleets (map_id) ON DELETE CASCADE,
+  seq           INTEGER NOT NULL,  -- 0, 1, ...
+  kind          TEXT    NOT NULL CHECK (kind IN ('missions', 'weather', 'closure')),
+  now_min       REAL    NOT NULL,  -- the call's clock (minutes of the fleet's clock)
+  payload_json  TEXT    NOT NULL,  -- the call's arguments in core terms (km, minutes)
+  received_utc_s INTEGER NOT NULL,
+  PRIMARY KEY (map_id, seq)
+) STRICT, WITHOUT ROWID;
+
+CREATE TABLE uavs (
+  id        INTEGER PRIMARY KEY AUTOINCREMENT,
+  map_id    INTEGER NOT NULL REFERENCES fleets (map_id) ON DELETE CASCADE,
+  uav_index INTEGER NOT NULL CHECK (uav_index >= 0),  -- the dispatcher's index
+  store_id  TEXT    NOT NULL,  -- home store
+  name      TEXT    NOT NULL,  -- "S01-3"
+  UNIQUE (map_id, uav_index),
+  UNIQUE (map_id, name),
+  FOREIGN KEY (map_id, store_id) REFERENCES stores (map_id, id) ON DELETE CASCADE
+) STRICT;
+
+CREATE TABLE missions (
+  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+  map_id          INTEGER NOT NULL REFERENCES fleets (map_id) ON DELETE CASCADE,
+  mission_index   INTEGER NOT NULL CHECK (mission_index >= 0),  -- the dispatcher's index
+  client_ref      TEXT    NOT NULL,  -- the client's id, or one made up ("m<id>")
+  dest_place_id   TEXT,              -- a landing place, or NULL for a point
+  dest_lon        REAL CHECK (dest_lon BETWEEN -180 AND 180),
+  dest_lat        REAL CHECK (dest_lat BETWEEN -90 AND 90),
+  release_utc_s   REAL    NOT NULL,
+  weight          REAL    NOT NULL CHECK (weight > 0),  -- Equation 27's factor
+  fixed_store_id  TEXT,              -- the store it must start from; NULL: dispatch chooses
+  status          TEXT    NOT NULL,  -- planned, undeliverable (the dispatcher's)
+  store_id        TEXT,              -- the store dispatch chose
+  uav_id          INTEGER REFERENCES uavs (id),
+  departure_utc_s REAL,              -- NULL unless planned
+  delivery_utc_s  REAL,
+  return_utc_s    REAL,
+  plan_json       TEXT    NOT NULL,  -- the current row (times, stops, reroutes), as written
+  created_utc_s   INTEGER NOT NULL,
+  updated_utc_s   INTEGER NOT NULL,
+  CHECK ((dest_place_id IS NULL) <> (dest_lon IS NULL)),
+  CHECK ((dest_lon IS NULL) = (dest_lat IS NULL)),
+  UNIQUE (map_id, mission_index),
+  UNIQUE (map_id, client_ref),
+  FOREIGN KEY (map_id, dest_place_id) REFERENCES landing_places (map_id, id),
+  FOREIGN KEY (map_id, fixed_store_id) REFERENCES stores (map_id, id),
+  FOREIGN KEY (map_id, store_id) REFERENCES stores (map_id, id)
+) STRICT;
+CREATE INDEX missions_by_uav ON missions (uav_id, departure_utc_s);
+CREATE INDEX missions_by_departure ON missions (map_id, departure_utc_s);
+CREATE INDEX missions_by_release ON missions (map_id, release_utc_s);
+CREATE INDEX missions_by_place ON missions (map_id, dest_place_id);
+CREATE INDEX missions_by_fixed_store ON missions (map_id, fixed_store_id);
+CREATE INDEX missions_by_store ON missions (map_id, store_id);
+
+-- A mission's history: created, planned, rerouted (with the reason), delayed, undeliverable.
+CREATE TABLE mission_events (
+  mission_id INTEGER NOT NULL REFERENCES missions (id) ON DELETE CASCADE,
+  seq        INTEGER NOT NULL,
+  at_utc_s   REAL    NOT NULL,
+  kind       TEXT    NOT NULL,
+  reason     TEXT    NOT NULL DEFAULT '',
+  detail     TEXT    NOT NULL DEFAULT '',
+  plan_json  TEXT,                  -- the plan the event put in place, if any
+  PRIMARY KEY (mission_id, seq)
+) STRICT, WITHOUT ROWID;
+
+-- A UAV on the ground at a place over [from, to] (closed: an arrival is an instant): a slot of
+-- the place's capacity. place_id is a landing place, a store, or a point destination "@lon,lat".
+CREATE TABLE reservations (
+  id         INTEGER PRIMARY KEY,
+  map_id     INTEGER NOT NULL REFERENCES fleets (map_id) ON DELETE CASCADE,
+  place_id   TEXT    NOT NULL,
+  mission_id INTEGER NOT NULL REFERENCES missions (id) ON DELETE CASCADE,
+  uav_id     INTEGER NOT NULL REFERENCES uavs (id) ON DELETE CASCADE,
+  from_utc_s REAL    NOT NULL,
+  to_utc_s   REAL    NOT NULL,
+  CHECK (to_utc_s >= from_utc_s)
+) STRICT;
+CREATE INDEX reservations_by_time ON reservations (map_id, from_utc_s);
+CREATE INDEX reservations_by_mission ON reservations (mission_id);
+CREATE INDEX reservations_by_uav ON reservations (uav_id);
+
+-- Cloud scales charging inside the area by charging_factor; rain and wind forbid flying in it.
+CREATE TABLE weather_reports (
+  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+  map_id          INTEGER NOT NULL REFERENCES fleets (map_id) ON DELETE CASCADE,
+  client_ref      TEXT    NOT NULL,  -- the report's own id
+  kind            TEXT    NOT NULL CHECK (kind IN ('cloud', 'rain', 'wind')),
+  charging_factor REAL CHECK (charging_factor BETWEEN 0 AND 1),
+  from_utc_s      REAL    NOT NULL,
+  to_utc_s        REAL    NOT NULL,
+  arrival_utc_s   REAL    NOT NULL,  -- when the dispatcher heard of it
+  area_wkb        BLOB    NOT NULL,  -- MultiPolygon, lon/lat, encoded as regions.polygons_wkb
+  changed_json    TEXT    NOT NULL,  -- the ids of the missions it re-planned
+  received_utc_s  INTEGER NOT NULL,
+  CHECK (to_utc_s > from_utc_s),
+  CHECK ((kind = 'cloud') = (charging_factor IS NOT NULL))
+) STRICT;
+CREATE INDEX weather_by_map ON weather_reports (map_id, from_utc_s);
+
+-- A day simulated apart from any fleet: queued, running, then done with its result or failed.
+CREATE TABLE simulations (
+  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+  map_id          INTEGER NOT NULL REFERENCES maps (id) ON DELETE CASCADE,
+  state           TEXT    NOT NULL CHECK (state IN ('queued', 'running', 'done', 'failed')),
+  request_json    TEXT    NOT NULL,  -- the request as it was understood
+  progress_json   TEXT    NOT NULL DEFAULT '{}',
+  result_json     TEXT,              -- rows and totals, when done
+  geojson         TEXT,              -- the day, when done
+  csv             TEXT,              -- the rows as CSV, when done
+  error           TEXT,              -- why it failed
+  created_utc_s   INTEGER NOT NULL,
+  started_utc_s   INTEGER,
+  finished_utc_s  INTEGER
+) STRICT;
+CREATE INDEX simulations_by_state ON simulations (state, id);
+)sql";
+
 constexpr std::array kMigrations{
     Migration{1, "maps, places, closures, stores, regions, routes", kMapsAndRoutes},
     Migration{2, "fleet: UAVs, missions, reservations, weather reports", kFleet},
+    Migration{3, "dispatch: fleets and their input logs, missions, reservations, simulations",
+              kDispatch},
 };
 
 // The version of `db`, after checking that it is a sunroute database this build can use.

@@ -1,0 +1,561 @@
+#include "server/api/fleet_service.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <set>
+#include <tuple>
+
+#include "geo/geo_error.hpp"
+#include "server/api/problem.hpp"
+#include "server/io/fleet_json.hpp"
+
+namespace sunroute::api {
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Thrown from the dispatcher's progress callback when a write runs past its time limit.
+struct TimeLimit {};
+
+std::string ref_for(std::size_t index) {
+  return "#" + std::to_string(index + 1);
+}
+
+}  // namespace
+
+struct FleetService::Fleet {
+  std::mutex mutex;
+  std::int64_t map_id = 0;
+  bool loaded = false;  // the members below say what the store says
+  bool exists = false;  // the store has a fleet for the map
+  std::int64_t map_version = 0;
+  geo::FleetGeoMap map;
+  dispatch::RoutingSettings settings;
+  std::unique_ptr<dispatch::Dispatcher> dispatcher;
+  std::vector<store::FleetInput> log;
+  double clock_min = 0;
+  std::vector<store::MissionRecord> records;  // per mission index, as stored
+  std::set<std::string> refs;
+  std::vector<std::string> uav_names;
+
+  std::string snapshot() const {
+    return ordered_json{{"map", io::fleet_map_json(map)}, {"settings", io::settings_json(settings)}}
+        .dump();
+  }
+  Minutes to_core(double utc) const { return map.to_core(utc); }
+  double to_utc(Minutes t) const { return map.to_utc(t); }
+};
+
+FleetService::FleetService(store::Database& database, MapLoader maps, FleetConfig config)
+    : database_(database), maps_(std::move(maps)), config_(std::move(config)) {}
+
+FleetService::~FleetService() = default;
+
+void FleetService::forget() {
+  std::lock_guard lock(fleets_mutex_);
+  fleets_.clear();
+}
+
+std::shared_ptr<FleetService::Fleet> FleetService::fleet_of(std::int64_t map_id) {
+  std::lock_guard lock(fleets_mutex_);
+  auto& fleet = fleets_[map_id];
+  if (!fleet) {
+    fleet = std::make_shared<Fleet>();
+    fleet->map_id = map_id;
+  }
+  return fleet;
+}
+
+std::optional<double> FleetService::clock(std::int64_t map_id) const {
+  const auto info = database_.fleet(map_id);
+  if (!info) return std::nullopt;
+  return info->clock_utc_s;
+}
+
+void FleetService::replay(Fleet& fleet) const {
+  fleet.dispatcher = std::make_unique<dispatch::Dispatcher>(fleet.map.fleet, fleet.settings);
+  for (const store::FleetInput& input : fleet.log) {
+    const json payload = json::parse(input.payload_json);
+    if (input.kind == "missions") {
+      std::vector<dispatch::Mission> missions;
+      for (const json& m : payload.at("missions"))
+        missions.push_back(io::read_core_mission_json(m));
+      fleet.dispatcher->add_missions(missions, input.now_min);
+    } else if (input.kind == "weather") {
+      for (const json& r : payload.at("reports"))
+        fleet.dispatcher->report_weather(io::read_core_weather_json(r));
+    } else if (input.kind == "closure") {
+      for (const json& r : payload.at("closures"))
+        fleet.dispatcher->report_closure(io::read_core_closure_json(r));
+    }
+  }
+}
+
+void FleetService::load(Fleet& fleet, const geo::RoutingMap& routing) {
+  (void)routing;
+  fleet.loaded = false;
+  fleet.dispatcher.reset();
+  fleet.records.clear();
+  fleet.refs.clear();
+  fleet.log.clear();
+  const auto info = database_.fleet(fleet.map_id);
+  if (!info) {
+    fleet.exists = false;
+    fleet.loaded = true;
+    return;
+  }
+  const json snapshot = json::parse(info->snapshot_json);
+  fleet.map = io::read_fleet_map_json(snapshot.at("map"));
+  fleet.settings = io::read_settings_json(snapshot.at("settings"));
+  fleet.map_version = info->map_version;
+  fleet.clock_min = fleet.to_core(info->clock_utc_s);
+  fleet.log = database_.fleet_inputs(fleet.map_id);
+  fleet.uav_names.clear();
+  for (const store::UavRecord& uav : database_.fleet_uavs(fleet.map_id))
+    fleet.uav_names.push_back(uav.name);
+  replay(fleet);
+  fleet.records = database_.list_missions(fleet.map_id);
+  for (const store::MissionRecord& record : fleet.records)
+    fleet.refs.insert(record.client_ref);
+  // The replay must give what was stored: the dispatcher is deterministic (as long as no search
+  // hit its wall-clock budget). A difference is logged; the next write stores the replay's.
+  const std::size_t count = fleet.dispatcher->mission_count();
+  std::size_t mismatches = count == fleet.records.size() ? 0 : 1;
+  for (std::size_t m = 0; m < std::min(count, fleet.records.size()); ++m) {
+    const auto row = fleet.dispatcher->mission(static_cast<dispatch::MissionIndex>(m));
+    if (io::mission_row_json(fleet.map, row, fleet.uav_names).dump() != fleet.records[m].plan_json)
+      ++mismatches;
+  }
+  if (mismatches > 0) {
+    replay_mismatches_ += mismatches;
+    std::cerr << ordered_json{{"level", "error"},
+                              {"message", "the fleet's replay differs from the store"},
+                              {"map", fleet.map_id},
+                              {"missions", mismatches}}
+                     .dump()
+              << "\n";
+  }
+  fleet.exists = true;
+  fleet.loaded = true;
+}
+
+FleetOutcome FleetService::commit(Fleet& fleet, store::FleetWrite write,
+                                  const std::vector<store::WeatherRecord>& reports) {
+  (void)reports;
+  store::FleetWritten written;
+  try {
+    written = database_.write_fleet(write);
+  } catch (...) {
+    fleet.loaded = false;  // the dispatcher ran ahead of the store: replay next time
+    throw;
+  }
+  FleetOutcome outcome;
+  for (std::size_t i = 0; i < write.missions.size(); ++i) {
+    store::MissionRecord record = write.missions[i];
+    record.id = written.mission_ids[i];
+    const auto index = static_cast<std::size_t>(record.mission_index);
+    if (index >= fleet.records.size()) {
+      fleet.records.resize(index + 1);
+      outcome.added.push_back(record.id);
+      fleet.refs.insert(record.client_ref);
+    } else {
+      outcome.changed.push_back(record.id);
+    }
+    fleet.records[index] = std::move(record);
+  }
+  outcome.reports = written.weather_ids;
+  store::FleetInput input = write.input;
+  input.seq = write.expected_inputs;
+  fleet.log.push_back(std::move(input));
+  fleet.exists = true;
+  outcome.clock_utc_s = write.clock_utc_s;
+  return outcome;
+}
+
+namespace {
+
+// The rows that a call changed, as the store's records, their history and reservations.
+void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& dispatcher,
+                     const std::vector<store::MissionRecord>& before,
+                     const std::vector<std::string>& uav_names,
+                     const std::vector<store::MissionRecord>& fresh, double at_utc_s,
+                     const std::string& replanned_reason, store::FleetWrite& write) {
+  std::set<dispatch::MissionIndex> touched;
+  for (std::size_t m = 0; m < dispatcher.mission_count(); ++m) {
+    const auto index = static_cast<dispatch::MissionIndex>(m);
+    const dispatch::MissionResult& row = dispatcher.mission(index);
+    const std::string plan = io::mission_row_json(map, row, uav_names).dump();
+    const bool is_new = m >= before.size();
+    if (!is_new && before[m].plan_json == plan) continue;
+    store::MissionRecord record = is_new ? fresh.at(m - before.size()) : before[m];
+    record.mission_index = static_cast<std::int64_t>(m);
+    record.status = std::string(dispatch::to_string(row.status));
+    record.plan_json = plan;
+    const bool planned = row.status == dispatch::MissionStatus::planned;
+    record.store_id = planned ? map.store_ids.at(row.store) : "";
+    record.uav_index = planned ? std::optional<std::int64_t>(row.uav) : std::nullopt;
+    record.departure_utc_s =
+        planned ? std::optional<double>(map.to_utc(row.departure_min)) : std::nullopt;
+    record.delivery_utc_s =
+        planned ? std::optional<double>(map.to_utc(row.delivery_min)) : std::nullopt;
+    record.return_utc_s =
+        planned ? std::optional<double>(map.to_utc(row.return_min)) : std::nullopt;
+
+    // History: what happened to the mission in this call.
+    std::size_t known_reroutes = 0;
+    std::string old_status;
+    if (!is_new) {
+      const json old = json::parse(before[m].plan_json);
+      known_reroutes = old.contains("reroutes") ? old["reroutes"].size() : 0;
+      old_status = old.value("status", "");
+    }
+    std::vector<store::MissionEvent> events;
+    auto event = [&](double at, std::string kind, std::string reason, std::string detail) {
+      store::MissionEvent e;
+      e.mission_index = static_cast<std::int64_t>(m);
+      e.at_utc_s = at;
+      e.kind = std::move(kind);
+      e.reason = std::move(reason);
+      e.detail = std::move(detail);
+      events.push_back(std::move(e));
+    };
+    if (is_new) {
+      if (planned)
+        event(at_utc_s, "planned", "",
+              "from " + record.store_id + " with " + uav_names.at(row.uav) + ", delivery at " +
+                  geo::format_iso8601_utc(map.to_utc(row.delivery_min)));
+      if (planned && row.delay_days > 0)
+        event(at_utc_s, "delayed", "delayed",
+              std::to_string(row.delay_days) + " day(s) after its release");
+    }
+    for (std::size_t r = is_new ? 0 : known_reroutes; r < row.reroutes.size(); ++r) {
+      const dispatch::Reroute& reroute = row.reroutes[r];
+      event(map.to_utc(reroute.at_min),
+            reroute.reason == dispatch::RerouteReason::delayed ? "delayed" : "rerouted",
+            std::string(dispatch::to_string(reroute.reason)), reroute.detail);
+    }
+    if (!is_new && events.empty() && planned) event(at_utc_s, "replanned", replanned_reason, "");
+    if (!planned && (is_new || old_status != record.status))
+      event(at_utc_s, "undeliverable", "", row.reason);
+    if (!events.empty()) events.back().plan_json = plan;
+    for (store::MissionEvent& e : events)
+      write.events.push_back(std::move(e));
+    if (!is_new) write.replace_reservations_of.push_back(static_cast<std::int64_t>(m));
+    touched.insert(index);
+    write.missions.push_back(std::move(record));
+  }
+  if (touched.empty()) return;
+  // One UAV's touching spans at a place are one stay (the dispatcher may list the arrival at a
+  // destination and the stay before the return apart).
+  std::map<std::tuple<PlaceIndex, dispatch::MissionIndex, dispatch::UavIndex>,
+           std::vector<std::pair<Minutes, Minutes>>>
+      spans;
+  for (const dispatch::Reservation& r : dispatcher.reservations(-kInf, kInf))
+    if (touched.count(r.mission))
+      spans[{r.place, r.mission, r.uav}].emplace_back(r.from_min, r.to_min);
+  for (auto& [key, list] : spans) {
+    std::sort(list.begin(), list.end());
+    std::vector<std::pair<Minutes, Minutes>> merged;
+    for (const auto& span : list) {
+      if (!merged.empty() && span.first <= merged.back().second)
+        merged.back().second = std::max(merged.back().second, span.second);
+      else
+        merged.push_back(span);
+    }
+    for (const auto& [from, to] : merged) {
+      store::ReservationRecord record;
+      record.place_id = map.id(std::get<0>(key));
+      record.mission_index = std::get<1>(key);
+      record.uav_index = std::get<2>(key);
+      record.from_utc_s = map.to_utc(from);
+      record.to_utc_s = map.to_utc(to);
+      write.reservations.push_back(std::move(record));
+    }
+  }
+}
+
+// An input error at `pointer` (a JSON pointer into the request).
+[[noreturn]] void bad(io::ErrorCode code, const std::string& pointer, const std::string& message) {
+  throw io::InputError(code, pointer, message);
+}
+
+std::string at(const std::string& where, const std::string& field) {
+  return where + "/" + field;
+}
+
+}  // namespace
+
+FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsRequest& request) {
+  const auto routing = maps_(map_id);
+  if (request.missions.empty())
+    bad(io::ErrorCode::invalid_value, request.pointer_prefix, "no missions");
+  if (request.missions.size() > config_.max_missions_per_request)
+    fail(ProblemCode::TooBig, 413,
+         std::to_string(request.missions.size()) + " missions in one request; this server takes " +
+             std::to_string(config_.max_missions_per_request) + " at a time",
+         request.pointer_prefix);
+  const auto fleet_ptr = fleet_of(map_id);
+  Fleet& fleet = *fleet_ptr;
+  std::lock_guard lock(fleet.mutex);
+  if (!fleet.loaded) load(fleet, *routing);
+  if (fleet.records.size() + request.missions.size() > config_.max_fleet_missions)
+    fail(ProblemCode::TooBig, 413,
+         "the fleet of map " + std::to_string(map_id) + " would hold more than " +
+             std::to_string(config_.max_fleet_missions) + " missions");
+
+  // A new fleet: the map as it is now, on the clock of the first release's day.
+  const bool creating = !fleet.exists;
+  geo::FleetGeoMap map = fleet.map;
+  dispatch::RoutingSettings settings = fleet.settings;
+  double clock_min = fleet.clock_min;
+  if (creating) {
+    double day = kInf;
+    for (const geo::MissionSpec& spec : request.missions)
+      day = std::min(day, spec.release);
+    if (request.now) day = std::min(day, *request.now);
+    map = geo::fleet_map(*routing, day, {config_.uavs_per_store});
+    settings = config_.settings;
+    if (settings.charging_model == "solar-position") settings.site = map.solar_site();
+    const auto problems = dispatch::fleet_problems(map.fleet, settings);
+    if (!problems.empty())
+      fail(ProblemCode::InvalidInput, 422, "this map cannot have a fleet: " + problems.front());
+    clock_min = 0;
+  }
+
+  // Meaning: ids, stores, times (JSON pointers into the request).
+  std::set<std::string> batch_refs;
+  std::vector<dispatch::Mission> missions;
+  std::vector<store::MissionRecord> fresh;
+  Minutes earliest = kInf;
+  const std::size_t first_index = fleet.records.size();
+  for (std::size_t i = 0; i < request.missions.size(); ++i) {
+    const geo::MissionSpec& spec = request.missions[i];
+    const std::string where = request.pointer_prefix.empty()
+                                  ? std::string()
+                                  : request.pointer_prefix + "/" + std::to_string(i);
+    if (!spec.to.empty()) {
+      const auto place = map.place(spec.to);
+      if (!place || map.is_point[*place])
+        bad(io::ErrorCode::unknown_place, at(where, "to"),
+            "no landing place \"" + spec.to + "\" on map " + std::to_string(map_id));
+      if (map.is_store[*place])
+        bad(io::ErrorCode::invalid_value, at(where, "to"),
+            "\"" + spec.to + "\" is a store, not a landing place to deliver to");
+    }
+    if (!spec.store.empty() && !map.store(spec.store))
+      bad(io::ErrorCode::unknown_place, at(where, "store"), "no store \"" + spec.store + "\"");
+    if (map.to_core(spec.release) < 0)
+      bad(io::ErrorCode::invalid_value, at(where, "release"),
+          "the release is before the fleet's first day (" +
+              geo::format_iso8601_utc(map.clock.origin) + ", 06:00 local time)");
+    const std::string ref = spec.id.empty() ? ref_for(first_index + i) : spec.id;
+    if (fleet.refs.count(ref))
+      fail(ProblemCode::InvalidInput, 409, "the map's fleet has a mission \"" + ref + "\" already",
+           at(where, "id"));
+    if (!batch_refs.insert(ref).second)
+      bad(io::ErrorCode::duplicate_id, at(where, "id"), "mission id \"" + ref + "\" twice");
+    geo::MissionSpec named = spec;
+    named.id = ref;
+    dispatch::Mission mission = geo::to_mission(map, named);  // a point becomes a place
+    earliest = std::min(earliest, mission.release_min);
+    store::MissionRecord record;
+    record.client_ref = ref;
+    if (spec.point)
+      record.dest_point = spec.point;
+    else
+      record.dest_place_id = spec.to;
+    record.release_utc_s = spec.release;
+    record.weight = spec.weight;
+    record.fixed_store_id = spec.store;
+    fresh.push_back(std::move(record));
+    missions.push_back(std::move(mission));
+  }
+  Minutes now = std::max(clock_min, earliest);
+  if (request.now) {
+    now = map.to_core(*request.now);
+    if (now < clock_min)
+      bad(io::ErrorCode::invalid_value, "/now",
+          "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
+              " already: \"now\" cannot go back");
+    if (now < 0)
+      bad(io::ErrorCode::invalid_value, "/now", "\"now\" is before the fleet's first day");
+  }
+
+  // Plan. The live state runs ahead of the store until the commit; any failure on the way
+  // leaves it to be replayed from the store.
+  const bool new_places = map.fleet.places.size() != fleet.map.fleet.places.size();
+  fleet.loaded = false;
+  const std::vector<store::MissionRecord> before = fleet.records;
+  fleet.map = map;
+  fleet.settings = settings;
+  if (creating || new_places) replay(fleet);  // a new map: the same calls on it (deterministic)
+  if (creating) {
+    fleet.uav_names.clear();
+    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
+      fleet.uav_names.push_back(fleet.dispatcher->uav_id(u));
+  }
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double, std::milli>(config_.write_time_limit_ms);
+  fleet.dispatcher->set_progress([deadline](const dispatch::Progress&) {
+    if (std::chrono::steady_clock::now() > deadline) throw TimeLimit{};
+  });
+  try {
+    fleet.dispatcher->add_missions(missions, now);
+  } catch (const TimeLimit&) {
+    fail(ProblemCode::TooBig, 413,
+         "planning these missions took longer than " +
+             std::to_string(static_cast<long>(config_.write_time_limit_ms / 1000)) +
+             " s; nothing was changed: post fewer at a time");
+  }
+  fleet.dispatcher->set_progress({});
+
+  store::FleetWrite write;
+  write.map_id = map_id;
+  if (creating) {
+    write.create_from_version = database_.map_version(map_id).value_or(0);
+    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
+      write.uavs.push_back(
+          {0, u, map.store_ids.at(fleet.dispatcher->store_of(u)), fleet.uav_names[u]});
+  }
+  write.expected_inputs = static_cast<std::int64_t>(fleet.log.size());
+  if (creating || new_places) write.snapshot_json = fleet.snapshot();
+  write.clock_utc_s = map.to_utc(now);
+  ordered_json payload{{"missions", ordered_json::array()}};
+  for (const dispatch::Mission& m : missions)
+    payload["missions"].push_back(io::core_mission_json(m));
+  write.input = {0, "missions", now, payload.dump()};
+  collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, fresh, map.to_utc(now),
+                  new_places ? "a point destination was added to the map" : "capacity", write);
+  FleetOutcome outcome = commit(fleet, std::move(write), {});
+  fleet.clock_min = now;
+  fleet.loaded = true;
+  return outcome;
+}
+
+FleetOutcome FleetService::report_weather(std::int64_t map_id,
+                                          std::vector<geo::WeatherArea> areas) {
+  const auto routing = maps_(map_id);
+  const auto fleet_ptr = fleet_of(map_id);
+  Fleet& fleet = *fleet_ptr;
+  std::lock_guard lock(fleet.mutex);
+  if (!fleet.loaded) load(fleet, *routing);
+  const bool creating = !fleet.exists;
+  geo::FleetGeoMap map = fleet.map;
+  dispatch::RoutingSettings settings = fleet.settings;
+  double clock_min = fleet.clock_min;
+  if (creating) {
+    double day = kInf;
+    for (const geo::WeatherArea& area : areas)
+      day = std::min(day, area.arrival.value_or(area.from));
+    map = geo::fleet_map(*routing, day, {config_.uavs_per_store});
+    settings = config_.settings;
+    if (settings.charging_model == "solar-position") settings.site = map.solar_site();
+    const auto problems = dispatch::fleet_problems(map.fleet, settings);
+    if (!problems.empty())
+      fail(ProblemCode::InvalidInput, 422, "this map cannot have a fleet: " + problems.front());
+    clock_min = std::max(0.0, map.to_core(day));
+  }
+  // Meaning against the fleet: arrivals at or after its clock, windows not over.
+  std::vector<std::vector<dispatch::WeatherReport>> reports;
+  Minutes latest = clock_min;
+  for (geo::WeatherArea& area : areas) {
+    const std::string where = area.where == "the report" ? "" : area.where;
+    const std::string properties = where + "/properties";
+    if (area.arrival) {
+      if (map.to_core(*area.arrival) < clock_min)
+        bad(io::ErrorCode::invalid_value, properties + "/arrival",
+            "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
+                " already: a report cannot arrive before it");
+    } else {
+      area.arrival = map.to_utc(clock_min);
+    }
+    if (map.to_core(area.to) <= clock_min)
+      bad(io::ErrorCode::invalid_value, properties + "/to",
+          "the window ends before the fleet's clock (" +
+              geo::format_iso8601_utc(map.to_utc(clock_min)) + ")");
+    if (map.to_core(area.from) < -dispatch::kDayMin)
+      bad(io::ErrorCode::invalid_value, properties + "/from",
+          "the window starts more than a day before the fleet's first day");
+    try {
+      reports.push_back(geo::to_weather_reports(map, area));
+    } catch (const geo::GeoError& error) {
+      const std::string message = error.what();
+      const auto colon = message.find(": ");
+      bad(io::ErrorCode::invalid_value, where + "/" + error.where().field,
+          colon == std::string::npos ? message : message.substr(colon + 2));
+    }
+    latest = std::max(latest, map.to_core(*area.arrival));
+  }
+
+  fleet.loaded = false;
+  const std::vector<store::MissionRecord> before = fleet.records;
+  fleet.map = map;
+  fleet.settings = settings;
+  if (creating) {
+    replay(fleet);
+    fleet.uav_names.clear();
+    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
+      fleet.uav_names.push_back(fleet.dispatcher->uav_id(u));
+  }
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double, std::milli>(config_.write_time_limit_ms);
+  fleet.dispatcher->set_progress([deadline](const dispatch::Progress&) {
+    if (std::chrono::steady_clock::now() > deadline) throw TimeLimit{};
+  });
+  std::vector<std::set<dispatch::MissionIndex>> changed(areas.size());
+  ordered_json payload{{"reports", ordered_json::array()}};
+  try {
+    for (std::size_t a = 0; a < areas.size(); ++a)
+      for (const dispatch::WeatherReport& report : reports[a]) {
+        for (dispatch::MissionIndex m : fleet.dispatcher->report_weather(report))
+          changed[a].insert(m);
+        payload["reports"].push_back(io::core_weather_json(report));
+      }
+  } catch (const TimeLimit&) {
+    fail(ProblemCode::TooBig, 413,
+         "re-planning after this report took longer than " +
+             std::to_string(static_cast<long>(config_.write_time_limit_ms / 1000)) +
+             " s; nothing was changed");
+  }
+  fleet.dispatcher->set_progress({});
+
+  store::FleetWrite write;
+  write.map_id = map_id;
+  if (creating) {
+    write.create_from_version = database_.map_version(map_id).value_or(0);
+    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
+      write.uavs.push_back(
+          {0, u, map.store_ids.at(fleet.dispatcher->store_of(u)), fleet.uav_names[u]});
+    write.snapshot_json = fleet.snapshot();
+  }
+  write.expected_inputs = static_cast<std::int64_t>(fleet.log.size());
+  write.clock_utc_s = map.to_utc(latest);
+  write.input = {0, "weather", latest, payload.dump()};
+  collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, {}, map.to_utc(latest),
+                  "weather", write);
+  for (std::size_t a = 0; a < areas.size(); ++a) {
+    const geo::WeatherArea& area = areas[a];
+    store::WeatherRecord record;
+    record.client_ref = area.id;
+    record.kind = std::string(dispatch::to_string(area.kind));
+    if (area.kind == dispatch::WeatherKind::cloud) record.factor = area.factor;
+    record.from_utc_s = area.from;
+    record.to_utc_s = area.to;
+    record.arrival_utc_s = *area.arrival;
+    record.area = area.polygons;
+    record.changed_mission_indices.assign(changed[a].begin(), changed[a].end());
+    write.weather.push_back(std::move(record));
+  }
+  FleetOutcome outcome = commit(fleet, std::move(write), {});
+  fleet.clock_min = latest;
+  fleet.loaded = true;
+  return outcome;
+}
+
+}  // namespace sunroute::api

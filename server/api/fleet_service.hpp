@@ -1,0 +1,95 @@
+#pragma once
+// Every map's fleet on the server (issue 7): a dispatch::Dispatcher per map, driven by the API's
+// writes, with everything persisted so that a restart resumes with the same state.
+//
+// How it persists (docs/FLEET.md, "Restart"): the dispatcher is deterministic, so each write
+// appends the call it made (missions, weather reports, in core terms: km and minutes) to the
+// fleet's input log, in the same transaction as the rows that call changed (missions with
+// their plans and history, reservations, reports). Reads answer from those rows. The first
+// write after a start-up rebuilds the dispatcher from the fleet's snapshot (the map in km as
+// it was when the fleet began, the clock, the settings) by replaying the log in order, and
+// checks that the replay gives the stored plans.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/dispatch/dispatcher.hpp"
+#include "geo/fleet.hpp"
+#include "geo/route.hpp"
+#include "server/store/database.hpp"
+
+namespace sunroute::api {
+
+struct FleetConfig {
+  dispatch::RoutingSettings settings;           // a new fleet's (sunroute serve --fleet-...)
+  std::optional<std::uint32_t> uavs_per_store;  // else each store's fleet_size
+  std::size_t max_missions_per_request = 500;   // more: 413
+  std::size_t max_fleet_missions = 20'000;      // missions one map's fleet holds: 413 beyond
+  double write_time_limit_ms = 60'000;          // planning work of one write: 413 beyond
+  std::size_t max_simulation_missions = 5'000;  // a simulation's missions: 413 beyond
+  double simulation_time_limit_s = 600;         // a simulation running longer fails
+  std::size_t max_queued_simulations = 16;      // more waiting: 503
+};
+
+using MapLoader = std::function<std::shared_ptr<const geo::RoutingMap>(std::int64_t)>;
+
+// What a write did: the missions it added and those whose plans it changed (store ids).
+struct FleetOutcome {
+  std::vector<std::int64_t> added;
+  std::vector<std::int64_t> changed;
+  std::vector<std::int64_t> reports;  // weather reports stored
+  double clock_utc_s = 0;
+};
+
+// A mission as a request gives it, checked against the map (its index in the request for
+// error pointers is its position).
+struct MissionsRequest {
+  std::vector<geo::MissionSpec> missions;
+  std::optional<geo::UtcSeconds> now;  // when the missions become known; else their release
+  std::string pointer_prefix;          // "/missions" or "" (one mission)
+};
+
+class FleetService {
+ public:
+  FleetService(store::Database& database, MapLoader maps, FleetConfig config);
+  ~FleetService();
+
+  // Adds and plans missions. Throws io::InputError (pointers into the request) for ids that name
+  // nothing, repeated ids, releases before the fleet's first day or a `now` before the fleet's
+  // clock; api::ProblemError 413 over the bounds; store errors as they are. Nothing is changed
+  // unless it returns.
+  FleetOutcome add_missions(std::int64_t map_id, const MissionsRequest& request);
+  // Reports weather; areas without an arrival arrive at the fleet's clock.
+  FleetOutcome report_weather(std::int64_t map_id, std::vector<geo::WeatherArea> areas);
+
+  // The fleet's clock (UTC), or nothing when the map has no fleet yet.
+  std::optional<double> clock(std::int64_t map_id) const;
+  const FleetConfig& config() const { return config_; }
+
+  // Problems the last replays found (stored plans the replay did not give), for tests and logs.
+  std::size_t replay_mismatches() const { return replay_mismatches_; }
+  // Forgets every in-memory fleet (the next write replays from the store): a restart in tests.
+  void forget();
+
+ private:
+  struct Fleet;
+  std::shared_ptr<Fleet> fleet_of(std::int64_t map_id);
+  void load(Fleet& fleet, const geo::RoutingMap& map);
+  void replay(Fleet& fleet) const;
+  FleetOutcome commit(Fleet& fleet, store::FleetWrite write,
+                      const std::vector<store::WeatherRecord>& reports);
+
+  store::Database& database_;
+  MapLoader maps_;
+  FleetConfig config_;
+  std::mutex fleets_mutex_;
+  std::map<std::int64_t, std::shared_ptr<Fleet>> fleets_;
+  std::size_t replay_mismatches_ = 0;
+};
+
+}  // namespace sunroute::api
