@@ -7,6 +7,7 @@
 #include "geo/import.hpp"
 #include "server/api/api.hpp"
 #include "server/cli/commands.hpp"
+#include "server/cli/fleet_settings.hpp"
 #include "server/cli/options.hpp"
 #include "server/http/server.hpp"
 #include "server/io/instance_json.hpp"
@@ -74,6 +75,23 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       "seconds of search per routing request (a compare shares them)")(
       "drain-timeout", po::value<double>()->default_value(10),
       "seconds requests in flight get after SIGINT/SIGTERM");
+  po::options_description fleet(
+      "fleet dispatch (docs/FLEET.md): the settings of a map's fleet, "
+      "fixed when its first mission arrives");
+  fleet.add_options()("fleet-uavs-per-store", po::value<std::uint32_t>(),
+                      "UAVs at every store (default: each store's fleet_size)")(
+      "fleet-time-limit", po::value<double>()->default_value(60),
+      "seconds of planning per mission or weather request (over it: 413, nothing changed)")(
+      "max-request-missions", po::value<std::size_t>()->default_value(500),
+      "missions in one POST (over it: 413)")("max-fleet-missions",
+                                             po::value<std::size_t>()->default_value(20'000),
+                                             "missions one map's fleet holds (over it: 413)")(
+      "max-simulation-missions", po::value<std::size_t>()->default_value(5'000),
+      "missions of one simulation (over it: 413)")("simulation-time-limit",
+                                                   po::value<double>()->default_value(600),
+                                                   "seconds a simulation may run (then it fails)");
+  fleet.add(fleet_settings_options("fleet-"));
+  options.add(fleet);
   return guarded(err, [&]() -> int {
     try {
       const po::variables_map values = parse_options(args, options);
@@ -94,6 +112,23 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       if (!(api_config.max_time_limit_ms > 0))
         throw io::InputError(io::ErrorCode::invalid_argument, "--time-limit",
                              "--time-limit must be positive");
+      api::FleetConfig& fleet_config = api_config.fleet;
+      const FleetSettings fleet_settings = read_fleet_settings(values, "fleet-");
+      fleet_config.settings = fleet_settings.routing;
+      if (values.count("fleet-uavs-per-store")) {
+        fleet_config.uavs_per_store = values["fleet-uavs-per-store"].as<std::uint32_t>();
+        if (*fleet_config.uavs_per_store < 1 || *fleet_config.uavs_per_store > 1000)
+          throw io::InputError(io::ErrorCode::invalid_argument, "--fleet-uavs-per-store",
+                               "--fleet-uavs-per-store is 1..1000");
+      }
+      fleet_config.write_time_limit_ms = values["fleet-time-limit"].as<double>() * 1000.0;
+      fleet_config.simulation_time_limit_s = values["simulation-time-limit"].as<double>();
+      if (!(fleet_config.write_time_limit_ms > 0) || !(fleet_config.simulation_time_limit_s > 0))
+        throw io::InputError(io::ErrorCode::invalid_argument, "--fleet-time-limit",
+                             "time limits must be positive");
+      fleet_config.max_missions_per_request = values["max-request-missions"].as<std::size_t>();
+      fleet_config.max_fleet_missions = values["max-fleet-missions"].as<std::size_t>();
+      fleet_config.max_simulation_missions = values["max-simulation-missions"].as<std::size_t>();
       const api::Api api(database, api_config);
       http::Config config;
       config.address = values["host"].as<std::string>();

@@ -192,11 +192,23 @@ TEST_CASE("every documented path and method answers as documented") {
   REQUIRE(created.result_int() == 201);
   const std::string location(created[http::field::location]);
   REQUIRE(location.rfind("/api/v1/routes/", 0) == 0);
-  const std::map<std::string, std::string> ids{{"map", "1"},
-                                               {"place", "P0250"},
-                                               {"route", location.substr(15)},
-                                               {"collection", "map-1-landing-places"},
-                                               {"feature", "P0001"}};
+  // A mission and a simulation, for the paths that name one.
+  const auto mission = f.call(http::verb::post, "/api/v1/maps/1/missions",
+                              R"({"id":"first","to":"P0251","release":"2025-03-20T07:30:00"})");
+  REQUIRE(mission.result_int() == 201);
+  const std::string mission_location(mission[http::field::location]);
+  const auto simulation = f.call(http::verb::post, "/api/v1/maps/1/simulations",
+                                 R"({"generate":{"count":1},"charging":"static"})");
+  REQUIRE(simulation.result_int() == 202);
+  const std::string simulation_location(simulation[http::field::location]);
+  const std::map<std::string, std::string> ids{
+      {"map", "1"},
+      {"place", "P0250"},
+      {"route", location.substr(15)},
+      {"collection", "map-1-landing-places"},
+      {"feature", "P0001"},
+      {"mission", mission_location.substr(mission_location.rfind('/') + 1)},
+      {"simulation", simulation_location.substr(simulation_location.rfind('/') + 1)}};
 
   struct Operation {
     std::string method, path, target;
@@ -252,11 +264,11 @@ TEST_CASE("every documented path and method answers as documented") {
 TEST_CASE("each path's methods are the router's: Allow lists exactly the documented ones") {
   const Fixture f;
   const json doc = document();
-  const std::map<std::string, std::string> ids{{"map", "1"},
-                                               {"place", "P0250"},
-                                               {"route", "1"},
-                                               {"collection", "map-1-landing-places"},
-                                               {"feature", "P0001"}};
+  const std::map<std::string, std::string> ids{
+      {"map", "1"},         {"place", "P0250"},
+      {"route", "1"},       {"collection", "map-1-landing-places"},
+      {"feature", "P0001"}, {"mission", "1"},
+      {"simulation", "1"}};
   for (const auto& [path, item] : doc["paths"].items()) {
     INFO(path);
     std::set<std::string> methods{"OPTIONS"};

@@ -15,8 +15,11 @@
 
 using namespace sunroute;
 using store::Database;
+using store::FleetWrite;
+using store::MissionRecord;
 using store::StoreError;
 using store::StoreErrorKind;
+using store::WeatherRecord;
 
 namespace {
 
@@ -277,32 +280,40 @@ TEST_CASE("delete_map removes the map and every row that belongs to it, and noth
   const auto kept = db.insert_map(test::tricky_map(), "{}");
   db.insert_route(doomed, "{}", "{}", "{}");
   db.insert_route(kept, "{}", "{}", "{}");
-  // Fleet rows (no API yet): a UAV, a mission with its history and a reservation, a report.
+  // Fleet rows: a fleet with its log, a UAV, a mission with its history and a reservation, a
+  // report, and a simulation.
   test::RawDb raw(path);
-  raw.exec("PRAGMA foreign_keys = ON");
   for (const auto map : {doomed, kept}) {
-    const std::string m = std::to_string(map);
-    raw.exec("INSERT INTO uavs (map_id, store_id, name) VALUES (" + m + ", 'S1', 'S1-1')");
-    const auto uav = sqlite3_last_insert_rowid(raw.get());
-    raw.exec(
-        "INSERT INTO missions (map_id, dest_place_id, release_utc_s, weight_kg, uav_id, "
-        "store_id, created_utc_s, updated_utc_s) VALUES (" +
-        m + ", 'P1', 0, 1.5, " + std::to_string(uav) + ", 'S1', 0, 0)");
-    const auto mission = std::to_string(sqlite3_last_insert_rowid(raw.get()));
-    raw.exec("INSERT INTO mission_events (mission_id, seq, at_utc_s, kind) VALUES (" + mission +
-             ", 0, 0, 'planned')");
-    raw.exec(
-        "INSERT INTO reservations (map_id, place_id, mission_id, uav_id, from_utc_s, to_utc_s) "
-        "VALUES (" +
-        m + ", 'P1', " + mission + ", " + std::to_string(uav) + ", 10, 20)");
-    raw.exec(
-        "INSERT INTO weather_reports (map_id, kind, from_utc_s, to_utc_s, area_wkb, "
-        "received_utc_s) VALUES (" +
-        m + ", 'rain', 0, 3600, x'0106000000', 0)");
+    FleetWrite write;
+    write.map_id = map;
+    write.create_from_version = 1;
+    write.uavs = {{0, 0, "S1", "S1-1"}};
+    write.snapshot_json = "{}";
+    write.input = {0, "missions", 0.0, "{}"};
+    MissionRecord mission;
+    mission.client_ref = "M1";
+    mission.dest_place_id = "P1";
+    mission.status = "planned";
+    mission.store_id = "S1";
+    mission.uav_index = 0;
+    mission.plan_json = "{}";
+    write.missions = {mission};
+    write.events = {{0, 0, 0.0, "planned", "", "", ""}};
+    write.reservations = {{"P1", 0, 0, 10.0, 20.0, 0, "", ""}};
+    WeatherRecord report;
+    report.client_ref = "W1";
+    report.kind = "rain";
+    report.from_utc_s = 0;
+    report.to_utc_s = 3600;
+    report.area = {geo::Polygon{{{{0, 0}, {1, 0}, {1, 1}, {0, 0}}}}};
+    write.weather = {report};
+    db.write_fleet(write);
+    db.insert_simulation(map, "{}");
   }
-  const char* tables[] = {"landing_places", "stores",         "regions", "map_warnings",
-                          "place_closures", "routes",         "uavs",    "missions",
-                          "reservations",   "weather_reports"};
+  const char* tables[] = {"landing_places", "stores",   "regions",      "map_warnings",
+                          "place_closures", "routes",   "fleets",       "fleet_inputs",
+                          "uavs",           "missions", "reservations", "weather_reports",
+                          "simulations"};
   auto rows = [&](const std::string& table, std::int64_t map) {
     return raw.scalar("SELECT count(*) FROM " + table + " WHERE map_id = " + std::to_string(map));
   };
@@ -408,4 +419,136 @@ TEST_CASE("a Database can be moved, and a missing directory is unavailable") {
     CHECK(error.kind() == StoreErrorKind::unavailable);
     CHECK(std::string(error.what()).find("no/such/dir") != std::string::npos);
   }
+}
+
+namespace {
+
+// A fleet's first write: one UAV, one mission planned with it, one reservation.
+FleetWrite first_fleet_write(std::int64_t map) {
+  FleetWrite write;
+  write.map_id = map;
+  write.create_from_version = 1;
+  write.uavs = {{0, 0, "S1", "S1-1"}, {0, 1, "S1", "S1-2"}};
+  write.snapshot_json = R"({"snapshot":1})";
+  write.clock_utc_s = 100;
+  write.input = {0, "missions", 0.0, R"({"missions":[]})"};
+  MissionRecord mission;
+  mission.client_ref = "M1";
+  mission.dest_place_id = "P1";
+  mission.release_utc_s = 100;
+  mission.status = "planned";
+  mission.store_id = "S1";
+  mission.uav_index = 1;
+  mission.departure_utc_s = 100;
+  mission.delivery_utc_s = 200;
+  mission.return_utc_s = 300;
+  mission.plan_json = R"({"id":"M1"})";
+  write.missions = {mission};
+  write.events = {{0, 0, 100.0, "planned", "", "from S1", R"({"id":"M1"})"}};
+  write.reservations = {{"P1", 0, 1, 200.0, 250.0, 0, "", ""}};
+  return write;
+}
+
+}  // namespace
+
+TEST_CASE("write_fleet commits a dispatcher call whole: log, missions, history, reservations") {
+  test::TempDir dir;
+  Database db(dir.path("fleet.db"));
+  const auto map = db.insert_map(test::tricky_map(), "{}");
+  CHECK_FALSE(db.fleet(map));
+  const auto written = db.write_fleet(first_fleet_write(map));
+  REQUIRE(written.mission_ids.size() == 1);
+  const auto fleet = db.fleet(map);
+  REQUIRE(fleet);
+  CHECK(fleet->snapshot_json == R"({"snapshot":1})");
+  CHECK(fleet->inputs == 1);
+  CHECK(db.fleet_uavs(map).size() == 2);
+  const auto mission = db.load_mission(written.mission_ids[0]);
+  REQUIRE(mission);
+  CHECK(mission->map_id == map);
+  CHECK(mission->mission.uav_name == "S1-2");
+  CHECK(mission->history.size() == 1);
+  const auto reservations = db.reservations(map, 0, 1000);
+  REQUIRE(reservations.size() == 1);
+  CHECK(reservations[0].uav_name == "S1-2");
+  CHECK(reservations[0].mission_id == written.mission_ids[0]);
+  CHECK(db.reservations(map, 251, 1000).empty());
+  CHECK(db.active_missions(map, 150, 150).size() == 1);
+  CHECK(db.active_missions(map, 301, 400).empty());
+
+  SECTION("the next call changes the mission in place and keeps the snapshot") {
+    FleetWrite next;
+    next.map_id = map;
+    next.expected_inputs = 1;
+    next.clock_utc_s = 150;
+    next.input = {0, "weather", 50.0, R"({"reports":[]})"};
+    MissionRecord changed = first_fleet_write(map).missions[0];
+    changed.id = written.mission_ids[0];
+    changed.delivery_utc_s = 220;
+    changed.plan_json = R"({"id":"M1","rerouted":true})";
+    next.missions = {changed};
+    next.events = {{0, 0, 150.0, "rerouted", "rain", "storm", ""}};
+    next.replace_reservations_of = {0};
+    next.reservations = {{"P2", 0, 1, 210.0, 215.0, 0, "", ""}};
+    CHECK(db.write_fleet(next).mission_ids == written.mission_ids);
+    CHECK(db.fleet(map)->snapshot_json == R"({"snapshot":1})");
+    CHECK(db.fleet(map)->clock_utc_s == 150);
+    CHECK(db.fleet_inputs(map).size() == 2);
+    const auto after = db.load_mission(written.mission_ids[0]);
+    CHECK(after->history.size() == 2);
+    CHECK(after->history[1].reason == "rain");
+    CHECK(*after->mission.delivery_utc_s == 220);
+    const auto moved = db.reservations(map, 0, 1000);
+    REQUIRE(moved.size() == 1);
+    CHECK(moved[0].place_id == "P2");
+  }
+  SECTION("a write that does not follow the log it expects changes nothing") {
+    FleetWrite stale = first_fleet_write(map);
+    stale.create_from_version.reset();
+    stale.expected_inputs = 0;  // the log has one entry already
+    stale.missions[0].client_ref = "M2";
+    stale.missions[0].mission_index = 1;
+    try {
+      db.write_fleet(stale);
+      FAIL("no StoreError");
+    } catch (const StoreError& error) {
+      CHECK(error.kind() == StoreErrorKind::conflict);
+    }
+    CHECK(db.fleet_inputs(map).size() == 1);
+    CHECK(db.count_missions(map) == 1);
+  }
+  SECTION("a repeated client id is a conflict, and nothing of that write stays") {
+    FleetWrite again = first_fleet_write(map);
+    again.create_from_version.reset();
+    again.expected_inputs = 1;
+    again.missions[0].mission_index = 1;
+    again.events.clear();
+    again.reservations.clear();
+    try {
+      db.write_fleet(again);
+      FAIL("no StoreError");
+    } catch (const StoreError& error) {
+      CHECK(error.kind() == StoreErrorKind::conflict);
+    }
+    CHECK(db.fleet_inputs(map).size() == 1);
+  }
+}
+
+TEST_CASE("simulations are queued, updated and listed until they finish") {
+  test::TempDir dir;
+  Database db(dir.path("simulations.db"));
+  const auto map = db.insert_map(test::tricky_map(), "{}");
+  const auto id = db.insert_simulation(map, R"({"generate":{"count":1}})");
+  CHECK(db.unfinished_simulations().size() == 1);
+  auto record = db.load_simulation(id);
+  REQUIRE(record);
+  CHECK(record->state == "queued");
+  record->state = "done";
+  record->result_json = R"({"totals":{}})";
+  record->geojson = "{}";
+  record->finished_utc_s = 5;
+  db.update_simulation(*record);
+  CHECK(db.unfinished_simulations().empty());
+  CHECK(db.load_simulation(id)->result_json == R"({"totals":{}})");
+  CHECK(db.load_simulation(id, false)->result_json.empty());
 }

@@ -48,9 +48,9 @@ TEST_CASE("a new file gets every step: user_version, application_id and every ta
   test::RawDb raw(path);
   CHECK(raw.scalar("PRAGMA user_version") == store::schema_version());
   CHECK(raw.scalar("PRAGMA application_id") == store::kApplicationId);
-  for (const char* table :
-       {"maps", "map_warnings", "stores", "landing_places", "place_closures", "regions", "routes",
-        "uavs", "missions", "mission_events", "reservations", "weather_reports"}) {
+  for (const char* table : {"maps", "map_warnings", "stores", "landing_places", "place_closures",
+                            "regions", "routes", "fleets", "fleet_inputs", "uavs", "missions",
+                            "mission_events", "reservations", "weather_reports", "simulations"}) {
     INFO(table);
     CHECK(tables(raw, table) == 1);
   }
@@ -94,6 +94,25 @@ TEST_CASE("a database at version 1 is upgraded to the latest and keeps its data"
   CHECK(raw.scalar("PRAGMA user_version") == store::schema_version());
   CHECK(tables(raw, "missions") == 1);
   CHECK(tables(raw, "weather_reports") == 1);
+}
+
+TEST_CASE("a database at version 2 gets the dispatch tables of version 3 and keeps its maps") {
+  test::TempDir dir;
+  const std::string path = dir.path("v2.db");
+  {
+    store::Connection c(path, store::Connection::Role::writer, 1000);
+    store::migrate(c, store::migrations().first(2));
+    c.exec(
+        "INSERT INTO maps (name, time_zone, created_utc_s, summary_json)"
+        " VALUES ('old', 'UTC', 1700000000, '{}')");
+  }
+  Database db(path);
+  CHECK(db.list_maps().size() == 1);
+  test::RawDb raw(path);
+  CHECK(raw.scalar("PRAGMA user_version") == 3);
+  for (const char* table : {"fleets", "fleet_inputs", "missions", "reservations", "simulations"})
+    CHECK(tables(raw, table) == 1);
+  CHECK(raw.text("PRAGMA foreign_key_check") == "");
 }
 
 TEST_CASE("opening an up-to-date database again changes nothing") {
