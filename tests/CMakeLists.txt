@@ -65,6 +65,9 @@ add_executable(geo_tests
   geo/test_regions.cpp
   geo/test_export.cpp
   geo/test_commands.cpp
+  geo/test_fleet.cpp
+  geo/test_fleet_files.cpp
+  geo/test_simulate.cpp
 )
 target_include_directories(geo_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(geo_tests PRIVATE sunroute_cli sunroute_geo GDAL::GDAL PROJ::proj

@@ -6,6 +6,7 @@ add_executable(api_tests
   api_fixture.cpp
   test_api.cpp
   test_openapi.cpp
+  test_fleet_api.cpp
 )
 target_include_directories(api_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(api_tests PRIVATE sunroute_api sunroute_geo GDAL::GDAL PROJ::proj

@@ -1,0 +1,391 @@
+// The fleet endpoints (server/api/fleet_api.hpp) called as functions: missions and their
+// plans and history, validation in two steps, weather rerouting, UAVs, reservations, a restart
+// that resumes with the same state, and simulations in the background.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "geo/clock.hpp"
+#include "geo/import.hpp"
+#include "server/api/api.hpp"
+#include "server/api/fleet_api.hpp"
+#include "server/io/map_json.hpp"
+#include "tests/api/api_fixture.hpp"
+#include "tests/geo/geo_fixtures.hpp"
+
+namespace sunroute::test {
+namespace {
+
+using nlohmann::json;
+namespace http = boost::beast::http;
+
+json body_of(const api::Response& response) {
+  return json::parse(response.body());
+}
+
+void require_problem(const api::Response& response, unsigned status, const std::string& code,
+                     const std::string& pointer = "") {
+  INFO(response.body());
+  REQUIRE(response.result_int() == status);
+  CHECK(response[http::field::content_type] == "application/problem+json");
+  const json problem = body_of(response);
+  CHECK(problem["code"] == code);
+  if (!pointer.empty()) CHECK(problem["pointer"] == pointer);
+}
+
+// A server over one database file that can be stopped and started again (a restart).
+struct Server {
+  TempDir dir;
+  std::string path = dir.path("fleet.db");
+  api::ApiConfig config;
+  std::unique_ptr<store::Database> database;
+  std::unique_ptr<api::Api> api;
+
+  explicit Server(api::ApiConfig c = {}) : config(std::move(c)) {
+    start();
+    geo::ImportResult imported = geo::import_map({sample_city("phoenix.gpkg")}, {});
+    const auto summary = io::import_and_partition(imported);
+    REQUIRE(database->insert_map(imported.map, summary.dump()) == 1);
+  }
+  void start() {
+    database = std::make_unique<store::Database>(path);
+    api = std::make_unique<api::Api>(*database, config);
+  }
+  void restart() {
+    api.reset();
+    database.reset();
+    start();
+  }
+  api::Response call(http::verb method, const std::string& target, const std::string& body = "",
+                     const std::string& type = "application/json") const {
+    api::Request request{method, target, 11};
+    request.set(http::field::host, "test");
+    if (!body.empty()) request.set(http::field::content_type, type);
+    request.body() = body;
+    request.prepare_payload();
+    return (*api)(request);
+  }
+  json get(const std::string& target) const {
+    const auto answer = call(http::verb::get, target);
+    INFO(target << ": " << answer.body());
+    REQUIRE(answer.result_int() == 200);
+    return body_of(answer);
+  }
+};
+
+const std::string kTwo =
+    R"({"missions":[{"id":"A1","to":"P0250","release":"2025-03-20T08:00:00"},
+                    {"id":"A2","to":"P0251","release":"2025-03-20T08:10:00"}]})";
+
+// Rain across A2's first leg (S06 to P0251), 08:05 to 10:00 local.
+const double kWest = -111.9875, kEast = -111.9825, kSouth = 33.4695, kNorth = 33.4725;
+const std::string kRain =
+    R"({"type":"Feature","properties":{"id":"storm-1","kind":"rain","from":"2025-03-20T08:05:00","to":"2025-03-20T10:00:00","arrival":"2025-03-20T08:05:00"},
+        "geometry":{"type":"Polygon","coordinates":[[[-111.9875,33.4695],[-111.9825,33.4695],[-111.9825,33.4725],[-111.9875,33.4725],[-111.9875,33.4695]]]}})";
+
+// Whether the segment a-b meets the box [west, east] x [south, north] (Liang-Barsky).
+bool meets_box(double ax, double ay, double bx, double by, double west, double east, double south,
+               double north) {
+  double t0 = 0, t1 = 1;
+  const double dx = bx - ax, dy = by - ay;
+  const double p[] = {-dx, dx, -dy, dy};
+  const double q[] = {ax - west, east - ax, ay - south, north - ay};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0) {
+      if (q[i] < 0) return false;
+      continue;
+    }
+    const double t = q[i] / p[i];
+    if (p[i] < 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("missions: posted, planned, answered with their plan, state and history") {
+  const Server s;
+  const auto created = s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo);
+  INFO(created.body());
+  REQUIRE(created.result_int() == 201);
+  CHECK(created[http::field::location] == "/api/v1/missions/1");
+  const json answer = body_of(created);
+  CHECK(answer["clock"] == "2025-03-20T15:00:00Z");  // the earliest release, 08:00 in Phoenix
+  REQUIRE(answer["missions"].size() == 2);
+  CHECK(answer["changed"].empty());
+  const json& first = answer["missions"][0];
+  CHECK(first["ref"] == "A1");
+  CHECK(first["status"] == "planned");
+  CHECK(first["store"] == "S06");
+  CHECK(first["departure"] == "2025-03-20T15:00:00Z");
+
+  const json mission = s.get("/api/v1/missions/2");
+  CHECK(mission["ref"] == "A2");
+  CHECK(mission["map"] == 1);
+  CHECK(mission["state"] == "planned");  // the clock is before its departure
+  CHECK(mission["plan"]["outbound"].front()["place"] == mission["store"]);
+  CHECK(mission["plan"]["outbound"].back()["place"] == "P0251");
+  CHECK(mission["plan"]["inbound"].back()["place"] == mission["store"]);
+  REQUIRE(mission["history"].size() == 1);
+  CHECK(mission["history"][0]["kind"] == "planned");
+
+  const json list = s.get("/api/v1/maps/1/missions");
+  CHECK(list["total"] == 2);
+  CHECK(list["missions"][1]["ref"] == "A2");
+  CHECK(s.get("/api/v1/maps/1/missions?limit=1&offset=1")["missions"][0]["ref"] == "A2");
+
+  // One mission alone, to a point: it becomes a place of its own.
+  const auto point =
+      s.call(http::verb::post, "/api/v1/maps/1/missions",
+             R"({"to":[-112.05,33.47],"release":"2025-03-20T09:00:00-07:00","weight":2})");
+  INFO(point.body());
+  REQUIRE(point.result_int() == 201);
+  const json p = body_of(point)["missions"][0];
+  CHECK(p["ref"] == "#3");
+  CHECK(p["to"] == json({-112.05, 33.47}));
+  const json plan = s.get(p["links"]["self"].get<std::string>())["plan"];
+  CHECK(plan["destination"] == "@-112.0500000,33.4700000");
+  bool reserved = false;
+  const json reservations = s.get("/api/v1/maps/1/reservations");
+  for (const json& r : reservations["reservations"])
+    reserved = reserved || r["place"] == "@-112.0500000,33.4700000";
+  CHECK(reserved);
+}
+
+TEST_CASE("mission requests are checked in two steps, with JSON pointers") {
+  const Server s;
+  const std::string path = "/api/v1/maps/1/missions";
+  require_problem(s.call(http::verb::post, path, "{\"to\":"), 400, "InvalidInput");
+  require_problem(s.call(http::verb::post, path, kTwo, "text/plain"), 415, "Unsupported");
+  require_problem(
+      s.call(http::verb::post, path, R"({"missions":[{"to":"P1","release":"x","colour":1}]})"), 400,
+      "InvalidInput", "/missions/0/colour");
+  // Syntax comes first: mission 1's wrong type before mission 0's bad time.
+  require_problem(
+      s.call(http::verb::post, path,
+             R"({"missions":[{"to":"P0250","release":"soon"},{"to":5,"release":"x"}]})"),
+      400, "InvalidInput", "/missions/1/to");
+  require_problem(
+      s.call(http::verb::post, path, R"({"missions":[{"to":"P0250","release":"soon"}]})"), 422,
+      "InvalidInput", "/missions/0/release");
+  require_problem(s.call(http::verb::post, path,
+                         R"({"missions":[{"to":"P9999","release":"2025-03-20T08:00:00"}]})"),
+                  404, "NotFound", "/missions/0/to");
+  require_problem(s.call(http::verb::post, path, R"({"to":"S01","release":"2025-03-20T08:00:00"})"),
+                  422, "InvalidInput", "/to");
+  require_problem(s.call(http::verb::post, path,
+                         R"({"to":"P0250","release":"2025-03-20T08:00:00","store":"S99"})"),
+                  404, "NotFound", "/store");
+  require_problem(s.call(http::verb::post, path,
+                         R"({"to":"P0250","release":"2025-03-20T08:00:00","weight":0})"),
+                  422, "InvalidInput", "/weight");
+  require_problem(s.call(http::verb::post, path,
+                         R"({"missions":[{"id":"X","to":"P0250","release":"2025-03-20T08:00:00"},
+                                         {"id":"X","to":"P0251","release":"2025-03-20T08:00:00"}]})"),
+                  422, "InvalidInput", "/missions/1/id");
+  require_problem(s.call(http::verb::post, "/api/v1/maps/7/missions", kTwo), 404, "NotFound");
+  // Nothing of that was stored, then a fleet exists and its clock only moves on.
+  CHECK(s.get("/api/v1/maps/1/missions")["total"] == 0);
+  REQUIRE(s.call(http::verb::post, path, kTwo).result_int() == 201);
+  require_problem(s.call(http::verb::post, path, kTwo), 409, "InvalidInput", "/missions/0/id");
+  require_problem(s.call(http::verb::post, path,
+                         R"({"missions":[{"to":"P0250","release":"2025-03-20T09:00:00"}],
+                             "now":"2025-03-20T07:00:00"})"),
+                  422, "InvalidInput", "/now");
+  require_problem(
+      s.call(http::verb::post, path, R"({"to":"P0250","release":"2025-03-19T12:00:00"})"), 422,
+      "InvalidInput", "/release");
+  CHECK(s.get("/api/v1/maps/1/missions")["total"] == 2);
+}
+
+TEST_CASE("a rain report re-plans the missions that cross it, and only those") {
+  const Server s;
+  REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo).result_int() == 201);
+  const json a1_before = s.get("/api/v1/missions/1")["plan"];
+  const auto reported =
+      s.call(http::verb::post, "/api/v1/maps/1/weather", kRain, "application/geo+json");
+  INFO(reported.body());
+  REQUIRE(reported.result_int() == 200);
+  const json answer = body_of(reported);
+  CHECK(answer["clock"] == "2025-03-20T15:05:00Z");
+  REQUIRE(answer["reports"].size() == 1);
+  CHECK(answer["reports"][0]["ref"] == "storm-1");
+  REQUIRE(answer["changed"].size() == 1);
+  CHECK(answer["changed"][0]["ref"] == "A2");
+  CHECK(answer["changed"][0]["last_event"]["kind"] == "rerouted");
+  CHECK(answer["changed"][0]["last_event"]["reason"] == "rain");
+  CHECK(answer["reports"][0]["changed"] == json({2}));
+
+  // A1 is as it was; A2 flies no leg through the rain while it lasts (the box shrunk by ~20 m:
+  // the core tests in the local frame, whose grid is turned a little against lon/lat).
+  CHECK(s.get("/api/v1/missions/1")["plan"] == a1_before);
+  const json a2 = s.get("/api/v1/missions/2");
+  CHECK(a2["history"].back()["kind"] == "rerouted");
+  CHECK(a2["plan"]["reroutes"].size() == 1);
+  const double from = geo::parse_iso8601("2025-03-20T15:05:00Z", "UTC");
+  const double to = geo::parse_iso8601("2025-03-20T17:00:00Z", "UTC");
+  const double m = 0.0002;
+  for (const char* leg : {"outbound", "inbound"}) {
+    const json& stops = a2["plan"][leg];
+    for (std::size_t k = 0; k + 1 < stops.size(); ++k) {
+      const double up = geo::parse_iso8601(stops[k]["depart"].get<std::string>(), "UTC");
+      const double down = geo::parse_iso8601(stops[k + 1]["arrive"].get<std::string>(), "UTC");
+      if (down < from || up > to) continue;
+      INFO(leg << " leg " << k << ": " << stops[k]["place"] << " - " << stops[k + 1]["place"]);
+      CHECK_FALSE(meets_box(stops[k]["position"][0], stops[k]["position"][1],
+                            stops[k + 1]["position"][0], stops[k + 1]["position"][1], kWest + m,
+                            kEast - m, kSouth + m, kNorth - m));
+    }
+  }
+  // The report is kept, as GeoJSON.
+  const auto listed = s.call(http::verb::get, "/api/v1/maps/1/weather");
+  CHECK(listed[http::field::content_type] == "application/geo+json");
+  const json reports = body_of(listed);
+  REQUIRE(reports["features"].size() == 1);
+  CHECK(reports["features"][0]["properties"]["kind"] == "rain");
+  CHECK(reports["features"][0]["properties"]["changed"] == json({2}));
+  // A report cannot arrive before the fleet's clock; a cloud needs its factor.
+  std::string early = kRain;
+  early.replace(early.find("\"arrival\":\"2025-03-20T08:05:00\""), 31,
+                "\"arrival\":\"2025-03-20T07:00:00\"");
+  require_problem(s.call(http::verb::post, "/api/v1/maps/1/weather", early), 422, "InvalidInput",
+                  "/properties/arrival");
+  std::string cloud = kRain;
+  cloud.replace(cloud.find("\"rain\""), 6, "\"cloud\"");
+  require_problem(s.call(http::verb::post, "/api/v1/maps/1/weather", cloud), 422, "InvalidInput",
+                  "/properties/factor");
+}
+
+TEST_CASE("UAVs and reservations at a time, from the store") {
+  const Server s;
+  CHECK(s.get("/api/v1/maps/1/uavs")["uavs"].empty());  // no fleet yet
+  REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo).result_int() == 201);
+  const json uavs = s.get("/api/v1/maps/1/uavs?at=2025-03-20T15:05:00Z");
+  CHECK(uavs["at"] == "2025-03-20T15:05:00Z");
+  std::size_t flying = 0, idle = 0;
+  for (const json& uav : uavs["uavs"]) {
+    if (uav["state"] == "flying") {
+      ++flying;
+      CHECK(uav["mission_ref"] == "A1");
+      CHECK(uav["energy"].get<double>() < 1);
+    }
+    if (uav["state"] == "idle") ++idle;
+  }
+  CHECK(flying == 1);
+  CHECK(idle == uavs["uavs"].size() - 1);
+  const json all = s.get("/api/v1/maps/1/reservations");
+  REQUIRE_FALSE(all["reservations"].empty());
+  const json& r = all["reservations"][0];
+  const json one =
+      s.get("/api/v1/maps/1/reservations?from=" + r["from"].get<std::string>() +
+            "&to=" + r["from"].get<std::string>() + "&place=" + r["place"].get<std::string>());
+  REQUIRE_FALSE(one["reservations"].empty());
+  CHECK(one["reservations"][0]["place"] == r["place"]);
+  CHECK(s.get("/api/v1/maps/1/reservations?from=2030-01-01T00:00:00Z")["reservations"].empty());
+  require_problem(s.call(http::verb::get, "/api/v1/maps/1/reservations?from=yesterday"), 400,
+                  "InvalidOptions", "from");
+}
+
+TEST_CASE("a restart resumes with the same missions, reservations and reports") {
+  Server s;
+  REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo).result_int() == 201);
+  REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions",
+                 R"({"id":"P","to":[-112.05,33.47],"release":"2025-03-20T08:05:00"})")
+              .result_int() == 201);
+  REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/weather", kRain).result_int() == 200);
+  const json missions = s.get("/api/v1/maps/1/missions");
+  const json reservations = s.get("/api/v1/maps/1/reservations");
+  const json a2 = s.get("/api/v1/missions/2");
+  s.restart();
+  CHECK(s.get("/api/v1/maps/1/missions") == missions);
+  CHECK(s.get("/api/v1/maps/1/reservations") == reservations);
+  CHECK(s.get("/api/v1/missions/2") == a2);
+  // The next write replays the log first: the replay gives what the store has.
+  const auto next = s.call(http::verb::post, "/api/v1/maps/1/missions",
+                           R"({"id":"A3","to":"P0252","release":"2025-03-20T09:30:00"})");
+  INFO(next.body());
+  REQUIRE(next.result_int() == 201);
+  CHECK(s.api->fleet().service().replay_mismatches() == 0);
+  CHECK(s.get("/api/v1/missions/2")["plan"] == a2["plan"]);
+  CHECK(s.get("/api/v1/maps/1/missions")["total"] == 4);
+}
+
+TEST_CASE("bounds: missions per request, and a write's planning time") {
+  api::ApiConfig config;
+  config.fleet.max_missions_per_request = 1;
+  const Server s(config);
+  require_problem(s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo), 413, "TooBig");
+  CHECK(s.get("/api/v1/maps/1/missions")["total"] == 0);
+  api::ApiConfig slow;
+  slow.fleet.write_time_limit_ms = 0;
+  const Server t(slow);
+  require_problem(t.call(http::verb::post, "/api/v1/maps/1/missions", kTwo), 413, "TooBig");
+  CHECK(t.get("/api/v1/maps/1/missions")["total"] == 0);
+}
+
+TEST_CASE("a simulation runs in the background: 202, progress, then its result") {
+  const Server s;
+  const auto accepted = s.call(http::verb::post, "/api/v1/maps/1/simulations",
+                               R"({"generate":{"count":4,"seed":2},"uavs_per_store":1,
+                                   "charging":"static","planner":"rank"})");
+  INFO(accepted.body());
+  REQUIRE(accepted.result_int() == 202);
+  const std::string location(accepted[http::field::location]);
+  CHECK(location == "/api/v1/simulations/1");
+  const json state = s.get(location);
+  CHECK((state["state"] == "queued" || state["state"] == "running" || state["state"] == "done"));
+  s.api->fleet().simulations().wait_idle();
+  const json done = s.get(location);
+  REQUIRE(done["state"] == "done");
+  CHECK(done["totals"]["missions"] == 4);
+  CHECK(done["totals"]["capacity_violations"].empty());
+  CHECK(done["settings"]["planner"] == "rank");
+  CHECK(done["missions"].size() == 4);
+  const auto geojson = s.call(http::verb::get, location + "?f=geojson");
+  CHECK(geojson[http::field::content_type] == "application/geo+json");
+  CHECK(body_of(geojson)["type"] == "FeatureCollection");
+  const auto csv = s.call(http::verb::get, location + "?f=csv");
+  CHECK(csv[http::field::content_type] == "text/csv");
+  CHECK(csv.body().rfind("id,status,", 0) == 0);
+
+  // Checked before it is queued.
+  require_problem(s.call(http::verb::post, "/api/v1/maps/1/simulations", R"({"generate":{}})"), 400,
+                  "InvalidInput", "/generate/count");
+  require_problem(s.call(http::verb::post, "/api/v1/maps/1/simulations",
+                         R"({"missions":[{"to":"P0250","release":"2025-03-20T08:00"}],
+                             "generate":{"count":1}})"),
+                  400, "InvalidInput", "/missions");
+  require_problem(s.call(http::verb::post, "/api/v1/maps/1/simulations",
+                         R"({"missions":[{"to":"P0000","release":"2025-03-20T08:00"}]})"),
+                  404, "NotFound", "/missions/0/to");
+  require_problem(
+      s.call(http::verb::post, "/api/v1/maps/1/simulations", R"({"generate":{"count":100000}})"),
+      413, "TooBig", "/generate/count");
+  require_problem(s.call(http::verb::post, "/api/v1/maps/1/simulations",
+                         R"({"generate":{"count":1},"planner":"fast"})"),
+                  422, "InvalidInput", "/planner");
+  require_problem(s.call(http::verb::get, "/api/v1/simulations/99"), 404, "NotFound");
+}
+
+TEST_CASE("a simulation over its time limit fails, and says why") {
+  api::ApiConfig config;
+  config.fleet.simulation_time_limit_s = 1e-6;
+  const Server s(config);
+  const auto accepted = s.call(http::verb::post, "/api/v1/maps/1/simulations",
+                               R"({"generate":{"count":3},"charging":"static"})");
+  REQUIRE(accepted.result_int() == 202);
+  s.api->fleet().simulations().wait_idle();
+  const json failed = s.get("/api/v1/simulations/1");
+  CHECK(failed["state"] == "failed");
+  CHECK_THAT(failed["error"].get<std::string>(), Catch::Contains("limit"));
+  require_problem(s.call(http::verb::get, "/api/v1/simulations/1?f=geojson"), 404, "NotFound");
+}
+
+}  // namespace sunroute::test
