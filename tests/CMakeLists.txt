@@ -87,6 +87,9 @@ if(OGRINFO)
   set(ROUTE_FILE ${CMAKE_CURRENT_BINARY_DIR}/process-route.geojson)
   add_test(NAME "process: a routed GeoJSON has DateTime start_time and end_time (ogrinfo)"
            COMMAND sh -c "'$<TARGET_FILE:sunroute>' route --map '${PROJECT_SOURCE_DIR}/data/phoenix/phoenix.gpkg' --from S01 --to P0250 --depart 2026-06-21T08:00:00 --charging dynamic -o '${ROUTE_FILE}' && info=$('${OGRINFO}' -ro -so -al '${ROUTE_FILE}') && echo \"$info\" | grep -q 'start_time: DateTime' && echo \"$info\" | grep -q 'end_time: DateTime' && echo \"$info\" | grep -q 'Geometry: Unknown'")
+  set(DAY_DIR ${CMAKE_CURRENT_BINARY_DIR}/process-day)
+  add_test(NAME "process: a simulated day's GeoJSON has DateTime start_time and end_time (ogrinfo)"
+           COMMAND sh -c "rm -rf '${DAY_DIR}' && '$<TARGET_FILE:sunroute>' missions --map '${PROJECT_SOURCE_DIR}/data/phoenix/phoenix.gpkg' --count 5 --seed 2 --out '${DAY_DIR}.csv' && '$<TARGET_FILE:sunroute>' simulate --map '${PROJECT_SOURCE_DIR}/data/phoenix/phoenix.gpkg' --missions '${DAY_DIR}.csv' --uavs-per-store 1 --quiet --out '${DAY_DIR}' >/dev/null && info=$('${OGRINFO}' -ro -so -al '${DAY_DIR}/day.geojson') && echo \"$info\" | grep -q 'start_time: DateTime' && echo \"$info\" | grep -q 'end_time: DateTime' && echo \"$info\" | grep -q 'uav: String'")
 endif()
 add_test(NAME "process: a route to an unknown place exits with status 2"
          COMMAND sh -c "'$<TARGET_FILE:sunroute>' route --map '${PROJECT_SOURCE_DIR}/data/phoenix/phoenix.gpkg' --from S01 --to NOPE --depart 2026-06-21T08:00:00 -o /dev/null; test $? -eq 2")

@@ -19,3 +19,5 @@ sunroute_integration_test("routing work is bounded per request" test_bounds.sh 1
 sunroute_integration_test("a restart (SIGTERM, exit 0) keeps every map and route" test_restart.sh 120)
 sunroute_integration_test("SIGKILL during writes loses no acknowledged write (20 rounds)"
                           test_sigkill.sh 180)
+sunroute_integration_test("fleet: missions, rain rerouting, capacity, a restart that resumes"
+                          test_fleet.sh 180)
