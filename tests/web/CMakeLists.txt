@@ -21,7 +21,7 @@ sunroute_web_test("a GeoJSON download is a valid FeatureCollection" test_downloa
 sunroute_web_test("a bad upload shows its error" test_upload.mjs)
 sunroute_web_test("errors in words (no route, server gone); places closed at the departure grey"
                   test_errors.mjs)
-sunroute_web_test("the fleet view plays a simulated day (skipped until the fleet API lands)"
+sunroute_web_test("the fleet view plays a simulated day (skipped until the page uses the real fleet API)"
                   test_fleet.mjs)
 # Until then, the fleet view's own logic against the planned shapes, answered in the browser.
 sunroute_web_test("the fleet view against the planned API shapes (stubbed in the browser)"
