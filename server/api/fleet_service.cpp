@@ -48,6 +48,11 @@ struct FleetService::Fleet {
     return ordered_json{{"map", io::fleet_map_json(map)}, {"settings", io::settings_json(settings)}}
         .dump();
   }
+  void name_uavs() {
+    uav_names.clear();
+    for (dispatch::UavIndex u = 0; u < dispatcher->uav_count(); ++u)
+      uav_names.push_back(dispatcher->uav_id(u));
+  }
   Minutes to_core(double utc) const { return map.to_core(utc); }
   double to_utc(Minutes t) const { return map.to_utc(t); }
 };
@@ -291,6 +296,39 @@ std::string at(const std::string& where, const std::string& field) {
 
 }  // namespace
 
+void FleetService::within_time_limit(Fleet& fleet, const std::string& doing,
+                                     const std::string& advice,
+                                     const std::function<void()>& work) const {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double, std::milli>(config_.write_time_limit_ms);
+  fleet.dispatcher->set_progress([deadline](const dispatch::Progress&) {
+    if (std::chrono::steady_clock::now() > deadline) throw TimeLimit{};
+  });
+  try {
+    work();
+  } catch (const TimeLimit&) {
+    fleet.dispatcher->set_progress({});
+    fail(ProblemCode::TooBig, 413,
+         doing + " took longer than " +
+             std::to_string(static_cast<long>(config_.write_time_limit_ms / 1000)) +
+             " s; nothing was changed" + advice);
+  }
+  fleet.dispatcher->set_progress({});
+}
+
+store::FleetWrite FleetService::write_for(const Fleet& fleet, bool creating) const {
+  store::FleetWrite write;
+  write.map_id = fleet.map_id;
+  if (creating) {
+    write.create_from_version = database_.map_version(fleet.map_id).value_or(0);
+    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
+      write.uavs.push_back(
+          {0, u, fleet.map.store_ids.at(fleet.dispatcher->store_of(u)), fleet.uav_names[u]});
+  }
+  write.expected_inputs = static_cast<std::int64_t>(fleet.log.size());
+  return write;
+}
+
 FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsRequest& request) {
   const auto routing = maps_(map_id);
   if (request.missions.empty())
@@ -396,34 +434,12 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   fleet.settings = settings;
   if (creating || new_places) replay(fleet);  // a new map: the same calls on it (deterministic)
   if (creating) {
-    fleet.uav_names.clear();
-    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
-      fleet.uav_names.push_back(fleet.dispatcher->uav_id(u));
+    fleet.name_uavs();
   }
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double, std::milli>(config_.write_time_limit_ms);
-  fleet.dispatcher->set_progress([deadline](const dispatch::Progress&) {
-    if (std::chrono::steady_clock::now() > deadline) throw TimeLimit{};
-  });
-  try {
-    fleet.dispatcher->add_missions(missions, now);
-  } catch (const TimeLimit&) {
-    fail(ProblemCode::TooBig, 413,
-         "planning these missions took longer than " +
-             std::to_string(static_cast<long>(config_.write_time_limit_ms / 1000)) +
-             " s; nothing was changed: post fewer at a time");
-  }
-  fleet.dispatcher->set_progress({});
+  within_time_limit(fleet, "planning these missions", ": post fewer at a time",
+                    [&] { fleet.dispatcher->add_missions(missions, now); });
 
-  store::FleetWrite write;
-  write.map_id = map_id;
-  if (creating) {
-    write.create_from_version = database_.map_version(map_id).value_or(0);
-    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
-      write.uavs.push_back(
-          {0, u, map.store_ids.at(fleet.dispatcher->store_of(u)), fleet.uav_names[u]});
-  }
-  write.expected_inputs = static_cast<std::int64_t>(fleet.log.size());
+  store::FleetWrite write = write_for(fleet, creating);
   if (creating || new_places) write.snapshot_json = fleet.snapshot();
   write.clock_utc_s = map.to_utc(now);
   ordered_json payload{{"missions", ordered_json::array()}};
@@ -499,42 +515,21 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
   fleet.settings = settings;
   if (creating) {
     replay(fleet);
-    fleet.uav_names.clear();
-    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
-      fleet.uav_names.push_back(fleet.dispatcher->uav_id(u));
+    fleet.name_uavs();
   }
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double, std::milli>(config_.write_time_limit_ms);
-  fleet.dispatcher->set_progress([deadline](const dispatch::Progress&) {
-    if (std::chrono::steady_clock::now() > deadline) throw TimeLimit{};
-  });
   std::vector<std::set<dispatch::MissionIndex>> changed(areas.size());
   ordered_json payload{{"reports", ordered_json::array()}};
-  try {
+  within_time_limit(fleet, "re-planning after this report", "", [&] {
     for (std::size_t a = 0; a < areas.size(); ++a)
       for (const dispatch::WeatherReport& report : reports[a]) {
         for (dispatch::MissionIndex m : fleet.dispatcher->report_weather(report))
           changed[a].insert(m);
         payload["reports"].push_back(io::core_weather_json(report));
       }
-  } catch (const TimeLimit&) {
-    fail(ProblemCode::TooBig, 413,
-         "re-planning after this report took longer than " +
-             std::to_string(static_cast<long>(config_.write_time_limit_ms / 1000)) +
-             " s; nothing was changed");
-  }
-  fleet.dispatcher->set_progress({});
+  });
 
-  store::FleetWrite write;
-  write.map_id = map_id;
-  if (creating) {
-    write.create_from_version = database_.map_version(map_id).value_or(0);
-    for (dispatch::UavIndex u = 0; u < fleet.dispatcher->uav_count(); ++u)
-      write.uavs.push_back(
-          {0, u, map.store_ids.at(fleet.dispatcher->store_of(u)), fleet.uav_names[u]});
-    write.snapshot_json = fleet.snapshot();
-  }
-  write.expected_inputs = static_cast<std::int64_t>(fleet.log.size());
+  store::FleetWrite write = write_for(fleet, creating);
+  if (creating) write.snapshot_json = fleet.snapshot();
   write.clock_utc_s = map.to_utc(latest);
   write.input = {0, "weather", latest, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, {}, map.to_utc(latest),

@@ -81,6 +81,12 @@ class FleetService {
   std::shared_ptr<Fleet> fleet_of(std::int64_t map_id);
   void load(Fleet& fleet, const geo::RoutingMap& map);
   void replay(Fleet& fleet) const;
+  // Runs `work` (dispatcher calls) under the write time limit; past it, answers 413
+  // "<doing> took longer than N s; nothing was changed<advice>".
+  void within_time_limit(Fleet& fleet, const std::string& doing, const std::string& advice,
+                         const std::function<void()>& work) const;
+  // A write of the fleet's changes; a new fleet's also records its map version and UAVs.
+  store::FleetWrite write_for(const Fleet& fleet, bool creating) const;
   FleetOutcome commit(Fleet& fleet, store::FleetWrite write,
                       const std::vector<store::WeatherRecord>& reports);
 
