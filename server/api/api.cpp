@@ -34,15 +34,6 @@ using nlohmann::ordered_json;
 
 constexpr std::string_view kGeoJson = "application/geo+json";
 
-std::int64_t id_of(const Call& call, const std::string& name) {
-  const std::string& text = call.path.at(name);
-  std::int64_t id = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), id);
-  if (error != std::errc() || end != text.data() + text.size() || id <= 0)
-    fail(ProblemCode::NotFound, 404, "no " + name + " \"" + text + "\"");
-  return id;
-}
-
 // The store's and the GIS layer's errors, as the API answers them.
 [[noreturn]] void rethrow_as_problem(const std::exception_ptr& caught) {
   try {
@@ -371,7 +362,7 @@ Response Api::list_maps(const Call& call) const {
 }
 
 Response Api::get_map(const Call& call) const {
-  const auto info = database_.map_info(id_of(call, "map"));
+  const auto info = database_.map_info(call.id("map"));
   if (!info) fail(ProblemCode::NotFound, 404, "no map " + call.path.at("map"));
   ordered_json body = map_json(*info);
   body["summary"] = json::parse(info->summary_json);
@@ -379,7 +370,7 @@ Response Api::get_map(const Call& call) const {
 }
 
 Response Api::delete_map(const Call& call) const {
-  if (!database_.delete_map(id_of(call, "map")))
+  if (!database_.delete_map(call.id("map")))
     fail(ProblemCode::NotFound, 404, "no map " + call.path.at("map"));
   Response response{http::status::no_content, call.request.version()};
   response.keep_alive(call.request.keep_alive());
@@ -388,7 +379,7 @@ Response Api::delete_map(const Call& call) const {
 }
 
 Response Api::layer(const Call& call, const std::string& name) const {
-  const auto loaded = map(id_of(call, "map"));
+  const auto loaded = map(call.id("map"));
   for (const geo::FeatureLayer& layer : geo::map_layers(*loaded))
     if (layer.name == name)
       return json_response(call.request, geo::write_layers({layer}, geo::ExportFormat::geojson),
@@ -399,7 +390,7 @@ Response Api::layer(const Call& call, const std::string& name) const {
 }
 
 Response Api::patch_place(const Call& call) const {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   const auto loaded = map(map_id);
   const json body = json_body(call);
   if (!body.is_object())
@@ -472,7 +463,7 @@ Response Api::patch_place(const Call& call) const {
 }
 
 Response Api::plan_route(const Call& call) const {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   const auto loaded = routing_map(map_id);
   const json body = json_body(call);
   RouteBody route_body = read_route_body(body, loaded->map, false);
@@ -500,7 +491,7 @@ Response Api::plan_route(const Call& call) const {
 }
 
 Response Api::compare_routes(const Call& call) const {
-  const auto loaded = routing_map(id_of(call, "map"));
+  const auto loaded = routing_map(call.id("map"));
   RouteBody route_body = read_route_body(json_body(call), loaded->map, true);
   // One request's bound, shared by the algorithms it compares.
   route_body.request.time_limit_ms =
@@ -533,7 +524,7 @@ Response Api::compare_routes(const Call& call) const {
 }
 
 Response Api::list_routes(const Call& call) const {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   map(map_id);  // 404 for an unknown map
   ordered_json routes = ordered_json::array();
   for (const auto& info : database_.list_routes(map_id))
@@ -546,7 +537,7 @@ Response Api::list_routes(const Call& call) const {
 }
 
 Response Api::get_route(const Call& call) const {
-  const std::int64_t id = id_of(call, "route");
+  const std::int64_t id = call.id("route");
   const auto stored = database_.load_route(id);
   if (!stored) fail(ProblemCode::NotFound, 404, "no route " + std::to_string(id));
   const io::RouteFormat format = io::route_format(call.param("f", "geojson"), "f");

@@ -18,15 +18,6 @@ using nlohmann::ordered_json;
 constexpr std::string_view kGeoJson = "application/geo+json";
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::int64_t id_of(const Call& call, const std::string& name) {
-  const std::string& text = call.path.at(name);
-  std::int64_t id = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), id);
-  if (error != std::errc() || end != text.data() + text.size() || id <= 0)
-    fail(ProblemCode::NotFound, 404, "no " + name + " \"" + text + "\"");
-  return id;
-}
-
 std::string iso(double utc) {
   return geo::format_iso8601_utc(utc);
 }
@@ -179,7 +170,7 @@ void FleetApi::add_routes(const Add& add) {
 }
 
 Response FleetApi::post_missions(const Call& call) {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   const auto routing = maps_(map_id);  // 404 first
   const json body = json_body(call);
   const std::string& zone = routing->map.time_zone;
@@ -231,7 +222,7 @@ Response FleetApi::post_missions(const Call& call) {
 }
 
 Response FleetApi::list_missions(const Call& call) const {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   maps_(map_id);
   const std::int64_t limit = count_param(call, "limit", 1000, 10'000);
   const std::int64_t offset =
@@ -248,7 +239,7 @@ Response FleetApi::list_missions(const Call& call) const {
 }
 
 Response FleetApi::get_mission(const Call& call) const {
-  const std::int64_t id = id_of(call, "mission");
+  const std::int64_t id = call.id("mission");
   const auto stored = database_.load_mission(id);
   if (!stored) fail(ProblemCode::NotFound, 404, "no mission " + std::to_string(id));
   const auto clock = service_.clock(stored->map_id);
@@ -269,7 +260,7 @@ Response FleetApi::get_mission(const Call& call) const {
 }
 
 Response FleetApi::get_uavs(const Call& call) const {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   const auto routing = maps_(map_id);
   const auto clock = service_.clock(map_id);
   const auto at_param = time_param(call, "at", routing->map.time_zone);
@@ -340,7 +331,7 @@ Response FleetApi::get_uavs(const Call& call) const {
 }
 
 Response FleetApi::get_reservations(const Call& call) const {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   const auto routing = maps_(map_id);
   const std::string& zone = routing->map.time_zone;
   const double from = time_param(call, "from", zone).value_or(-kInf);
@@ -365,7 +356,7 @@ Response FleetApi::get_reservations(const Call& call) const {
 }
 
 Response FleetApi::post_weather(const Call& call) {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   const auto routing = maps_(map_id);
   const json body = json_body(call);
   std::vector<geo::WeatherArea> areas = io::read_weather(body, {"", ""}, routing->map.time_zone);
@@ -392,7 +383,7 @@ Response FleetApi::post_weather(const Call& call) {
 }
 
 Response FleetApi::list_weather(const Call& call) const {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   maps_(map_id);
   ordered_json features = ordered_json::array();
   for (const store::WeatherRecord& w : database_.weather_reports(map_id)) {
@@ -415,7 +406,7 @@ Response FleetApi::list_weather(const Call& call) const {
 }
 
 Response FleetApi::post_simulation(const Call& call) {
-  const std::int64_t map_id = id_of(call, "map");
+  const std::int64_t map_id = call.id("map");
   maps_(map_id);
   const json body = json_body(call);
   const std::int64_t id = simulations_.submit(map_id, body);
@@ -430,7 +421,7 @@ Response FleetApi::post_simulation(const Call& call) {
 }
 
 Response FleetApi::get_simulation(const Call& call) const {
-  const std::int64_t id = id_of(call, "simulation");
+  const std::int64_t id = call.id("simulation");
   const std::string format = call.param("f", "json");
   if (format != "json" && format != "geojson" && format != "csv")
     throw io::InputError(io::ErrorCode::invalid_argument, "f", "f is json, geojson or csv");

@@ -1,5 +1,6 @@
 #include "server/api/router.hpp"
 
+#include <charconv>
 #include <set>
 
 namespace sunroute::api {
@@ -64,6 +65,15 @@ void add_cors(Response& response) {
 std::string Call::param(const std::string& name, const std::string& fallback) const {
   const auto found = query.find(name);
   return found == query.end() ? fallback : found->second;
+}
+
+std::int64_t Call::id(const std::string& name) const {
+  const std::string& text = path.at(name);
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value <= 0)
+    fail(ProblemCode::NotFound, 404, "no " + name + " \"" + text + "\"");
+  return value;
 }
 
 std::pair<std::string, std::map<std::string, std::string>> split_target(std::string_view target) {

@@ -2,6 +2,7 @@
 // Requests to handlers by method and path pattern ("/api/v1/maps/{id}"), as a pure function:
 // 404 for an unknown path, 405 with Allow for a known path and another method, OPTIONS answered
 // for CORS preflights, and CORS headers on every answer, errors included.
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -19,6 +20,8 @@ struct Call {
   std::string route;  // the pattern that matched, for metrics and logs
   // The query parameter, or `fallback`.
   std::string param(const std::string& name, const std::string& fallback = "") const;
+  // The path parameter `name` as a positive integer id; anything else answers 404 NotFound.
+  std::int64_t id(const std::string& name) const;
 };
 
 using RouteHandler = std::function<Response(const Call&)>;
