@@ -9,21 +9,7 @@
 #include "tests/geo/geo_fixtures.hpp"
 
 namespace sunroute::test {
-namespace {
-
-struct Run {
-  int status;
-  std::string out, err;
-};
-
-Run run(const std::vector<std::string>& args) {
-  std::istringstream in;
-  std::ostringstream out, err;
-  const int status = cli::main_command(args, in, out, err);
-  return {status, out.str(), err.str()};
-}
-
-}  // namespace
+namespace {}  // namespace
 
 TEST_CASE("sunroute import summarises the sample city") {
   const Run result = run({"import", sample_city("phoenix.gpkg")});

@@ -21,18 +21,6 @@ namespace {
 
 using nlohmann::json;
 
-struct Run {
-  int status;
-  std::string out, err;
-};
-
-Run run(const std::vector<std::string>& args) {
-  std::istringstream in;
-  std::ostringstream out, err;
-  const int status = cli::main_command(args, in, out, err);
-  return {status, out.str(), err.str()};
-}
-
 // A CSV file with a header as rows of column -> text (no quoted commas in what we check).
 std::vector<std::map<std::string, std::string>> csv_rows(const std::string& text) {
   std::vector<std::map<std::string, std::string>> rows;
