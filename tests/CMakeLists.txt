@@ -61,6 +61,7 @@ add_executable(geo_tests
   test_main.cpp
   temp_dir.cpp
   geo/geo_fixtures.cpp
+  geo/cli_run.cpp
   geo/test_import.cpp
   geo/test_frame_clock.cpp
   geo/test_regions.cpp

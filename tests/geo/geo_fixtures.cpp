@@ -7,8 +7,6 @@
 #include <geodesic.h>
 #include <ogrsf_frmts.h>
 
-#include "server/cli/commands.hpp"
-
 namespace sunroute::test {
 
 geo::LonLat km_from(geo::LonLat origin, double east_km, double north_km) {
@@ -68,13 +66,6 @@ std::vector<LayerInfo> read_with_gdal(const std::string& path) {
     layers.push_back(std::move(info));
   }
   return layers;
-}
-
-Run run(const std::vector<std::string>& args) {
-  std::istringstream in;
-  std::ostringstream out, err;
-  const int status = cli::main_command(args, in, out, err);
-  return {status, out.str(), err.str()};
 }
 
 }  // namespace sunroute::test

@@ -37,11 +37,4 @@ struct LayerInfo {
 };
 std::vector<LayerInfo> read_with_gdal(const std::string& path);
 
-// One `sunroute ARGS...` run in-process (cli::main_command), with empty standard input.
-struct Run {
-  int status;
-  std::string out, err;
-};
-Run run(const std::vector<std::string>& args);
-
 }  // namespace sunroute::test

@@ -1,0 +1,16 @@
+#pragma once
+// The command line run in-process, for the tests that link sunroute_cli (geo_tests only: the
+// API tests link no CLI, so this is not part of geo_fixtures).
+#include <string>
+#include <vector>
+
+namespace sunroute::test {
+
+// One `sunroute ARGS...` run in-process (cli::main_command), with empty standard input.
+struct Run {
+  int status;
+  std::string out, err;
+};
+Run run(const std::vector<std::string>& args);
+
+}  // namespace sunroute::test
