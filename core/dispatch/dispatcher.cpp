@@ -170,6 +170,8 @@ struct Dispatcher::State {
         uav_number.push_back(k + 1);
       }
     busy.resize(uav_store.size());
+    for (const FleetPlace& p : map.places)
+      best_rho = std::max(best_rho, p.rho);
     compute_neighbours();
   }
 
@@ -186,6 +188,7 @@ struct Dispatcher::State {
   std::uint32_t repair_rounds = 0;
   ProgressCallback progress;
   mutable std::vector<std::vector<Minutes>> bound_cache;  // [store][place], NaN: not yet
+  double best_rho = 0;                                    // the best efficiency on the map
 
   // Router::static_bound from store s to place p, cached (not thread-safe: filled before any
   // parallel search).
@@ -324,6 +327,7 @@ struct Dispatcher::State {
 
   struct Trip {
     bool ok = false;
+    bool late = false;  // would not be home by the deadline
     std::string reason;
     std::vector<Stop> outbound;  // from the start place to the destination (empty: unchanged)
     std::vector<Stop> inbound;   // from the destination home
@@ -351,8 +355,11 @@ struct Dispatcher::State {
   // destination.
   // The rank protocol's own blocks count only where the others' reservations are not honoured:
   // where they are, the ledger says where the others are now.
+  // With a `deadline` (the end of a UAV's gap), a trip that cannot be home by then is given up
+  // as soon as a bound says so (trip.late), before the return is searched.
   Trip plan_trip(MissionIndex m, UavIndex uav, PlaceIndex from, Minutes t, Energy energy,
-                 bool outbound, const Mode& mode, bool free_source = false) const {
+                 bool outbound, const Mode& mode, bool free_source = false,
+                 Minutes deadline = kInf) const {
     const Slot& slot = slots[m];
     const PlaceIndex dest = slot.mission.destination;
     const PlaceIndex store = home(uav);
@@ -378,6 +385,13 @@ struct Dispatcher::State {
       }
       const Stop& last = out.stops.back();
       const Minutes arrive = last.arrive_min;
+      if (std::isfinite(deadline) &&
+          router.after_working_minutes(arrive, return_bound(dest, store, last.energy_in)) >
+              deadline) {
+        trip.late = true;
+        trip.reason = "the UAV would not be back in time for its next mission";
+        return trip;
+      }
       Plan back = route(dest, store, arrive, last.energy_in, uav, mode, &own);
       const auto windows = stay_blocks(dest, uav, t, mode, own);
       if (back.status != Status::ok) {
@@ -403,9 +417,12 @@ struct Dispatcher::State {
         trip.inbound = std::move(back.stops);
         return trip;
       }
-      // Arrive after the window, or early enough to leave before it.
+      // Arrive after the window, or early enough to leave before it: for a stay of this length,
+      // every window from this one on, each stretched back by the stay.
       const Minutes stay = leave - arrive;
-      blocks.push_back({dest, {hit->from_min - stay - settings.slot_margin_min, hit->to_min}});
+      for (const TimeWindow& w : windows)
+        if (w.to_min > hit->from_min - 1e-9)
+          blocks.push_back({dest, {w.from_min - stay - settings.slot_margin_min, w.to_min}});
     }
     trip.reason = "no stay at the destination fits between the windows it is full or closed";
     return trip;
@@ -458,7 +475,33 @@ struct Dispatcher::State {
   }
 
   // The first gap of store s in which the round trip fits, or why there is none.
-  Choice best_at_store(MissionIndex m, StoreIndex s, Minutes t0, const Mode& mode) const {
+  // A lower bound on the flying and charging minutes home from `from` with `energy`: the direct
+  // flight, and charging what it needs beyond the battery at the best rate on the map.
+  Minutes return_bound(PlaceIndex from, PlaceIndex store, Energy energy) const {
+    const Uav& uav = settings.uav;
+    const Km km = router.distance(from, store);
+    const Energy charge = std::max(0.0, uav.flight_energy(km) + uav.reserve - energy);
+    return uav.flight_min(km) + charge * uav.full_charge_min / best_rho;
+  }
+
+  // A lower bound on a round trip's flying and charging minutes from store s: the outbound's
+  // bound and the flight back, or twice the flight and the charge a round trip needs at the best
+  // rate on the map.
+  Minutes round_trip_bound(StoreIndex s, PlaceIndex dest) const {
+    const Uav& uav = settings.uav;
+    const Km km = router.distance(map.stores[s].place, dest);
+    const Energy charge = std::max(0.0, 2 * uav.flight_energy(km) + uav.reserve - 1);
+    double best_rho = 0;
+    for (const FleetPlace& p : map.places)
+      best_rho = std::max(best_rho, p.rho);
+    const Minutes flight = uav.flight_min(km);
+    return std::max(bound(s, dest) + flight, 2 * flight + charge * uav.full_charge_min / best_rho);
+  }
+
+  // The first gap of store s in which the round trip fits, or why there is none. Gaps whose
+  // start cannot deliver before `cutoff` end the search (later ones are later still).
+  Choice best_at_store(MissionIndex m, StoreIndex s, Minutes t0, const Mode& mode,
+                       Minutes cutoff = kInf) const {
     const Slot& slot = slots[m];
     const PlaceIndex dest = slot.mission.destination;
     Choice choice;
@@ -466,17 +509,24 @@ struct Dispatcher::State {
       choice.reason = "the store has no UAV";
       return choice;
     }
-    const Minutes min_length = 2 * router.flight_min(map.stores[s].place, dest);
+    const Minutes reach = bound(s, dest), round_trip = round_trip_bound(s, dest);
     const Minutes last_start = (slot.day + settings.max_delay_days + 1) * kDayMin;
     Minutes tried = -kInf;
-    for (const Gap& gap : gaps(s, t0, min_length)) {
+    for (const Gap& gap : gaps(s, t0, 2 * router.flight_min(map.stores[s].place, dest))) {
       if (gap.start == tried) continue;  // the longest gap at this start did not fit
       if (gap.start >= last_start) {
         choice.reason = "no UAV is free within the days a mission may wait";
         break;
       }
+      if (router.after_working_minutes(gap.start, reach) > cutoff) {
+        choice.reason = "another store delivers sooner";
+        break;
+      }
+      if (router.after_working_minutes(gap.start, round_trip) > gap.end) continue;  // too short
       tried = gap.start;
-      Trip trip = plan_trip(m, gap.uav, map.stores[s].place, gap.start, 1.0, true, mode);
+      Trip trip =
+          plan_trip(m, gap.uav, map.stores[s].place, gap.start, 1.0, true, mode, false, gap.end);
+      if (trip.late) continue;
       if (!trip.ok) {
         choice.reason = trip.reason;
         break;  // nothing flies from this store
@@ -509,18 +559,30 @@ struct Dispatcher::State {
     }
     std::vector<Choice> choices(candidates.size());
     choices[0] = best_at_store(m, candidates[0], t0, mode);
-    // Neighbours that could beat it: free early enough to fly there sooner.
-    std::vector<std::size_t> others;
+    // Neighbours that could beat it (free early enough to fly there sooner), most promising
+    // first, `threads` at a time; each batch prunes with the best delivery so far. A store is
+    // skipped only when its bound is strictly later, so the choice is the same for any number of
+    // threads (ties go to the earlier candidate).
+    std::vector<std::pair<Minutes, std::size_t>> others;
     for (std::size_t i = 1; i < candidates.size(); ++i) {
-      const StoreIndex s = candidates[i];
-      const Minutes reach = bound(s, dest);
+      const Minutes reach = bound(candidates[i], dest);
       if (!std::isfinite(reach)) continue;  // cannot reach it at all
-      if (!choices[0].ok || earliest_start(s, t0) + reach < choices[0].delivery)
-        others.push_back(i);
+      others.push_back({router.after_working_minutes(earliest_start(candidates[i], t0), reach), i});
     }
-    parallel_for(others.size(), settings.threads, [&](std::size_t k) {
-      choices[others[k]] = best_at_store(m, candidates[others[k]], t0, mode);
-    });
+    std::sort(others.begin(), others.end());
+    const std::size_t batch = std::max(1u, settings.threads);
+    for (std::size_t from = 0; from < others.size(); from += batch) {
+      Minutes cutoff = kInf;
+      for (const Choice& c : choices)
+        if (c.ok) cutoff = std::min(cutoff, c.delivery);
+      std::vector<std::size_t> run;
+      for (std::size_t k = from; k < std::min(others.size(), from + batch); ++k)
+        if (others[k].first <= cutoff) run.push_back(others[k].second);
+      if (run.empty()) break;  // sorted: the rest are later still
+      parallel_for(run.size(), settings.threads, [&](std::size_t k) {
+        choices[run[k]] = best_at_store(m, candidates[run[k]], t0, mode, cutoff);
+      });
+    }
     std::size_t best = choices.size();
     for (std::size_t i = 0; i < choices.size(); ++i)
       if (choices[i].ok && (best == choices.size() || choices[i].delivery < choices[best].delivery))
@@ -974,7 +1036,8 @@ struct Dispatcher::State {
     parallel_for(n, settings.threads, [&](std::size_t i) {
       const PlaceIndex p = static_cast<PlaceIndex>(i);
       for (const auto& [reach, s] : candidates[p]) {
-        if (!std::isfinite(reach) || reach >= best_min[p]) continue;
+        if (!std::isfinite(reach) || router.after_working_minutes(at, reach) - at >= best_min[p])
+          continue;
         RouteRequest request;
         request.source = map.stores[s].place;
         request.target = p;

@@ -97,7 +97,12 @@ struct RoutingSettings {
   std::string charging_model = "kaplanis";  // "static", "kaplanis" or "solar-position"
   std::optional<SolarSite> site;            // for "solar-position"
   bool night_flight = false;
-  Minutes time_step_min = 0.5;  // resolution of the exact time-dependent solver
+  // Resolution of the exact time-dependent solver: time_step_min, or for a long trip (one that
+  // waits overnight, say) a coarser step, trip / steps_per_trip as W-Dij estimates it, up to
+  // max_time_step_min. The search's work grows with the trip's length over the step.
+  Minutes time_step_min = 0.5;
+  Minutes max_time_step_min = 2.0;
+  double steps_per_trip = 600;
   SearchBudget budget;
   HeuristicParams heuristic;  // for "heuristic" (Algorithm 4)
 
@@ -123,7 +128,7 @@ struct RoutingSettings {
   // Speed: each route is searched over the places p with d(s, p) + d(p, t) <= d(s, t) +
   // 2 * horizon_km (an ellipse around the leg; widened when nothing flies inside it); 0 = the
   // whole map.
-  Km horizon_km = 1.5;
+  Km horizon_km = 0.75;
   // Worker threads for independent route searches (candidate stores of one mission, the region
   // update). Results do not depend on it.
   unsigned threads = 1;

@@ -92,6 +92,23 @@ Plan Router::route(const RouteRequest& request, const World& world) const {
   return plan;
 }
 
+Minutes Router::after_working_minutes(Minutes t0, Minutes minutes) const {
+  if (!std::isfinite(minutes)) return minutes;
+  if (settings_.night_flight || charging_->is_static() || minutes <= 0) return t0 + minutes;
+  // Whole days first, then bisection within the last one (daylight minutes never decrease).
+  Minutes lo = t0, hi = t0 + 1440;
+  for (int day = 0; charging_->daylight_minutes(t0, hi) < minutes; ++day) {
+    if (day > 3650) return std::numeric_limits<Minutes>::infinity();
+    lo = hi;
+    hi += 1440;
+  }
+  for (int i = 0; i < 40; ++i) {
+    const Minutes mid = (lo + hi) / 2;
+    (charging_->daylight_minutes(t0, mid) < minutes ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 Minutes Router::static_bound(PlaceIndex from, PlaceIndex to) const {
   if (from == to) return 0;
   Instance instance = static_base_;
@@ -162,6 +179,17 @@ Plan Router::solve_on(const RouteRequest& request, const World& world, bool whol
     if (zone.window.to_min > from) instance.no_fly.push_back(zone);
 
   const auto started = std::chrono::steady_clock::now();
+  if (algorithm == "exact" && !charging_->is_static() &&
+      settings_.max_time_step_min > settings_.time_step_min) {
+    // The step for this trip: W-Dij's plan (microseconds) says how long it is.
+    Instance probe = instance;  // W-Dij does not wait for blocks or zones: without them
+    probe.blocks.clear();
+    probe.no_fly.clear();
+    const Plan estimate = solve(probe, "w-dij");
+    if (estimate.status == Status::ok)
+      instance.time_step_min = std::clamp(estimate.total_min / settings_.steps_per_trip,
+                                          settings_.time_step_min, settings_.max_time_step_min);
+  }
   Plan plan = solve(instance, algorithm);
   stats_.solve_us +=
       static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(

@@ -64,6 +64,11 @@ class Router {
   // peak rate all day (no model charges faster, constraints only add time).
   Minutes static_bound(PlaceIndex from, PlaceIndex to) const;
 
+  // The earliest time at which [t0, t] holds `minutes` of flying and charging time: daylight
+  // minutes without night flight (no UAV flies or charges in the dark), plain minutes otherwise.
+  // Turns a bound on flight and charge minutes into a bound on the arrival.
+  Minutes after_working_minutes(Minutes t0, Minutes minutes) const;
+
   Km distance(PlaceIndex a, PlaceIndex b) const;
   Minutes flight_min(PlaceIndex a, PlaceIndex b) const;
   // The battery at time t of a UAV that landed at `place` at `arrive_min` with `energy_in` and
