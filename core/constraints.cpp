@@ -93,8 +93,12 @@ std::optional<ConstraintProblem> ring_problem(std::span<const std::pair<Km, Km>>
   for (std::size_t i = 0; i < n; ++i) {
     const Point a = vertex(i), b = vertex(i + 1);
     if (a.x == b.x && a.y == b.y)
-      return ConstraintProblem{at + "/ring/" + std::to_string((i + 1) % n),
-                               "the ring repeats a vertex"};
+      return ConstraintProblem{
+          at + "/ring/" + std::to_string((i + 1) % n),
+          "the ring repeats a vertex (it is not closed by repeating the first)"};
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point a = vertex(i), b = vertex(i + 1);
     for (std::size_t j = i + 1; j < n; ++j) {
       const Point c = vertex(j), d = vertex(j + 1);
       const bool next = j == i + 1, previous = i == 0 && j == n - 1;
@@ -162,6 +166,19 @@ std::optional<ConstraintProblem> constraint_problem(const Instance& instance) {
     return ConstraintProblem{"/start_energy", "start_energy must be in (reserve, 1] = (" +
                                                   number(instance.uav.reserve) + ", 1], not " +
                                                   number(instance.start_energy)};
+  if (instance.blocks.size() > kMaxBlocks)
+    return ConstraintProblem{"/blocks", "at most " + std::to_string(kMaxBlocks) + " blocks"};
+  if (instance.no_fly.size() > kMaxZones)
+    return ConstraintProblem{"/no_fly", "at most " + std::to_string(kMaxZones) + " zones"};
+  if (instance.charge_factors.size() > kMaxChargeFactors)
+    return ConstraintProblem{"/charge_factors",
+                             "at most " + std::to_string(kMaxChargeFactors) + " charge factors"};
+  std::size_t vertices = 0;
+  for (const NoFlyZone& zone : instance.no_fly)
+    vertices += zone.ring.size();
+  if (vertices > kMaxZoneVertices)
+    return ConstraintProblem{
+        "/no_fly", "at most " + std::to_string(kMaxZoneVertices) + " ring vertices over all zones"};
   for (std::size_t i = 0; i < instance.blocks.size(); ++i) {
     const std::string at = "/blocks/" + std::to_string(i);
     if (auto problem = place_problem(instance, instance.blocks[i].place, at)) return problem;

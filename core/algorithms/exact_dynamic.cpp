@@ -11,7 +11,8 @@
 //
 // Two searches share this code:
 //  - the upper search takes off only at grid times: every plan it finds is flyable, and the
-//    chosen path is then replayed exactly (schedule_route), which is never later;
+//    chosen path is then replayed exactly (schedule_route), which is never later (under blocks
+//    and zones the replay of the grid's own timing guarantees that: see polished);
 //  - the relaxed search lets a take-off at grid time t_j land as if it had left at t_j - step
 //    with the battery of t_j. Every real plan, leaving at some tau in (t_j - step, t_j], is matched
 //    by a relaxed one that lands no later with no less battery, so its earliest arrival is a lower
@@ -24,7 +25,8 @@
 // flies a leg through an active no-fly zone, and charge factors are in the charging model. Both
 // searches look the windows up in a Limits (the blocks of each place merged; per leg the merged
 // windows of the zones it crosses or touches, computed once per query), so the hot loop pays
-// for constraints only on places and legs that have them.
+// for constraints only on places and legs that have them; without blocks and zones the checks
+// are compiled out (TimeGridSearch<false>).
 //  - The upper search checks real spans: a landing at exactly l entered at the grid step s costs
 //    the ground span [l, s], each wait [s, s'], each take-off at grid time t the flight
 //    [t, t + f]. Its plans obey every rule, and replaying them with their own take-off times
@@ -43,6 +45,10 @@
 //    a cloud of factor 0) jumps ahead only to the next time something changes: the sun, a leg's
 //    daylight, a zone that forbids a leg now ending, or a block of a place it could fly to
 //    ending (landing right after it). Jumps never pass through a block of the place itself.
+//  - Windows also set deadlines between grid times (take off before a block of the place
+//    begins, before a zone opens on the leg, so as to land before a block there begins): the
+//    upper search also takes off just before each deadline within the next step, off the grid,
+//    so a coarse step does not lose a plan that only fits before one.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -66,6 +72,9 @@ using Step = std::int64_t;
 constexpr Minutes kTargetGapMin = 0.5;  // refine the lower bound until the gap is at most this,
 constexpr std::uint64_t kRefineLabels = 3'000'000;  // unless the searches so far took this many
 constexpr Minutes kInf = std::numeric_limits<Minutes>::infinity();
+constexpr Minutes kNaN = std::numeric_limits<Minutes>::quiet_NaN();
+// An off-grid take-off before a deadline leaves this much before it (the spans are closed).
+constexpr Minutes kDeadlineSlackMin = 1e-7;
 constexpr PlaceIndex kNoPlace = std::numeric_limits<PlaceIndex>::max();
 
 struct Parent {
@@ -122,6 +131,7 @@ struct SearchResult {
   Parent last;             // the take-off of the final leg
   bool complete = true;    // false when the time budget ended the search
   std::uint64_t labels = 0;
+  Minutes departure = kNaN;  // the final take-off's time when off the grid (see deadlines)
 };
 
 // The blocks and no-fly zones as the searches look them up, built once per query.
@@ -189,13 +199,15 @@ Limits make_limits(const Graph& graph) {
   return limits;
 }
 
+// kWindows: the instance has blocks or zones. Without them the search is instantiated with every
+// constraint check compiled out, so that its hot loop is the one it was before issue 7.
+template <bool kWindows>
 class TimeGridSearch {
  public:
   TimeGridSearch(const Graph& graph, const ChargingModel& charging, bool relaxed,
                  const ChargeBound& bound, const Limits& limits, Minutes step)
       : bound_(bound),
         limits_(limits),
-        constrained_(limits.blocks || limits.zones),
         shrink_(relaxed ? step : 0.0),
         graph_(graph),
         instance_(graph.instance()),
@@ -210,7 +222,7 @@ class TimeGridSearch {
     result_.arrival = upper_bound;
     result_.last = {};
     // A source blocked at the start: no plan leaves it.
-    if (limits_.blocks && blocked(instance_.source, time(0), time(0))) return result_;
+    if (blocks() && blocked(instance_.source, time(0), time(0))) return result_;
     set(instance_.source, 0, instance_.start_energy, {});
     std::vector<PlaceIndex> now{instance_.source}, next;
     Step step = 0;
@@ -245,6 +257,11 @@ class TimeGridSearch {
 
   const Column& column(PlaceIndex place) const { return columns_[place]; }
   Minutes time(Step step) const { return instance_.start_min + static_cast<double>(step) * step_; }
+  // The time of the take-off that landed at label (place, step): off the grid, or its parent's.
+  Minutes departure_into(PlaceIndex place, Step step, Parent parent) const {
+    const auto found = off_grid_.find({place, step});
+    return found != off_grid_.end() ? found->second : time(parent.step);
+  }
 
  private:
   Step step_at_or_after(Minutes t) const {
@@ -252,13 +269,21 @@ class TimeGridSearch {
   }
 
   // Records a label if it improves on what the place has at that step.
-  bool set(PlaceIndex place, Step step, double energy, Parent parent) {
+  // `departure`: the time of the take-off that lands here when it is not the parent's grid time
+  // (an upper-search take-off before a deadline); NaN otherwise.
+  bool set(PlaceIndex place, Step step, double energy, Parent parent, Minutes departure = kNaN) {
     Column& column = columns_[place];
     if (energy <= column.get(step) + 1e-12) return false;
     column.reserve_step(step);
     column.at(step) = std::min(1.0, energy);
     column.parent_at(step) = parent;
     ++result_.labels;
+    if constexpr (kWindows) {
+      if (!std::isnan(departure))
+        off_grid_[{place, step}] = departure;
+      else if (!off_grid_.empty())
+        off_grid_.erase({place, step});
+    }
     return true;
   }
 
@@ -357,6 +382,10 @@ class TimeGridSearch {
     return charging_.next_daylight_flight(t - step_, flight) <= t;
   }
 
+  // Whether there are blocks and zones to check: false at compile time without windows.
+  bool blocks() const { return kWindows && limits_.blocks; }
+  bool zones() const { return kWindows && limits_.zones; }
+
   // A block of `place` (merged) that the ground span [a, b] meets, or nullptr. The relaxed search
   // tests the block shrunk to [from + step, to - step) (see the top of the file).
   const TimeWindow* blocked(PlaceIndex place, Minutes a, Minutes b) const {
@@ -396,10 +425,10 @@ class TimeGridSearch {
       if (energy - uav_.flight_energy(edge.km) < uav_.reserve - kEpsilon) break;
       if (bound_.km_to_target(edge.to) == kInf) continue;
       const Minutes flight = uav_.flight_min(edge.km);
-      if (limits_.zones)
+      if (zones())
         if (const TimeWindow* zone = zone_forbids(place, i, t, flight))
           event = std::min(event, zone->to_min);
-      if (limits_.blocks) {
+      if (blocks()) {
         const std::vector<TimeWindow>& windows = limits_.blocked[edge.to];
         const auto window =
             std::upper_bound(windows.begin(), windows.end(), t + flight,
@@ -408,6 +437,80 @@ class TimeGridSearch {
       }
     }
     return event;
+  }
+
+  // Upper search only. A block of this place, a zone opening on a leg, or a block of the place
+  // a leg lands at can set a deadline between two grid times: the UAV must take off before it.
+  // The grid would take off at t, maybe short of charge, or at t + step, too late; so from each
+  // label, take-offs also leave just before every deadline within the next step, with the
+  // charge gathered until then. They skip the `sent` bookkeeping (they are not in time order
+  // with the grid's take-offs) and record their own time for the replay. The relaxed search
+  // needs none of this: its take-off at t + step already stands for these.
+  void take_off_before_deadlines(PlaceIndex place, Step step, double energy,
+                                 std::vector<PlaceIndex>& now, std::vector<PlaceIndex>& next) {
+    const Minutes t = time(step), t1 = time(step + 1);
+    const auto edges = graph_.out_edges(place);
+    const double most = std::min(1.0, energy + charging_.energy_gained(place, t, t1));
+    deadlines_.clear();
+    auto first_ending_after = [](const TimeWindow* first, const TimeWindow* last, Minutes at) {
+      return std::upper_bound(first, last, at,
+                              [](Minutes value, const TimeWindow& w) { return value < w.to_min; });
+    };
+    if (blocks()) {
+      const std::vector<TimeWindow>& own = limits_.blocked[place];
+      const TimeWindow* window = first_ending_after(own.data(), own.data() + own.size(), t);
+      if (window != own.data() + own.size() && window->from_min > t && window->from_min <= t1)
+        deadlines_.push_back(window->from_min);
+    }
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const Edge& edge = edges[i];
+      if (most - uav_.flight_energy(edge.km) < uav_.reserve - kEpsilon) break;
+      const Minutes flight = uav_.flight_min(edge.km);
+      if (zones()) {
+        const TimeWindow* first = limits_.zone_windows.data() + limits_.zone_begin[place][i];
+        const TimeWindow* last = limits_.zone_windows.data() + limits_.zone_begin[place][i + 1];
+        const TimeWindow* window = first_ending_after(first, last, t);
+        if (window != last && window->from_min - flight > t && window->from_min - flight <= t1)
+          deadlines_.push_back(window->from_min - flight);
+      }
+      if (blocks()) {
+        const std::vector<TimeWindow>& there = limits_.blocked[edge.to];
+        const TimeWindow* window =
+            first_ending_after(there.data(), there.data() + there.size(), t + flight);
+        if (window != there.data() + there.size() && window->from_min - flight > t &&
+            window->from_min - flight <= t1)
+          deadlines_.push_back(window->from_min - flight);
+      }
+    }
+    std::sort(deadlines_.begin(), deadlines_.end());
+    deadlines_.erase(std::unique(deadlines_.begin(), deadlines_.end()), deadlines_.end());
+    for (const Minutes deadline : deadlines_) {
+      const Minutes tau = deadline - kDeadlineSlackMin;
+      if (!(tau > t)) continue;
+      if (blocks() && blocked(place, t, tau)) break;  // it cannot stay until then
+      const double charged_until = std::min(1.0, energy + charging_.energy_gained(place, t, tau));
+      for (std::size_t i = 0; i < edges.size(); ++i) {
+        const Edge& edge = edges[i];
+        const Energy landing_energy = charged_until - uav_.flight_energy(edge.km);
+        if (landing_energy < uav_.reserve - kEpsilon) break;
+        const Minutes flight = uav_.flight_min(edge.km);
+        if (!may_take_off(tau, flight)) continue;
+        if (bound_.km_to_target(edge.to) == kInf) continue;
+        if (zones() && zone_forbids(place, i, tau, flight)) continue;
+        const Minutes landing = tau + flight;
+        if (edge.to == instance_.target) {
+          if (blocks() && blocked(edge.to, landing, landing)) continue;
+          if (landing < result_.arrival)
+            result_ = {landing, {place, step}, true, result_.labels, tau};
+          continue;
+        }
+        const Step at = std::max(step + 1, step_at_or_after(landing));
+        if (blocks() && blocked(edge.to, landing, time(at))) continue;
+        const double charged =
+            landing_energy + charging_.energy_gained(edge.to, landing, std::max(landing, time(at)));
+        if (set(edge.to, at, charged, {place, step}, tau)) schedule(edge.to, at, step, now, next);
+      }
+    }
   }
 
   void expand(PlaceIndex place, Step step, std::vector<PlaceIndex>& now,
@@ -427,7 +530,7 @@ class TimeGridSearch {
       column.sent.resize(edges.size(), -kInf);
       column.checked_energy.resize(edges.size(), 0.0);
       column.checked_potential.resize(edges.size(), kInf);  // forces the first evaluation
-      if (limits_.blocks) column.sent_landing.resize(edges.size(), -kInf);
+      if (blocks()) column.sent_landing.resize(edges.size(), -kInf);
     }
     column.blocked = false;
     std::optional<CellStart> cell;  // computed once, when a relaxed leg first needs it
@@ -444,20 +547,20 @@ class TimeGridSearch {
         break;
       }
       if (bound_.km_to_target(edge.to) == kInf) continue;  // a dead end
-      if (limits_.zones && zone_forbids(place, i, t, flight)) continue;
+      if (zones() && zone_forbids(place, i, t, flight)) continue;
       const Minutes landing = t + flight - (relaxed_ ? step_ : 0.0);
-      const bool blocks_there = limits_.blocks && !limits_.blocked[edge.to].empty();
+      const bool blocks_there = blocks() && !limits_.blocked[edge.to].empty();
       if (edge.to == instance_.target) {
         if (blocks_there && blocked(edge.to, landing, landing)) continue;
-        if (landing < result_.arrival) result_ = {landing, {place, step}, true, result_.labels};
+        if (landing < result_.arrival)
+          result_ = {landing, {place, step}, true, result_.labels, kNaN};
         continue;
       }
-      const Step at = std::max(step, step_at_or_after(landing));
       // On the ground from the landing to the step it enters; and an earlier landing along this
       // leg dominates only if waiting there from it until this one (and its step) is free.
       bool dominance = true;
       if (blocks_there) {
-        if (blocked(edge.to, landing, time(at))) continue;
+        if (blocked(edge.to, landing, time(std::max(step, step_at_or_after(landing))))) continue;
         dominance = !blocked(edge.to, column.sent_landing[i], landing + step_);
       }
       if (dominance &&
@@ -483,20 +586,22 @@ class TimeGridSearch {
       if (dominance && potential <= column.sent[i] + 1e-12) continue;
       column.sent[i] = potential;
       if (blocks_there) column.sent_landing[i] = landing;
+      const Step at = std::max(step, step_at_or_after(landing));
       const double charged =
           potential + charging_.cumulative_energy(edge.to, std::max(landing, time(at)));
       if (set(edge.to, at, charged, {place, step})) schedule(edge.to, at, step, now, next);
     }
+    if (kWindows && !relaxed_) take_off_before_deadlines(place, step, energy, now, next);
     // Waiting: one step while the sun charges; over a night, straight to the next gain; when
     // full, only until a blocked leg may take off (later take-offs are dominated). With blocks or
     // zones a wait that gains nothing also stops at the next event (next_event), and no wait
     // passes a block of this place: the UAV must have left before it.
     if (energy >= 1.0 - 1e-12) {
       Minutes until = column.blocked ? unblock : kInf;
-      if (constrained_) until = std::min(until, next_event(place, t, energy));
+      if constexpr (kWindows) until = std::min(until, next_event(place, t, energy));
       if (std::isfinite(until)) {
         const Step at = std::max(step + 1, step_at_or_after(until));
-        if (limits_.blocks && blocked(place, t, time(at))) return;
+        if (blocks() && blocked(place, t, time(at))) return;
         if (set(place, at, 1.0, {place, step})) schedule(place, at, step, now, next);
       }
       return;
@@ -507,7 +612,7 @@ class TimeGridSearch {
     double after = charging_.cumulative_energy(place, time(at));
     if (after <= before) {  // night: nothing changes until the sun charges again
       const Minutes sunrise = charging_.time_to_gain(place, t, 1e-12);
-      const Minutes event = constrained_ ? next_event(place, t, energy) : kInf;
+      const Minutes event = kWindows ? next_event(place, t, energy) : kInf;
       if (!std::isfinite(sunrise) && !std::isfinite(event)) return;
       Step until =
           std::isfinite(sunrise) ? step_at_or_after(sunrise) - 1 : std::numeric_limits<Step>::max();
@@ -515,7 +620,7 @@ class TimeGridSearch {
       at = std::max(at, until);
       after = charging_.cumulative_energy(place, time(at));
     }
-    if (limits_.blocks && blocked(place, t, time(at))) return;
+    if (blocks() && blocked(place, t, time(at))) return;
     column.cumulative_step = at;
     column.cumulative = after;
     const double waited = energy + (after - before);
@@ -524,8 +629,7 @@ class TimeGridSearch {
 
   const ChargeBound& bound_;  // what is still to charge, and to fly, from each place
   const Limits& limits_;
-  const bool constrained_;  // blocks or zones
-  const Minutes shrink_;    // how much blocks shrink at each end: a step when relaxed, else 0
+  const Minutes shrink_;  // how much blocks shrink at each end: a step when relaxed, else 0
   const Graph& graph_;
   const Instance& instance_;
   const Uav& uav_;
@@ -540,26 +644,36 @@ class TimeGridSearch {
   std::map<Step, std::vector<PlaceIndex>> far_;
   SearchResult result_;
   std::uint64_t steps_ = 0;
+  // Landing labels reached by a take-off off the grid (take_off_before_deadlines): its time.
+  std::map<std::pair<PlaceIndex, Step>, Minutes> off_grid_;
+  std::vector<Minutes> deadlines_;  // scratch
 };
 
 // The path, take-off levels and take-off times of the upper search's best arrival.
 struct SearchedRoute {
   Route route;
-  std::vector<Minutes> departures;  // per place but the target: the grid take-off time
+  // Per place but the target: the take-off time (on the grid, or just before a deadline).
+  std::vector<Minutes> departures;
 };
 
-SearchedRoute route_of(const TimeGridSearch& search, const Instance& instance, Parent last) {
+template <typename Search>
+SearchedRoute route_of(const Search& search, const ChargingModel& charging,
+                       const Instance& instance, const SearchResult& found) {
   std::vector<PlaceIndex> places{instance.target};
   std::vector<Energy> levels{0.0};
   std::vector<Minutes> departures;
-  Parent at = last;
+  Parent at = found.last;
+  Minutes departure = std::isnan(found.departure) ? search.time(at.step) : found.departure;
   while (at.place != kNoPlace) {
-    // `at` is a take-off: its battery is the level to leave with. Walk back through the waits to
-    // the landing that began this visit.
+    // `at` is a take-off: its battery is the level to leave with (and what it charged until its
+    // time, when it leaves off the grid). Walk back through the waits to the landing that began
+    // this visit.
     const Column& column = search.column(at.place);
     places.push_back(at.place);
-    levels.push_back(column.at(at.step));
-    departures.push_back(search.time(at.step));
+    levels.push_back(std::min(
+        1.0,
+        column.at(at.step) + charging.energy_gained(at.place, search.time(at.step), departure)));
+    departures.push_back(departure);
     Parent label = at;
     Parent parent = column.parent[static_cast<std::size_t>(label.step - column.base)];
     while (parent.place == label.place) {
@@ -567,6 +681,7 @@ SearchedRoute route_of(const TimeGridSearch& search, const Instance& instance, P
       parent = column.parent[static_cast<std::size_t>(label.step - column.base)];
     }
     at = parent;
+    if (at.place != kNoPlace) departure = search.departure_into(label.place, label.step, at);
   }
   std::reverse(places.begin(), places.end());
   std::reverse(levels.begin(), levels.end());
@@ -611,9 +726,18 @@ void keep_better(Plan& best, Plan candidate) {
 Plan polished(const Graph& graph, const ChargingModel& charging, const SearchedRoute& searched) {
   const Route& route = searched.route;
   Plan best = schedule_route(graph, charging, route);
-  keep_better(best, schedule_route(graph, charging,
-                                   {route.places, std::vector<Energy>(route.places.size(), 0.0)},
-                                   searched.departures));
+  if (!searched.departures.empty()) {
+    keep_better(best, schedule_route(graph, charging,
+                                     {route.places, std::vector<Energy>(route.places.size(), 0.0)},
+                                     searched.departures));
+    // The grid takes off up to a step after a zone clears or a block ends; schedule_route, let
+    // loose a step before each grid take-off with the grid's levels, waits for exactly that end.
+    std::vector<Minutes> earlier = searched.departures;
+    for (Minutes& departure : earlier)
+      departure -= graph.instance().time_step_min;
+    keep_better(best, schedule_route(graph, charging, route, earlier));
+    keep_better(best, schedule_route(graph, charging, snapped(graph, charging, route), earlier));
+  }
   keep_better(best, schedule_route(graph, charging, snapped(graph, charging, route)));
   keep_better(best,
               schedule_route(graph, charging, {route.places, cta_levels(graph, route.places)}));
@@ -621,19 +745,14 @@ Plan polished(const Graph& graph, const ChargingModel& charging, const SearchedR
   return best;
 }
 
-}  // namespace
-
-Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
+// The upper search, its polish and the lower bound, with or without the window checks.
+template <bool kWindows>
+Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const ChargeBound& bound,
+                      const Limits& limits, const Plan& incumbent) {
   const Instance& instance = graph.instance();
-  // An incumbent to prune with: the W-Dij plan, if it flies.
-  const Plan incumbent = solve_w_dij(graph, charging);
   const Minutes incumbent_arrival =
       incumbent.status == Status::ok ? instance.start_min + incumbent.total_min + 1e-6 : kInf;
-
-  const ChargeBound bound(graph, charging);
-  if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
-  const Limits limits = make_limits(graph);
-  TimeGridSearch upper(graph, charging, false, bound, limits, instance.time_step_min);
+  TimeGridSearch<kWindows> upper(graph, charging, false, bound, limits, instance.time_step_min);
   // One deadline for all the searches of this query.
   const auto deadline =
       std::chrono::steady_clock::now() +
@@ -648,9 +767,17 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
     }
     // Nothing beat the incumbent bound (or nothing flies at all).
     if (incumbent.status != Status::ok) return incumbent;  // no route, with W-Dij's reason
-    plan = incumbent;
+    // The grid cannot beat W-Dij by a step, but Algorithms 1 and 3 on its path, off the grid,
+    // may (W-Dij fills up where Algorithm 1 takes just enough).
+    SearchedRoute path;
+    for (const Stop& stop : incumbent.stops) {
+      path.route.places.push_back(stop.place);
+      path.route.depart_energy.push_back(stop.energy_out);
+    }
+    plan = polished(graph, charging, path);
+    keep_better(plan, incumbent);
   } else {
-    plan = polished(graph, charging, route_of(upper, instance, found.last));
+    plan = polished(graph, charging, route_of(upper, charging, instance, found));
     keep_better(plan, incumbent);
   }
   // The lower bound: the relaxed search at the instance's step, and, while the gap is over half
@@ -662,7 +789,7 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   const Minutes arrival = instance.start_min + plan.total_min;
   Minutes step = instance.time_step_min;
   for (int round = 0; round < 3; ++round, step /= 4) {
-    TimeGridSearch relaxed(graph, charging, true, bound, limits, step);
+    TimeGridSearch<kWindows> relaxed(graph, charging, true, bound, limits, step);
     const SearchResult lower = relaxed.run(arrival + 1e-6, deadline);
     labels += lower.labels;
     lower_complete = lower.complete;
@@ -678,6 +805,20 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
     plan.reason = "the time budget ran out; the plan is the best found, the bound may be loose";
   }
   return plan;
+}
+
+}  // namespace
+
+Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
+  const Instance& instance = graph.instance();
+  // An incumbent to prune with: the W-Dij plan, if it flies.
+  const Plan incumbent = solve_w_dij(graph, charging);
+  const ChargeBound bound(graph, charging);
+  if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
+  const Limits limits = make_limits(graph);
+  if (limits.blocks || limits.zones)
+    return search_and_bound<true>(graph, charging, bound, limits, incumbent);
+  return search_and_bound<false>(graph, charging, bound, limits, incumbent);
 }
 
 }  // namespace sunroute
