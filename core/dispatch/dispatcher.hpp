@@ -74,7 +74,8 @@ class Dispatcher {
   std::size_t mission_count() const;
   const MissionResult& mission(MissionIndex index) const;
   std::vector<MissionResult> missions() const;  // a copy of every row, by index
-  // Every ground span meeting [from_min, to_min], sorted by place then time.
+  // Every ground span meeting [from_min, to_min], sorted by place then time (a UAV at its own
+  // store is left out: it takes no capacity there).
   std::vector<Reservation> reservations(Minutes from_min, Minutes to_min) const;
   std::vector<UavStatus> uavs(Minutes at_min) const;
   std::uint32_t uav_count() const;

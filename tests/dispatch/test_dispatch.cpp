@@ -301,3 +301,63 @@ TEST_CASE("the validator sees what the ledger would miss", "[dispatch]") {
 
 }  // namespace
 }  // namespace sunroute::testing
+
+namespace sunroute::testing {
+namespace {
+
+using namespace dispatch;
+
+TEST_CASE("a cloud report re-plans the missions that charge under it, from where they will be",
+          "[dispatch][constraints]") {
+  // kMidFlight with N 0.6 km east of S: "far" charges 0.6 at A (141 min), "near" flies to N
+  // and back without charging anywhere.
+  std::vector<std::string> rows = kMidFlight;
+  rows.back()[6] = 'N';
+  FleetMap map = fleet_map(rows, 0.1, {}, {{'S', 2}}, {}, 2);
+  Dispatcher dispatcher(map, static_settings(Planner::prioritized));
+  dispatcher.add_missions(
+      std::vector{mission("far", place_of(map, 'D'), 0), mission("near", place_of(map, 'N'), 0)},
+      0);
+  const auto before = dispatcher.missions();
+  WeatherReport cloud;
+  cloud.id = "overcast";
+  cloud.kind = WeatherKind::cloud;
+  cloud.factor = 0.5;
+  cloud.ring = {{1.1, -0.1}, {1.3, -0.1}, {1.3, 0.1}, {1.1, 0.1}};  // A only
+  cloud.window = {0, 2000};
+  cloud.arrival_min = 5;  // both UAVs in the air
+  CHECK(dispatcher.report_weather(cloud) == std::vector<MissionIndex>{0});
+  const auto after = dispatcher.missions();
+  require_consistent(map, dispatcher.settings(), after);
+  REQUIRE(after[0].reroutes.size() == 1);
+  CHECK(after[0].reroutes[0].reason == RerouteReason::cloud);
+  CHECK(after[0].reroutes[0].from_place == place_of(map, 'A'));
+  CHECK(after[0].reroutes[0].from_min == Approx(20));
+  CHECK(after[0].reroutes[0].from_energy == Approx(0.2));
+  CHECK(after[0].delivery_min > before[0].delivery_min);  // slower charging, whichever way
+  CHECK(after[1].return_min == before[1].return_min);
+  CHECK(after[1].reroutes.empty());
+}
+
+TEST_CASE("the dispatcher refuses maps and settings it cannot use", "[dispatch]") {
+  FleetMap map = fleet_map(kLine, 0.1, {}, {{'S', 1}});
+  FleetMap no_store = map;
+  no_store.stores.clear();
+  CHECK_THROWS_AS(Dispatcher(no_store, static_settings(Planner::rank)), std::invalid_argument);
+  FleetMap short_regions = map;
+  short_regions.region.pop_back();
+  CHECK_THROWS_AS(Dispatcher(short_regions, static_settings(Planner::rank)), std::invalid_argument);
+  RoutingSettings settings = static_settings(Planner::rank);
+  settings.algorithm = "nope";
+  CHECK_THROWS_AS(Dispatcher(map, settings), std::invalid_argument);
+  Dispatcher dispatcher(map, static_settings(Planner::rank));
+  CHECK_THROWS_AS(dispatcher.add_missions(std::vector{mission("m", 99, 0)}, 0),
+                  std::invalid_argument);
+  // A mission to a store is undeliverable, with a reason.
+  dispatcher.add_missions(std::vector{mission("home", place_of(map, 'S'), 0)}, 0);
+  CHECK(dispatcher.mission(0).status == MissionStatus::undeliverable);
+  CHECK_FALSE(dispatcher.mission(0).reason.empty());
+}
+
+}  // namespace
+}  // namespace sunroute::testing
