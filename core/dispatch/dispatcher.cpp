@@ -1192,14 +1192,32 @@ std::vector<MissionResult> Dispatcher::missions() const {
 std::vector<Reservation> Dispatcher::reservations(Minutes from_min, Minutes to_min) const {
   const State& s = *state_;
   std::vector<Reservation> out;
-  for (PlaceIndex p = 0; p < s.map.places.size(); ++p)
+  for (PlaceIndex p = 0; p < s.map.places.size(); ++p) {
+    // One span per stay: a UAV's touching spans at a place (the delivery instant and the stay
+    // before the return, say) become one, under the mission that began it.
+    std::vector<Reservation> here;
     for (const LedgerEntry& e : s.ledger.at(p))
-      if (e.from_min <= to_min && e.to_min >= from_min)
-        out.push_back({p, e.from_min, e.to_min, e.mission, e.uav});
+      here.push_back({p, e.from_min, e.to_min, e.mission, e.uav});
+    std::sort(here.begin(), here.end(), [](const Reservation& a, const Reservation& b) {
+      if (a.uav != b.uav) return a.uav < b.uav;
+      if (a.from_min != b.from_min) return a.from_min < b.from_min;
+      return a.mission < b.mission;
+    });
+    std::vector<Reservation> merged;
+    for (const Reservation& r : here) {
+      if (!merged.empty() && merged.back().uav == r.uav && r.from_min <= merged.back().to_min) {
+        merged.back().to_min = std::max(merged.back().to_min, r.to_min);
+        continue;
+      }
+      merged.push_back(r);
+    }
+    for (const Reservation& r : merged)
+      if (r.from_min <= to_min && r.to_min >= from_min) out.push_back(r);
+  }
   std::sort(out.begin(), out.end(), [](const Reservation& a, const Reservation& b) {
     if (a.place != b.place) return a.place < b.place;
     if (a.from_min != b.from_min) return a.from_min < b.from_min;
-    return a.mission < b.mission;
+    return a.uav < b.uav;
   });
   return out;
 }

@@ -50,6 +50,16 @@ TEST_CASE(
       CHECK(rows[i].delay_days == (i < 5 ? 0u : 1u));
     }
     CHECK(capacity_violations(map, rows).empty());
+    // At D each mission is one stay, from the delivery to the take-off home (the store's own
+    // UAV takes no capacity at home, so S has none).
+    const auto spans = dispatcher.reservations(0, 1e9);
+    REQUIRE(spans.size() == 6);
+    for (int i = 0; i < 6; ++i) {
+      CHECK(spans[i].place == d);
+      CHECK(spans[i].from_min == Approx(rows[i].delivery_min));
+      CHECK(spans[i].to_min == Approx(rows[i].inbound.front().depart_min));
+      CHECK(spans[i].mission == static_cast<MissionIndex>(i));
+    }
   }
 }
 
