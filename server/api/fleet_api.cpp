@@ -457,7 +457,8 @@ Response FleetApi::get_simulation(const Call& call) const {
   if (record->started_utc_s) answer["started"] = iso(static_cast<double>(*record->started_utc_s));
   if (record->finished_utc_s)
     answer["finished"] = iso(static_cast<double>(*record->finished_utc_s));
-  answer["progress"] = ordered_json::parse(record->progress_json.empty() ? "{}" : record->progress_json);
+  answer["progress"] =
+      ordered_json::parse(record->progress_json.empty() ? "{}" : record->progress_json);
   if (!record->error.empty()) answer["error"] = record->error;
   if (record->state == "done") {
     const ordered_json result = ordered_json::parse(record->result_json);

@@ -240,7 +240,12 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
             reroute.reason == dispatch::RerouteReason::delayed ? "delayed" : "rerouted",
             std::string(dispatch::to_string(reroute.reason)), reroute.detail);
     }
-    if (!is_new && events.empty() && planned) event(at_utc_s, "replanned", replanned_reason, "");
+    // A plan that changed without a reroute of the dispatcher's own: the map grew (a point
+    // destination) or the replay after a restart differs from what the store had.
+    if (!is_new && events.empty() && planned)
+      event(at_utc_s, "replanned", replanned_reason,
+            replanned_reason == "map" ? "a point destination was added to the map"
+                                      : "the replay of the fleet's log gave another plan");
     if (!planned && (is_new || old_status != record.status))
       event(at_utc_s, "undeliverable", "", row.reason);
     if (!events.empty()) events.back().plan_json = plan;
@@ -431,7 +436,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     payload["missions"].push_back(io::core_mission_json(m));
   write.input = {0, "missions", now, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, fresh, map.to_utc(now),
-                  new_places ? "a point destination was added to the map" : "capacity", write);
+                  new_places ? "map" : "replay", write);
   FleetOutcome outcome = commit(fleet, std::move(write), {});
   fleet.clock_min = now;
   fleet.loaded = true;
@@ -538,7 +543,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
   write.clock_utc_s = map.to_utc(latest);
   write.input = {0, "weather", latest, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, {}, map.to_utc(latest),
-                  "weather", write);
+                  "replay", write);
   for (std::size_t a = 0; a < areas.size(); ++a) {
     const geo::WeatherArea& area = areas[a];
     store::WeatherRecord record;
