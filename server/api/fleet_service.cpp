@@ -97,8 +97,7 @@ void FleetService::replay(Fleet& fleet) const {
   }
 }
 
-void FleetService::load(Fleet& fleet, const geo::RoutingMap& routing) {
-  (void)routing;
+void FleetService::load(Fleet& fleet) {
   fleet.loaded = false;
   fleet.dispatcher.reset();
   fleet.records.clear();
@@ -145,9 +144,7 @@ void FleetService::load(Fleet& fleet, const geo::RoutingMap& routing) {
   fleet.loaded = true;
 }
 
-FleetOutcome FleetService::commit(Fleet& fleet, store::FleetWrite write,
-                                  const std::vector<store::WeatherRecord>& reports) {
-  (void)reports;
+FleetOutcome FleetService::commit(Fleet& fleet, const store::FleetWrite& write) {
   store::FleetWritten written;
   try {
     written = database_.write_fleet(write);
@@ -308,7 +305,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   const auto fleet_ptr = fleet_of(map_id);
   Fleet& fleet = *fleet_ptr;
   std::lock_guard lock(fleet.mutex);
-  if (!fleet.loaded) load(fleet, *routing);
+  if (!fleet.loaded) load(fleet);
   if (fleet.records.size() + request.missions.size() > config_.max_fleet_missions)
     fail(ProblemCode::TooBig, 413,
          "the fleet of map " + std::to_string(map_id) + " would hold more than " +
@@ -437,7 +434,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   write.input = {0, "missions", now, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, fresh, map.to_utc(now),
                   new_places ? "map" : "replay", write);
-  FleetOutcome outcome = commit(fleet, std::move(write), {});
+  FleetOutcome outcome = commit(fleet, write);
   fleet.clock_min = now;
   fleet.loaded = true;
   return outcome;
@@ -449,7 +446,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
   const auto fleet_ptr = fleet_of(map_id);
   Fleet& fleet = *fleet_ptr;
   std::lock_guard lock(fleet.mutex);
-  if (!fleet.loaded) load(fleet, *routing);
+  if (!fleet.loaded) load(fleet);
   const bool creating = !fleet.exists;
   geo::FleetGeoMap map = fleet.map;
   dispatch::RoutingSettings settings = fleet.settings;
@@ -557,7 +554,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
     record.changed_mission_indices.assign(changed[a].begin(), changed[a].end());
     write.weather.push_back(std::move(record));
   }
-  FleetOutcome outcome = commit(fleet, std::move(write), {});
+  FleetOutcome outcome = commit(fleet, write);
   fleet.clock_min = latest;
   fleet.loaded = true;
   return outcome;

@@ -9,6 +9,7 @@
 // write after a start-up rebuilds the dispatcher from the fleet's snapshot (the map in km as
 // it was when the fleet began, the clock, the settings) by replaying the log in order, and
 // checks that the replay gives the stored plans.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -79,17 +80,16 @@ class FleetService {
  private:
   struct Fleet;
   std::shared_ptr<Fleet> fleet_of(std::int64_t map_id);
-  void load(Fleet& fleet, const geo::RoutingMap& map);
+  void load(Fleet& fleet);
   void replay(Fleet& fleet) const;
-  FleetOutcome commit(Fleet& fleet, store::FleetWrite write,
-                      const std::vector<store::WeatherRecord>& reports);
+  FleetOutcome commit(Fleet& fleet, const store::FleetWrite& write);
 
   store::Database& database_;
   MapLoader maps_;
   FleetConfig config_;
   std::mutex fleets_mutex_;
   std::map<std::int64_t, std::shared_ptr<Fleet>> fleets_;
-  std::size_t replay_mismatches_ = 0;
+  std::atomic<std::size_t> replay_mismatches_{0};
 };
 
 }  // namespace sunroute::api
