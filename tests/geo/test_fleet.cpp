@@ -132,7 +132,7 @@ TEST_CASE("missions: places by id, points become places, errors name where they 
   }
 }
 
-TEST_CASE("weather areas become rings in km; a bow tie is refused with GEOS's reason") {
+TEST_CASE("weather areas become rings in km, and a bow tie is refused with GEOS's reason") {
   const geo::RoutingMap routing = geo::prepare_routing_map(small_city());
   const geo::FleetGeoMap map = geo::fleet_map(routing, kDay);
   geo::WeatherArea area;
