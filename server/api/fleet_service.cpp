@@ -102,8 +102,7 @@ void FleetService::replay(Fleet& fleet) const {
   }
 }
 
-void FleetService::load(Fleet& fleet, const geo::RoutingMap& routing) {
-  (void)routing;
+void FleetService::load(Fleet& fleet) {
   fleet.loaded = false;
   fleet.dispatcher.reset();
   fleet.records.clear();
@@ -150,9 +149,7 @@ void FleetService::load(Fleet& fleet, const geo::RoutingMap& routing) {
   fleet.loaded = true;
 }
 
-FleetOutcome FleetService::commit(Fleet& fleet, store::FleetWrite write,
-                                  const std::vector<store::WeatherRecord>& reports) {
-  (void)reports;
+FleetOutcome FleetService::commit(Fleet& fleet, const store::FleetWrite& write) {
   store::FleetWritten written;
   try {
     written = database_.write_fleet(write);
@@ -245,7 +242,12 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
             reroute.reason == dispatch::RerouteReason::delayed ? "delayed" : "rerouted",
             std::string(dispatch::to_string(reroute.reason)), reroute.detail);
     }
-    if (!is_new && events.empty() && planned) event(at_utc_s, "replanned", replanned_reason, "");
+    // A plan that changed without a reroute of the dispatcher's own: the map grew (a point
+    // destination) or the replay after a restart differs from what the store had.
+    if (!is_new && events.empty() && planned)
+      event(at_utc_s, "replanned", replanned_reason,
+            replanned_reason == "map" ? "a point destination was added to the map"
+                                      : "the replay of the fleet's log gave another plan");
     if (!planned && (is_new || old_status != record.status))
       event(at_utc_s, "undeliverable", "", row.reason);
     if (!events.empty()) events.back().plan_json = plan;
@@ -341,7 +343,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   const auto fleet_ptr = fleet_of(map_id);
   Fleet& fleet = *fleet_ptr;
   std::lock_guard lock(fleet.mutex);
-  if (!fleet.loaded) load(fleet, *routing);
+  if (!fleet.loaded) load(fleet);
   if (fleet.records.size() + request.missions.size() > config_.max_fleet_missions)
     fail(ProblemCode::TooBig, 413,
          "the fleet of map " + std::to_string(map_id) + " would hold more than " +
@@ -447,8 +449,8 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     payload["missions"].push_back(io::core_mission_json(m));
   write.input = {0, "missions", now, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, fresh, map.to_utc(now),
-                  new_places ? "a point destination was added to the map" : "capacity", write);
-  FleetOutcome outcome = commit(fleet, std::move(write), {});
+                  new_places ? "map" : "replay", write);
+  FleetOutcome outcome = commit(fleet, write);
   fleet.clock_min = now;
   fleet.loaded = true;
   return outcome;
@@ -460,7 +462,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
   const auto fleet_ptr = fleet_of(map_id);
   Fleet& fleet = *fleet_ptr;
   std::lock_guard lock(fleet.mutex);
-  if (!fleet.loaded) load(fleet, *routing);
+  if (!fleet.loaded) load(fleet);
   const bool creating = !fleet.exists;
   geo::FleetGeoMap map = fleet.map;
   dispatch::RoutingSettings settings = fleet.settings;
@@ -533,7 +535,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
   write.clock_utc_s = map.to_utc(latest);
   write.input = {0, "weather", latest, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, {}, map.to_utc(latest),
-                  "weather", write);
+                  "replay", write);
   for (std::size_t a = 0; a < areas.size(); ++a) {
     const geo::WeatherArea& area = areas[a];
     store::WeatherRecord record;
@@ -547,7 +549,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
     record.changed_mission_indices.assign(changed[a].begin(), changed[a].end());
     write.weather.push_back(std::move(record));
   }
-  FleetOutcome outcome = commit(fleet, std::move(write), {});
+  FleetOutcome outcome = commit(fleet, write);
   fleet.clock_min = latest;
   fleet.loaded = true;
   return outcome;

@@ -9,6 +9,7 @@
 // write after a start-up rebuilds the dispatcher from the fleet's snapshot (the map in km as
 // it was when the fleet began, the clock, the settings) by replaying the log in order, and
 // checks that the replay gives the stored plans.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -79,7 +80,7 @@ class FleetService {
  private:
   struct Fleet;
   std::shared_ptr<Fleet> fleet_of(std::int64_t map_id);
-  void load(Fleet& fleet, const geo::RoutingMap& map);
+  void load(Fleet& fleet);
   void replay(Fleet& fleet) const;
   // Runs `work` (dispatcher calls) under the write time limit; past it, answers 413
   // "<doing> took longer than N s; nothing was changed<advice>".
@@ -87,15 +88,14 @@ class FleetService {
                          const std::function<void()>& work) const;
   // A write of the fleet's changes; a new fleet's also records its map version and UAVs.
   store::FleetWrite write_for(const Fleet& fleet, bool creating) const;
-  FleetOutcome commit(Fleet& fleet, store::FleetWrite write,
-                      const std::vector<store::WeatherRecord>& reports);
+  FleetOutcome commit(Fleet& fleet, const store::FleetWrite& write);
 
   store::Database& database_;
   MapLoader maps_;
   FleetConfig config_;
   std::mutex fleets_mutex_;
   std::map<std::int64_t, std::shared_ptr<Fleet>> fleets_;
-  std::size_t replay_mismatches_ = 0;
+  std::atomic<std::size_t> replay_mismatches_{0};
 };
 
 }  // namespace sunroute::api
