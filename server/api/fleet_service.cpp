@@ -6,7 +6,6 @@
 #include <iostream>
 #include <limits>
 #include <set>
-#include <tuple>
 
 #include "geo/geo_error.hpp"
 #include "server/api/problem.hpp"
@@ -258,32 +257,16 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
     write.missions.push_back(std::move(record));
   }
   if (touched.empty()) return;
-  // One UAV's touching spans at a place are one stay (the dispatcher may list the arrival at a
-  // destination and the stay before the return apart).
-  std::map<std::tuple<PlaceIndex, dispatch::MissionIndex, dispatch::UavIndex>,
-           std::vector<std::pair<Minutes, Minutes>>>
-      spans;
-  for (const dispatch::Reservation& r : dispatcher.reservations(-kInf, kInf))
-    if (touched.count(r.mission))
-      spans[{r.place, r.mission, r.uav}].emplace_back(r.from_min, r.to_min);
-  for (auto& [key, list] : spans) {
-    std::sort(list.begin(), list.end());
-    std::vector<std::pair<Minutes, Minutes>> merged;
-    for (const auto& span : list) {
-      if (!merged.empty() && span.first <= merged.back().second)
-        merged.back().second = std::max(merged.back().second, span.second);
-      else
-        merged.push_back(span);
-    }
-    for (const auto& [from, to] : merged) {
-      store::ReservationRecord record;
-      record.place_id = map.id(std::get<0>(key));
-      record.mission_index = std::get<1>(key);
-      record.uav_index = std::get<2>(key);
-      record.from_utc_s = map.to_utc(from);
-      record.to_utc_s = map.to_utc(to);
-      write.reservations.push_back(std::move(record));
-    }
+  // The dispatcher joins a UAV's touching spans at a place into one stay.
+  for (const dispatch::Reservation& r : dispatcher.reservations(-kInf, kInf)) {
+    if (!touched.count(r.mission)) continue;
+    store::ReservationRecord record;
+    record.place_id = map.id(r.place);
+    record.mission_index = r.mission;
+    record.uav_index = r.uav;
+    record.from_utc_s = map.to_utc(r.from_min);
+    record.to_utc_s = map.to_utc(r.to_min);
+    write.reservations.push_back(std::move(record));
   }
 }
 
