@@ -31,10 +31,14 @@ struct Place {
   Efficiency rho = 1;  // static charging efficiency (peak efficiency for dynamic models)
 };
 
-// Work limits for exponential searches (goa, goa-unpruned). Both are always finite.
+// Work limits for exponential searches (goa, goa-unpruned, exact). Both are always finite.
 struct SearchBudget {
   std::uint64_t max_expansions = 5'000'000;  // path extensions considered by the DFS
   double time_limit_ms = 60'000;             // wall clock for one search
+  // Whether the exact time-dependent solver also proves how far its plan can be from the optimum
+  // (stats.lower_bound_min, up to three relaxed searches). The plan is the same either way; a
+  // caller that never reads the bound (the fleet dispatcher) saves most of the search time.
+  bool certify = true;
 };
 
 // Algorithm 4 (Section 5.4): candidate paths ranked by Equation 26.

@@ -93,6 +93,19 @@ std::optional<Minutes> check_exact_dynamic(const Instance& instance) {
   const double gap = exact.total_min - *exact.stats.lower_bound_min;
   CHECK(gap >= -1e-9);
   CHECK(gap <= 0.5);
+  // Without the certificate the plan is the same, stop for stop, and carries no bound.
+  Instance uncertified = instance;
+  uncertified.budget.certify = false;
+  const Plan same = solve(uncertified, "exact");
+  CHECK_FALSE(same.stats.lower_bound_min.has_value());
+  CHECK(same.status == exact.status);
+  CHECK(same.total_min == exact.total_min);
+  REQUIRE(same.stops.size() == exact.stops.size());
+  for (std::size_t i = 0; i < same.stops.size(); ++i) {
+    CHECK(same.stops[i].place == exact.stops[i].place);
+    CHECK(same.stops[i].depart_min == exact.stops[i].depart_min);
+    CHECK(same.stops[i].energy_out == exact.stops[i].energy_out);
+  }
   // Without fleet-dispatch constraints polishing recovers the off-grid timing of every path it
   // tries, and exact is never worse than anything. Blocks, zones and factors end off the grid,
   // where the grid plan may take off up to a step late and polishing need not recover it: exact

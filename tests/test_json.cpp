@@ -82,6 +82,12 @@ TEST_CASE("a path and params are read and checked", "[json]") {
   CHECK(*instance.path == std::vector<PlaceIndex>{0, 1, 2});
   CHECK(instance.budget.max_expansions == 1000);
   CHECK(instance.budget.time_limit_ms == 50);
+  CHECK(instance.budget.certify);  // the default
+  document["params"]["certify"] = false;
+  CHECK_FALSE(io::read_solve_request(document).instance.budget.certify);
+  document["params"]["certify"] = 1;
+  CHECK(error_of(document) == Error{"wrong_type", "/params/certify"});
+  document["params"].erase("certify");
 
   document["path"] = {"L1", "D"};
   CHECK(error_of(document) == Error{"invalid_value", "/path/0"});

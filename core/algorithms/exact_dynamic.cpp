@@ -788,7 +788,8 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
   std::uint64_t labels = found.labels;
   const Minutes arrival = instance.start_min + plan.total_min;
   Minutes step = instance.time_step_min;
-  for (int round = 0; round < 3; ++round, step /= 4) {
+  const int rounds = instance.budget.certify ? 3 : 0;
+  for (int round = 0; round < rounds; ++round, step /= 4) {
     TimeGridSearch<kWindows> relaxed(graph, charging, true, bound, limits, step);
     const SearchResult lower = relaxed.run(arrival + 1e-6, deadline);
     labels += lower.labels;
@@ -799,7 +800,8 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
   }
   plan.stats.expansions = labels;
   plan.stats.time_step_min = instance.time_step_min;
-  plan.stats.lower_bound_min = std::min(plan.total_min, lower_bound - instance.start_min);
+  if (instance.budget.certify)
+    plan.stats.lower_bound_min = std::min(plan.total_min, lower_bound - instance.start_min);
   if (!found.complete || !lower_complete) {
     plan.status = Status::budget_exceeded;
     plan.reason = "the time budget ran out; the plan is the best found, the bound may be loose";

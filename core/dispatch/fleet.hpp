@@ -103,7 +103,9 @@ struct RoutingSettings {
   Minutes time_step_min = 0.5;
   Minutes max_time_step_min = 2.0;
   double steps_per_trip = 600;
-  SearchBudget budget;
+  // No optimality certificate: dispatch reads only the plan, and the exact solver's lower-bound
+  // searches were 85% of a fleet day's time (docs/PERFORMANCE.md).
+  SearchBudget budget = {.certify = false};
   HeuristicParams heuristic;  // for "heuristic" (Algorithm 4)
 
   Planner planner = Planner::prioritized;

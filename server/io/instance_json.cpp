@@ -228,6 +228,7 @@ Syntax read_syntax(const json& document) {
     if (params.has("max_paths")) syntax.max_paths = params.number("max_paths");
     instance.heuristic.gamma1 = params.number("gamma1", instance.heuristic.gamma1);
     instance.budget.time_limit_ms = params.number("time_limit_ms", instance.budget.time_limit_ms);
+    instance.budget.certify = params.boolean("certify", instance.budget.certify);
     params.finish();
   }
   read_constraints(top, syntax);
@@ -411,6 +412,7 @@ nlohmann::ordered_json write_instance(const SolveRequest& request) {
   }
   result["params"] = {{"max_expansions", instance.budget.max_expansions},
                       {"time_limit_ms", instance.budget.time_limit_ms},
+                      {"certify", instance.budget.certify},
                       {"gamma1", instance.heuristic.gamma1},
                       {"nop_max", instance.heuristic.nop_max},
                       {"max_paths", instance.heuristic.max_paths}};
