@@ -76,6 +76,7 @@ add_library(sunroute_cli STATIC
   cli/main_command.cpp
   cli/gis_commands.cpp
   cli/bench_city.cpp
+  cli/bench_fleet.cpp
   cli/serve_command.cpp
   cli/fleet_settings.cpp
   cli/fleet_commands.cpp

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/dispatch/occupancy.hpp"
+#include "core/dispatch/router.hpp"
 
 namespace sunroute::dispatch {
 namespace {
@@ -85,11 +86,12 @@ SimulationInput synthetic_day(const SyntheticDaySpec& spec) {
   return input;
 }
 
-BenchmarkRun benchmark_day(const SyntheticDaySpec& spec, Planner planner, unsigned threads,
+BenchmarkRun benchmark_day(const SyntheticDaySpec& spec, const BenchmarkOptions& options,
                            const ProgressCallback& progress) {
   SimulationInput input = synthetic_day(spec);
-  input.settings.planner = planner;
-  input.settings.threads = threads;
+  input.settings.planner = options.planner;
+  input.settings.threads = options.threads;
+  input.settings.budget.certify = options.certify;
   Dispatcher dispatcher(input.map, input.settings);
   if (progress) dispatcher.set_progress(progress);
   const auto started = std::chrono::steady_clock::now();
@@ -97,6 +99,7 @@ BenchmarkRun benchmark_day(const SyntheticDaySpec& spec, Planner planner, unsign
   BenchmarkRun run;
   run.plan_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  run.route_searches = dispatcher.router_stats().queries;
   const auto rows = dispatcher.missions();
   run.totals =
       totals_of(dispatcher.map(), rows, dispatcher.uav_count(), dispatcher.repair_rounds());

@@ -25,14 +25,20 @@ struct SyntheticDaySpec {
 // and default settings with "kaplanis" (dynamic) charging.
 SimulationInput synthetic_day(const SyntheticDaySpec& spec);
 
-// The benchmark hook (issue 7): plans the synthetic day with `planner` (no weather) and returns
-// the wall time of the planning in milliseconds with the result's totals.
+// The benchmark hook (issue 7, `sunroute bench --fleet`): plans the synthetic day (no weather)
+// and returns the wall time of the planning with the result's totals.
+struct BenchmarkOptions {
+  Planner planner = Planner::prioritized;
+  unsigned threads = 1;
+  bool certify = false;  // true: the exact solver also proves its lower bound (the old cost)
+};
 struct BenchmarkRun {
   double plan_ms = 0;
+  std::uint64_t route_searches = 0;
   Totals totals;
   std::size_t capacity_violations = 0;
 };
-BenchmarkRun benchmark_day(const SyntheticDaySpec& spec, Planner planner, unsigned threads = 1,
+BenchmarkRun benchmark_day(const SyntheticDaySpec& spec, const BenchmarkOptions& options,
                            const ProgressCallback& progress = {});
 
 }  // namespace sunroute::dispatch

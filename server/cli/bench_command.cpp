@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/algorithms/registry.hpp"
+#include "core/dispatch/synthetic.hpp"
 #include "core/generator.hpp"
 #include "geo/geo_error.hpp"
 #include "server/cli/commands.hpp"
@@ -78,7 +79,10 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
       "mce", po::value<double>()->default_value(0.1, "0.1"),
       "minimum charging efficiency, in (0, 1]")("quick", "3 maps per row, no 10,000-place row")(
       "city", po::value<std::string>(),
-      "instead: import, route and export timings on a GIS map, e.g. data/phoenix/phoenix.gpkg");
+      "instead: import, route and export timings on a GIS map, e.g. data/phoenix/phoenix.gpkg")(
+      "fleet", "instead: the fleet-dispatch day (both planners, and the certified baseline)")(
+      "missions", po::value<std::uint32_t>()->default_value(1000), "--fleet: missions of the day")(
+      "threads", po::value<unsigned>()->default_value(1), "--fleet: the dispatcher's threads");
   try {
     const po::variables_map values = parse_options(args, options);
     if (values.count("help")) {
@@ -88,6 +92,16 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
     const bool quick = values.count("quick") > 0;
     const std::uint32_t queries = quick ? 3 : values["queries"].as<std::uint32_t>();
     const std::uint64_t seed = values["seed"].as<std::uint64_t>();
+    if (values.count("fleet")) {
+      dispatch::SyntheticDaySpec spec;
+      spec.seed = seed;
+      spec.missions = values["missions"].as<std::uint32_t>();
+      const unsigned threads = values["threads"].as<unsigned>();
+      if (spec.missions == 0 || threads == 0)
+        throw io::InputError(io::ErrorCode::invalid_argument, "--missions",
+                             "--missions and --threads must be at least 1");
+      return bench_fleet(spec, threads, !quick, out, err);
+    }
     if (values.count("city") && queries > 0)
       return bench_city(values["city"].as<std::string>(), queries, seed, out);
     const double mce = values["mce"].as<double>();

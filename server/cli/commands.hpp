@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+namespace sunroute::dispatch {
+struct SyntheticDaySpec;  // core/dispatch/synthetic.hpp
+}
+
 namespace sunroute::cli {
 
 // `sunroute solve --instance FILE|- [--algorithm NAME] [--path ID,ID,...] [--batch] [--pretty]`
@@ -18,6 +22,12 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
 // `sunroute bench --city FILE`: import, route and export timings on a GIS map (bench_city.cpp).
 int bench_city(const std::string& file, std::uint32_t queries, std::uint64_t seed,
                std::ostream& out);
+
+// `sunroute bench --fleet [--missions N] [--threads N] [--seed S] [--quick]`: the fleet-dispatch
+// day of issue 7 with both planners and, without --quick, the certified baseline (bench_fleet.cpp).
+// Exit status 1 when a plan overfills a place or the certificate changed a plan.
+int bench_fleet(const dispatch::SyntheticDaySpec& spec, unsigned threads, bool baseline,
+                std::ostream& out, std::ostream& err);
 
 // `sunroute experiment [--figure 10|11|all] [--maps N] [--seed S] [--out DIR] [--quick]`
 int experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
