@@ -237,3 +237,31 @@ TEST_CASE("experiment --quick writes sane CSVs for figures 10, 11 and 12", "[cli
   std::ostringstream bad_out, bad_err;
   CHECK(cli::experiment_command({"--figure", "13"}, bad_out, bad_err) == 2);
 }
+
+TEST_CASE("bench --fleet plans a small day with both planners and the certified baseline",
+          "[cli][bench]") {
+  std::ostringstream out, err;
+  const int status = cli::bench_command({"--fleet", "--missions", "40"}, out, err);
+  INFO(out.str() << err.str());
+  REQUIRE(status == 0);
+  const std::vector<std::string> lines = lines_of(out.str());
+  // Three rows of 40 missions each: planned + undeliverable = 40, none over capacity.
+  int rows = 0;
+  for (const std::string& line : lines) {
+    if (line.rfind("| prioritized", 0) != 0 && line.rfind("| rank", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream cut(line);
+    for (std::string cell; std::getline(cut, cell, '|');)
+      cells.push_back(cell);
+    REQUIRE(cells.size() >= 11);  // "" then 10 columns
+    CHECK(std::stoi(cells[5]) + std::stoi(cells[7]) == 40);
+    CHECK(std::stoi(cells[8]) == 0);
+    ++rows;
+  }
+  CHECK(rows == 3);
+  CHECK(out.str().find("plans the same") != std::string::npos);
+
+  std::ostringstream none_out, none_err;
+  CHECK(cli::bench_command({"--fleet", "--missions", "0"}, none_out, none_err) == 2);
+  CHECK(none_err.str().find("--missions") != std::string::npos);
+}

@@ -33,12 +33,11 @@ int bench_fleet(const dispatch::SyntheticDaySpec& spec, unsigned threads, bool b
       {{dispatch::Planner::rank, threads, false}, "rank"},
   };
   if (baseline)
-    rows.push_back({{dispatch::Planner::prioritized, threads, true},
-                    "prioritized, certified (baseline)"});
-  out << "sunroute bench --fleet: " << spec.missions << " missions, " << spec.stores
-      << " stores x " << spec.uavs_per_store << " UAVs, " << spec.places
-      << " places of capacity " << spec.capacity << ", kaplanis charging, seed " << spec.seed
-      << ", " << threads << " thread(s)\n\n"
+    rows.push_back(
+        {{dispatch::Planner::prioritized, threads, true}, "prioritized, certified (baseline)"});
+  out << "sunroute bench --fleet: " << spec.missions << " missions, " << spec.stores << " stores x "
+      << spec.uavs_per_store << " UAVs, " << spec.places << " places of capacity " << spec.capacity
+      << ", kaplanis charging, seed " << spec.seed << ", " << threads << " thread(s)\n\n"
       << "| planner | plan time | route searches | repair rounds | planned | delayed | "
          "undeliverable | over capacity | Eq. 7 total (min) | mean / p95 delivery (min) |\n"
       << "|---|---|---|---|---|---|---|---|---|---|\n";
