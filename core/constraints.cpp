@@ -161,9 +161,9 @@ const PlaceBlock* block_meeting(const Instance& instance, PlaceIndex place, Minu
 }
 
 std::optional<ConstraintProblem> constraint_problem(const Instance& instance) {
-  if (!std::isfinite(instance.start_energy) || !(instance.start_energy > instance.uav.reserve) ||
+  if (!std::isfinite(instance.start_energy) || !(instance.start_energy >= instance.uav.reserve) ||
       !(instance.start_energy <= 1))
-    return ConstraintProblem{"/start_energy", "start_energy must be in (reserve, 1] = (" +
+    return ConstraintProblem{"/start_energy", "start_energy must be in [reserve, 1] = [" +
                                                   number(instance.uav.reserve) + ", 1], not " +
                                                   number(instance.start_energy)};
   if (instance.blocks.size() > kMaxBlocks)

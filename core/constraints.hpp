@@ -60,7 +60,7 @@ struct ConstraintProblem {
   std::string field;
   std::string message;
 };
-// The first problem, or nothing: start_energy finite in (reserve, 1]; every window finite with
+// The first problem, or nothing: start_energy finite in [reserve, 1]; every window finite with
 // from_min < to_min; places that exist; factors in [0, 1]; rings of 3 to kMaxRingVertices finite
 // vertices that form a simple polygon (no two edges meet except neighbours at their shared
 // vertex) of non-zero area; lists within the bounds above (the list itself is the field).

@@ -213,13 +213,13 @@ TEST_CASE("constraint_problem names the bad field of every constraint", "[constr
     const auto problem = constraint_problem(instance);
     return problem ? problem->field : std::string("none");
   };
-  SECTION("start energy in (reserve, 1]") {
+  SECTION("start energy in [reserve, 1]") {
     instance.start_energy = 1.01;
     CHECK(field() == "/start_energy");
     instance.uav.reserve = 0.2;
-    instance.start_energy = 0.2;
+    instance.start_energy = 0.19;
     CHECK(field() == "/start_energy");
-    instance.start_energy = 0.21;
+    instance.start_energy = 0.2;  // landed on the reserve: it charges before it flies
     CHECK(field() == "none");
     instance.start_energy = std::nan("");
     CHECK(field() == "/start_energy");
@@ -254,7 +254,7 @@ TEST_CASE("constraint_problem names the bad field of every constraint", "[constr
     CHECK(field() == "/charge_factors/1/place");
   }
   SECTION("solve() refuses what the check refuses") {
-    instance.start_energy = 0;
+    instance.start_energy = -0.1;
     CHECK_THROWS_AS(solve(instance, "exact"), std::invalid_argument);
   }
 }
@@ -355,6 +355,20 @@ TEST_CASE("a start battery below full charges at the source first", "[constraint
     require_valid(instance, plan);
     CHECK(plan.stops[0].charge_min == Approx(0.1 * kFull / 0.2));
     CHECK(plan.total_min == Approx(40 + 0.1 * kFull / 0.2 + 0.8 * kFull));
+  }
+  SECTION("landed on the reserve: everything it flies is charged at S") {
+    instance.uav.reserve = 0.1;
+    instance.start_energy = 0.1;
+    for (const char* algorithm : {"exact", "cta", "goa", "w-dij", "d-dij"}) {
+      INFO(algorithm);
+      const Plan plan = solve(instance, algorithm);
+      require_valid(instance, plan);
+      REQUIRE(plan.status == Status::ok);
+      CHECK(plan.stops[0].energy_in == Approx(0.1));
+      CHECK(plan.stops[0].charge_min > 0);
+    }
+    // Each leg costs 0.8 and must leave 0.1: 0.8 charged at S (rho 0.2) and 0.8 at A (rho 1).
+    CHECK(solve(instance, "exact").total_min == Approx(40 + 0.8 * kFull / 0.2 + 0.8 * kFull));
   }
   SECTION("the time-dependent models start there too") {
     instance.charging_model = "kaplanis";

@@ -414,16 +414,18 @@ TEST_CASE("each bad fleet-dispatch field gives its code and pointer",
       json::parse(R"([{"place": "D", "from_min": 10, "to_min": 20, "factor": 0.5}])");
   document["algorithm"] = "cta";
   REQUIRE(error_of(document) == Error{"no error", ""});
-  SECTION("start_energy in (reserve, 1]") {
-    document["start_energy"] = 0;
+  SECTION("start_energy in [reserve, 1]") {
+    document["start_energy"] = -0.01;
     CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
     document["start_energy"] = 1.2;
     CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
     document["start_energy"] = "full";
     CHECK(error_of(document) == Error{"wrong_type", "/start_energy"});
-    document["start_energy"] = 0.1;
-    document["uav"]["reserve"] = 0.1;  // must be above the reserve
+    document["start_energy"] = 0.09;
+    document["uav"]["reserve"] = 0.1;  // must not be below the reserve
     CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
+    document["start_energy"] = 0.1;  // on the reserve: it charges at the source first
+    CHECK(error_of(document) == Error{"no error", ""});
   }
   SECTION("blocks") {
     document["blocks"][0]["place"] = "Nowhere";

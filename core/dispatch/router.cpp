@@ -122,9 +122,9 @@ Plan Router::solve_on(const RouteRequest& request, const World& world, bool whol
                       const std::string& algorithm) const {
   Instance instance = base_;
   instance.start_min = request.start_min;
-  // The core takes start energies in (reserve, 1]; a UAV that landed with exactly the reserve
-  // (every "just enough" leg does) starts a hair above it.
-  instance.start_energy = std::clamp(request.start_energy, settings_.uav.reserve + 1e-9, 1.0);
+  // The core takes start energies in [reserve, 1]: a UAV that landed with exactly the reserve
+  // (every "just enough" leg does) charges before it flies. Clamped against rounding.
+  instance.start_energy = std::clamp(request.start_energy, settings_.uav.reserve, 1.0);
   if (request.nop_max > 0) instance.heuristic.nop_max = request.nop_max;
   // Algorithm 4's path DFS is exponential without Assumption 3.2.1 (legs only forward along the
   // source-target axis, as in the paper's experiments); with it, it stays small.
