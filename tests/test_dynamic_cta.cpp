@@ -500,6 +500,27 @@ TEST_CASE("heuristic: a truncated enumeration says so", "[heuristic][budget]") {
     CHECK_THAT(plan.reason, Catch::Contains("truncated"));
     CHECK(not_worse(plan.total_min, w_dij.total_min));
   }
+  SECTION("the extension budget, when prefixes never complete") {
+    // S - X - T on a line (1.4 km legs); a clique of 24 places 1.2 km north of X reaches only X
+    // and itself. The one complete path is S X T; every simple path into the clique is a dead
+    // end (X is on it already), so the cut never starts (fewer than nop_max complete paths) and
+    // the DFS would extend about 24! prefixes. max_paths counts only complete paths; the
+    // extension budget stops it.
+    Instance instance;
+    instance.places = {{"S", 0, 0, 1.0}, {"X", 1.4, 0, 1.0}, {"T", 2.8, 0, 1.0}};
+    for (int i = 0; i < 24; ++i)
+      instance.places.push_back(
+          {"c" + std::to_string(i), 1.3 + 0.04 * (i % 6), 1.1 + 0.04 * (i / 6), 0.5});
+    instance.source = 0;
+    instance.target = 2;
+    instance = dynamic(instance, 60);
+    instance.budget.max_expansions = 100'000;
+    instance.budget.time_limit_ms = 1e12;  // no clock: without the cap this runs for hours
+    const Plan plan = run(instance, "heuristic");
+    CHECK(plan.status == Status::budget_exceeded);
+    CHECK_THAT(plan.reason, Catch::Contains("truncated"));
+    CHECK(places_of(plan) == std::vector<PlaceIndex>{0, 1, 2});
+  }
 }
 
 // Random small dynamic maps: side 3 to 5 km with 6 to 17 landing places (enough for a route to

@@ -109,7 +109,10 @@ class CandidateSearch {
       }
       const PlaceIndex child = children[next_child.back()++];
       if (on_path_[child]) continue;
-      if ((++extensions & 1023) == 0 &&
+      // Both budgets bound the enumeration: paths that never reach the target (a far target
+      // on a dense map) are not counted by max_paths.
+      if (++extensions > instance_.budget.max_expansions) return false;
+      if ((extensions & 1023) == 0 &&
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
                   .count() > instance_.budget.time_limit_ms)
         return false;
