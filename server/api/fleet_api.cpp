@@ -144,6 +144,53 @@ std::vector<Span> spans_of(const json& plan) {
   return spans;
 }
 
+// One closure of a request: {"place", "from", "to"[, "arrival"][, "id"]}, times in ISO 8601
+// (the map's local time without an offset). Syntax and times; the place is checked by the
+// service against the fleet's map.
+ClosureSpec read_closure(const json& value, const std::string& where, const std::string& zone) {
+  if (!value.is_object())
+    throw io::InputError(io::ErrorCode::wrong_type, where,
+                         "a closure is {\"place\", \"from\", \"to\"[, \"arrival\"][, \"id\"]}");
+  for (const auto& [key, field] : value.items()) {
+    if (key != "place" && key != "from" && key != "to" && key != "arrival" && key != "id")
+      throw io::InputError(io::ErrorCode::unknown_field, where + "/" + key,
+                           "unknown field \"" + key + "\" (place, from, to, arrival, id)");
+    if (!field.is_string())
+      throw io::InputError(io::ErrorCode::wrong_type, where + "/" + key,
+                           "\"" + key + "\" is a string");
+  }
+  for (const char* required : {"place", "from", "to"})
+    if (!value.contains(required))
+      throw io::InputError(io::ErrorCode::missing_field, where + "/" + required,
+                           std::string("a closure needs \"") + required + "\"");
+  auto time = [&](const char* key) {
+    try {
+      return geo::parse_iso8601(value[key].get<std::string>(), zone);
+    } catch (const geo::GeoError& error) {
+      throw io::InputError(io::ErrorCode::invalid_value, where + "/" + key, error.what());
+    }
+  };
+  ClosureSpec c;
+  c.where = where;
+  c.id = value.value("id", "");
+  c.place = value["place"].get<std::string>();
+  c.from_utc_s = time("from");
+  c.to_utc_s = time("to");
+  if (!(c.to_utc_s > c.from_utc_s))
+    throw io::InputError(io::ErrorCode::invalid_value, where + "/to",
+                         "a closure must end after it starts");
+  if (value.contains("arrival")) c.arrival_utc_s = time("arrival");
+  return c;
+}
+
+ordered_json closure_json(const ClosureSpec& c) {
+  return {{"id", c.id},
+          {"place", c.place},
+          {"from", iso(c.from_utc_s)},
+          {"to", iso(c.to_utc_s)},
+          {"arrival", iso(c.arrival_utc_s.value_or(c.from_utc_s))}};
+}
+
 }  // namespace
 
 FleetApi::FleetApi(store::Database& database, MapLoader maps, FleetConfig config)
@@ -163,6 +210,9 @@ void FleetApi::add_routes(const Add& add) {
       [this](const Call& c) { return get_reservations(c); });
   add(verb::post, "/api/v1/maps/{map}/weather", [this](const Call& c) { return post_weather(c); });
   add(verb::get, "/api/v1/maps/{map}/weather", [this](const Call& c) { return list_weather(c); });
+  add(verb::post, "/api/v1/maps/{map}/closures",
+      [this](const Call& c) { return post_closures(c); });
+  add(verb::get, "/api/v1/maps/{map}/closures", [this](const Call& c) { return list_closures(c); });
   add(verb::post, "/api/v1/maps/{map}/simulations",
       [this](const Call& c) { return post_simulation(c); });
   add(verb::get, "/api/v1/simulations/{simulation}",
@@ -403,6 +453,48 @@ Response FleetApi::list_weather(const Call& call) const {
   }
   const ordered_json answer{{"type", "FeatureCollection"}, {"features", features}};
   return json_response(call.request, answer.dump(), http::status::ok, kGeoJson);
+}
+
+Response FleetApi::post_closures(const Call& call) {
+  const std::int64_t map_id = call.id("map");
+  const auto routing = maps_(map_id);  // 404 first
+  const json body = json_body(call);
+  const std::string& zone = routing->map.time_zone;
+  // One closure object, or {"closures": [...]}.
+  std::vector<ClosureSpec> closures;
+  if (body.is_object() && body.contains("closures")) {
+    if (body.size() != 1)
+      for (const auto& [key, value] : body.items())
+        if (key != "closures")
+          throw io::InputError(io::ErrorCode::unknown_field, "/" + key,
+                               "unknown field \"" + key + "\" (closures)");
+    if (!body["closures"].is_array())
+      throw io::InputError(io::ErrorCode::wrong_type, "/closures", "\"closures\" is an array");
+    for (std::size_t i = 0; i < body["closures"].size(); ++i)
+      closures.push_back(read_closure(body["closures"][i], "/closures/" + std::to_string(i), zone));
+  } else {
+    closures.push_back(read_closure(body, "", zone));
+  }
+  const FleetOutcome outcome = service_.report_closures(map_id, closures);  // fills ids, arrivals
+  ordered_json list = ordered_json::array();
+  for (std::size_t i = 0; i < closures.size(); ++i) {
+    ordered_json item = closure_json(closures[i]);
+    item["changed"] = outcome.changed_by.at(i);
+    list.push_back(std::move(item));
+  }
+  const ordered_json answer{
+      {"clock", iso(outcome.clock_utc_s)},
+      {"closures", list},
+      {"changed", summaries(database_, outcome.changed, outcome.clock_utc_s)}};
+  return json_response(call.request, answer.dump());
+}
+
+Response FleetApi::list_closures(const Call& call) {
+  const std::int64_t map_id = call.id("map");
+  ordered_json list = ordered_json::array();
+  for (const ClosureSpec& c : service_.closures(map_id))
+    list.push_back(closure_json(c));
+  return json_response(call.request, ordered_json{{"closures", list}}.dump());
 }
 
 Response FleetApi::post_simulation(const Call& call) {

@@ -34,6 +34,8 @@ class FleetApi {
   Response get_reservations(const Call& call) const;
   Response post_weather(const Call& call);
   Response list_weather(const Call& call) const;
+  Response post_closures(const Call& call);
+  Response list_closures(const Call& call);
   Response post_simulation(const Call& call);
   Response get_simulation(const Call& call) const;
 

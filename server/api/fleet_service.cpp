@@ -538,4 +538,111 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
   return outcome;
 }
 
+FleetOutcome FleetService::report_closures(std::int64_t map_id,
+                                           std::vector<ClosureSpec>& closures) {
+  maps_(map_id);  // 404 first
+  if (closures.empty()) bad(io::ErrorCode::invalid_value, "/closures", "no closures");
+  const auto fleet_ptr = fleet_of(map_id);
+  Fleet& fleet = *fleet_ptr;
+  std::lock_guard lock(fleet.mutex);
+  if (!fleet.loaded) load(fleet);
+  if (!fleet.exists)
+    fail(ProblemCode::InvalidInput, 409,
+         "map " + std::to_string(map_id) +
+             " has no fleet yet: closures are reported to a running fleet (post missions first); "
+             "the map's own closures are PATCH /api/v1/maps/" +
+             std::to_string(map_id) + "/landing-places/{place}");
+  const geo::FleetGeoMap& map = fleet.map;
+  // Meaning against the fleet: landing places, windows not over, arrivals not before its clock.
+  std::size_t known = 0;
+  for (const store::FleetInput& input : fleet.log)
+    if (input.kind == "closure") known += json::parse(input.payload_json).at("closures").size();
+  std::vector<dispatch::ClosureReport> reports;
+  Minutes latest = fleet.clock_min;
+  for (std::size_t i = 0; i < closures.size(); ++i) {
+    ClosureSpec& c = closures[i];
+    const auto place = map.place(c.place);
+    if (!place || map.is_point[*place])
+      bad(io::ErrorCode::unknown_place, at(c.where, "place"),
+          "no landing place \"" + c.place + "\" on map " + std::to_string(map_id));
+    if (map.is_store[*place])
+      bad(io::ErrorCode::invalid_value, at(c.where, "place"),
+          "\"" + c.place + "\" is a store; only landing places are closed");
+    const std::string clock = geo::format_iso8601_utc(fleet.to_utc(fleet.clock_min));
+    if (!c.arrival_utc_s) c.arrival_utc_s = fleet.to_utc(fleet.clock_min);
+    if (map.to_core(*c.arrival_utc_s) < fleet.clock_min)
+      bad(io::ErrorCode::invalid_value, at(c.where, "arrival"),
+          "the fleet's clock is at " + clock + " already: a closure cannot arrive before it");
+    if (map.to_core(c.to_utc_s) <= fleet.clock_min)
+      bad(io::ErrorCode::invalid_value, at(c.where, "to"),
+          "the closure ends before the fleet's clock (" + clock + ")");
+    if (c.id.empty()) c.id = ref_for(known + i);
+    dispatch::ClosureReport report;
+    report.id = c.id;
+    report.place = *place;
+    report.window = {map.to_core(c.from_utc_s), map.to_core(c.to_utc_s)};
+    report.arrival_min = map.to_core(*c.arrival_utc_s);
+    latest = std::max(latest, report.arrival_min);
+    reports.push_back(std::move(report));
+  }
+  // The dispatcher takes reports in the order they arrive.
+  std::vector<std::size_t> order(reports.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return reports[a].arrival_min < reports[b].arrival_min;
+  });
+
+  fleet.loaded = false;
+  const std::vector<store::MissionRecord> before = fleet.records;
+  std::vector<std::set<dispatch::MissionIndex>> changed(reports.size());
+  ordered_json payload{{"closures", ordered_json::array()}};
+  within_time_limit(fleet, "re-planning after these closures", "", [&] {
+    for (const std::size_t i : order) {
+      for (const dispatch::MissionIndex m : fleet.dispatcher->report_closure(reports[i]))
+        changed[i].insert(m);
+      payload["closures"].push_back(io::core_closure_json(reports[i]));
+    }
+  });
+  store::FleetWrite write = write_for(fleet, false);
+  write.clock_utc_s = map.to_utc(latest);
+  write.input = {0, "closure", latest, payload.dump()};
+  collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, {}, map.to_utc(latest),
+                  "replay", write);
+  FleetOutcome outcome = commit(fleet, write);
+  for (const auto& missions : changed) {
+    std::vector<std::int64_t> ids;
+    for (const dispatch::MissionIndex m : missions)
+      ids.push_back(fleet.records.at(m).id);
+    outcome.changed_by.push_back(std::move(ids));
+  }
+  fleet.clock_min = latest;
+  fleet.loaded = true;
+  return outcome;
+}
+
+std::vector<ClosureSpec> FleetService::closures(std::int64_t map_id) {
+  maps_(map_id);
+  const auto fleet_ptr = fleet_of(map_id);
+  Fleet& fleet = *fleet_ptr;
+  std::lock_guard lock(fleet.mutex);
+  if (!fleet.loaded) load(fleet);
+  std::vector<ClosureSpec> list;
+  for (const store::FleetInput& input : fleet.log) {
+    if (input.kind != "closure") continue;
+    const json payload = json::parse(input.payload_json);  // kept: the loop reads into it
+    for (const json& r : payload.at("closures")) {
+      const dispatch::ClosureReport report = io::read_core_closure_json(r);
+      ClosureSpec c;
+      c.id = report.id;
+      c.place = fleet.map.fleet.places.at(report.place).id;
+      c.from_utc_s = fleet.to_utc(report.window.from_min);
+      c.to_utc_s = fleet.to_utc(report.window.to_min);
+      c.arrival_utc_s = fleet.to_utc(report.arrival_min);
+      list.push_back(std::move(c));
+    }
+  }
+  return list;
+}
+
 }  // namespace sunroute::api

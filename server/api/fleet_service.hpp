@@ -43,8 +43,19 @@ using MapLoader = std::function<std::shared_ptr<const geo::RoutingMap>(std::int6
 struct FleetOutcome {
   std::vector<std::int64_t> added;
   std::vector<std::int64_t> changed;
-  std::vector<std::int64_t> reports;  // weather reports stored
+  std::vector<std::int64_t> reports;                  // weather reports stored
+  std::vector<std::vector<std::int64_t>> changed_by;  // closures: per closure, what it changed
   double clock_utc_s = 0;
+};
+
+// A landing place reported closed to a running fleet (Section 6.2), in UTC seconds.
+struct ClosureSpec {
+  std::string id;     // the client's reference ("" : "#n", its place in the fleet's closures)
+  std::string place;  // a landing place of the map
+  double from_utc_s = 0;
+  double to_utc_s = 0;
+  std::optional<double> arrival_utc_s;  // when the fleet learns of it; else the fleet's clock
+  std::string where;                    // its JSON pointer in the request ("" or "/closures/i")
 };
 
 // A mission as a request gives it, checked against the map (its index in the request for
@@ -67,6 +78,13 @@ class FleetService {
   FleetOutcome add_missions(std::int64_t map_id, const MissionsRequest& request);
   // Reports weather; areas without an arrival arrive at the fleet's clock.
   FleetOutcome report_weather(std::int64_t map_id, std::vector<geo::WeatherArea> areas);
+  // Reports closures of landing places to the map's fleet: each place is left out while it is
+  // closed, and the missions planned through it then are re-planned from where they will be.
+  // 409 when the map has no fleet (the map's own closures are the landing place's PATCH).
+  // Fills in each closure's id and arrival; outcome.changed_by follows the same order.
+  FleetOutcome report_closures(std::int64_t map_id, std::vector<ClosureSpec>& closures);
+  // The closures reported to the map's fleet, in the order they were reported (ids filled in).
+  std::vector<ClosureSpec> closures(std::int64_t map_id);
 
   // The fleet's clock (UTC), or nothing when the map has no fleet yet.
   std::optional<double> clock(std::int64_t map_id) const;

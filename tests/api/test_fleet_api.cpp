@@ -388,4 +388,120 @@ TEST_CASE("a simulation over its time limit fails, and says why") {
   require_problem(s.call(http::verb::get, "/api/v1/simulations/1?f=geojson"), 404, "NotFound");
 }
 
+namespace {
+
+// The ground spans [arrive, depart] of a plan at `place` (UTC seconds); the destination's stay
+// runs from the delivery to the take-off home.
+std::vector<std::pair<double, double>> stays_at(const json& plan, const std::string& place) {
+  std::vector<std::pair<double, double>> spans;
+  auto utc = [](const json& text) { return geo::parse_iso8601(text.get<std::string>(), "UTC"); };
+  const json& out = plan["outbound"];
+  const json& in = plan["inbound"];
+  for (std::size_t k = 1; k < out.size(); ++k) {
+    if (out[k]["place"] != place) continue;
+    const bool last = k + 1 == out.size();
+    spans.emplace_back(utc(out[k]["arrive"]),
+                       last && !in.empty() ? utc(in[0]["depart"]) : utc(out[k]["depart"]));
+  }
+  for (std::size_t k = 1; k + 1 < in.size(); ++k)
+    if (in[k]["place"] == place) spans.emplace_back(utc(in[k]["arrive"]), utc(in[k]["depart"]));
+  return spans;
+}
+
+}  // namespace
+
+TEST_CASE("a closure reported to the fleet re-plans the missions on the ground there") {
+  Server s;
+  const std::string path = "/api/v1/maps/1/closures";
+  const std::string closure_of_p =
+      R"({"place":"P0250","from":"2025-03-20T08:00:00","to":"2025-03-20T09:00:00"})";
+  require_problem(s.call(http::verb::post, path, closure_of_p), 409, "InvalidInput");
+  REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo).result_int() == 201);
+  const json a1_before = s.get("/api/v1/missions/1")["plan"];
+  const json a2_before = s.get("/api/v1/missions/2")["plan"];
+  // The first place A2 lands on after its store, closed from 1 min before it lands for 45 min.
+  const json& first = a2_before["outbound"][1];
+  const std::string place = first["place"];
+  const double lands = geo::parse_iso8601(first["arrive"].get<std::string>(), "UTC");
+  const double from = lands - 60, to = lands + 45 * 60;
+  REQUIRE_FALSE(stays_at(a2_before, place).empty());
+  const json request{{"closures",
+                      {{{"id", "roof-1"},
+                        {"place", place},
+                        {"from", geo::format_iso8601_utc(from)},
+                        {"to", geo::format_iso8601_utc(to)}}}}};
+  const auto reported = s.call(http::verb::post, path, request.dump());
+  INFO(reported.body());
+  REQUIRE(reported.result_int() == 200);
+  const json answer = body_of(reported);
+  CHECK(answer["clock"] == "2025-03-20T15:00:00Z");  // arrived at the fleet's clock
+  REQUIRE(answer["closures"].size() == 1);
+  CHECK(answer["closures"][0]["id"] == "roof-1");
+  CHECK(answer["closures"][0]["place"] == place);
+  CHECK(answer["closures"][0]["arrival"] == "2025-03-20T15:00:00Z");
+  const json changed = answer["closures"][0]["changed"];
+  CHECK(std::find(changed.begin(), changed.end(), json(2)) != changed.end());
+  bool a2_listed = false;
+  for (const json& m : answer["changed"])
+    if (m["ref"] == "A2") {
+      a2_listed = true;
+      CHECK(m["last_event"]["kind"] == "rerouted");
+      CHECK(m["last_event"]["reason"] == "closure");
+    }
+  CHECK(a2_listed);
+
+  // No mission is on the ground at the place while it is closed; A1 only changed if it was.
+  for (const int id : {1, 2}) {
+    const json plan = s.get("/api/v1/missions/" + std::to_string(id))["plan"];
+    for (const auto& [down, up] : stays_at(plan, place)) {
+      INFO("mission " << id << " at " << place);
+      CHECK((up < from || down >= to));  // a closure is [from, to)
+    }
+  }
+  if (stays_at(a1_before, place).empty()) CHECK(s.get("/api/v1/missions/1")["plan"] == a1_before);
+
+  // Listed, and the same after a restart; the next write's replay gives what the store has.
+  const json listed = s.get(path);
+  REQUIRE(listed["closures"].size() == 1);
+  CHECK(listed["closures"][0]["id"] == "roof-1");
+  CHECK(listed["closures"][0]["from"] == geo::format_iso8601_utc(from));
+  const json a2 = s.get("/api/v1/missions/2");
+  s.restart();
+  CHECK(s.get(path) == listed);
+  const auto next = s.call(http::verb::post, path, closure_of_p);  // an id of its own: #2
+  INFO(next.body());
+  REQUIRE(next.result_int() == 200);
+  CHECK(body_of(next)["closures"][0]["id"] == "#2");
+  CHECK(s.api->fleet().service().replay_mismatches() == 0);
+  CHECK(s.get(path)["closures"].size() == 2);
+
+  // Bad closures name their field; nothing is stored.
+  require_problem(s.call(http::verb::post, path, "{\"place\":"), 400, "InvalidInput");
+  require_problem(
+      s.call(
+          http::verb::post, path,
+          R"({"place":"P0250","from":"2025-03-20T08:00:00","to":"2025-03-20T09:00:00","why":"x"})"),
+      400, "InvalidInput", "/why");
+  require_problem(
+      s.call(http::verb::post, path, R"({"place":"P0250","from":"2025-03-20T08:00:00"})"), 400,
+      "InvalidInput", "/to");
+  require_problem(
+      s.call(
+          http::verb::post, path,
+          R"({"closures":[{"place":"P0250","from":"2025-03-20T10:00:00","to":"2025-03-20T09:00:00"}]})"),
+      422, "InvalidInput", "/closures/0/to");
+  require_problem(
+      s.call(http::verb::post, path,
+             R"({"place":"P9999","from":"2025-03-20T08:00:00","to":"2025-03-20T09:00:00"})"),
+      404, "NotFound", "/place");
+  require_problem(
+      s.call(http::verb::post, path,
+             R"({"place":"S01","from":"2025-03-20T08:00:00","to":"2025-03-20T09:00:00"})"),
+      422, "InvalidInput", "/place");
+  require_problem(
+      s.call(http::verb::post, path,
+             R"({"place":"P0250","from":"2025-03-20T06:00:00","to":"2025-03-20T07:00:00"})"),
+      422, "InvalidInput", "/to");
+  CHECK(s.get(path)["closures"].size() == 2);
+}
 }  // namespace sunroute::test
