@@ -25,7 +25,29 @@ const FIELDS = {
   '/reserve': 'the battery reserve',
   '/time_step_min': 'the time step',
   f: 'the file format',
+  // the fleet's requests: a mission (one per request from the page), a weather report, a simulation
+  '/missions/*/to': 'the destination',
+  '/missions/*/release': 'the release time',
+  '/missions/*/weight': 'the weight',
+  '/missions/*/id': 'the mission\'s id',
+  '/geometry': 'the drawn area',
+  '/properties/kind': 'the kind of weather',
+  '/properties/from': 'the report\'s start',
+  '/properties/to': 'the report\'s end',
+  '/properties/factor': 'the charging factor',
+  '/properties/id': 'the report\'s id',
+  '/generate/count': 'the number of missions',
+  '/generate/date': 'the day',
+  '/generate/seed': 'the seed',
+  '/uavs_per_store': 'the UAVs per store',
+  '/planner': 'the planner',
+  at: 'the slider\'s time',
 };
+
+// A pointer's name: exact, or with its array indexes left out (/missions/0/to).
+function fieldName(pointer) {
+  return FIELDS[pointer] || FIELDS[pointer.replace(/\/\d+(?=\/|$)/g, '/*')] || pointer;
+}
 
 // One sentence or two for a person: what went wrong and, when the server says where, where.
 export function describe(error) {
@@ -39,11 +61,12 @@ export function describe(error) {
     Unsupported: 'Not accepted:',
     Unavailable: 'The server is busy or its database is unavailable:',
     Internal: 'The server failed:',
+    SimulationFailed: 'The simulation failed:',
   }[error.code] || 'The server refused this:';
   let text = `${lead} ${stripPrefix(error.detail || error.message)}`;
   // An import's detail already starts with its pointer (file, layer, feature, field).
   if (error.pointer !== undefined && error.pointer !== '' && !text.includes(error.pointer)) {
-    const where = FIELDS[error.pointer] || error.pointer;
+    const where = fieldName(error.pointer);
     text += ` (at ${where})`;
   }
   return text;

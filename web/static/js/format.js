@@ -27,6 +27,11 @@ export function dateTime(iso) {
   return `${parts.day} ${parts.month} ${parts.hour}:${parts.minute}`;
 }
 
+// An instant as the API writes it, UTC to the second: "2025-03-20T15:20:00Z".
+export function utc(ms) {
+  return new Date(ms).toISOString().replace(/\.\d{3}Z$/, 'Z');
+}
+
 // "08:00"
 export function clock(ms) {
   return formatter({ hour: '2-digit', minute: '2-digit' }).format(new Date(ms));
