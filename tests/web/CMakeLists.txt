@@ -2,14 +2,13 @@
 # package-lock.json here; ./dev test runs npm ci) driving Debian's Chromium (/usr/bin/chromium)
 # headless against a real `sunroute serve` on a free port with a temporary database. Each file is
 # one ctest test; screenshots go to web-artifacts/ in the build tree. One browser at a time
-# (RESOURCE_LOCK): the machine has two cores. A test that prints "SKIPPED: " is reported skipped.
+# (RESOURCE_LOCK): the machine has two cores.
 set(SUNROUTE_WEB_ARTIFACTS ${PROJECT_BINARY_DIR}/web-artifacts)
 function(sunroute_web_test name file)
   add_test(NAME "web: ${name}"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:sunroute>
                    ${PROJECT_SOURCE_DIR} ${SUNROUTE_WEB_ARTIFACTS} ${file})
-  set_tests_properties("web: ${name}" PROPERTIES TIMEOUT 300 RESOURCE_LOCK browser
-                       SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  set_tests_properties("web: ${name}" PROPERTIES TIMEOUT 300 RESOURCE_LOCK browser)
 endfunction()
 
 sunroute_web_test("the page loads with no console errors (laptop and phone widths)"
@@ -21,8 +20,5 @@ sunroute_web_test("a GeoJSON download is a valid FeatureCollection" test_downloa
 sunroute_web_test("a bad upload shows its error" test_upload.mjs)
 sunroute_web_test("errors in words (no route, server gone); places closed at the departure grey"
                   test_errors.mjs)
-sunroute_web_test("the fleet view plays a simulated day (skipped until the page uses the real fleet API)"
+sunroute_web_test("the fleet view: missions, the time slider's UAVs, reservations, weather, a simulation"
                   test_fleet.mjs)
-# Until then, the fleet view's own logic against the planned shapes, answered in the browser.
-sunroute_web_test("the fleet view against the planned API shapes (stubbed in the browser)"
-                  test_fleet_stubbed.mjs)

@@ -9,7 +9,7 @@ import './plan.js';
 import './compare.js';
 import './files.js';
 import { applySavedTiles } from './settings.js';
-import { detectFleet } from './fleet.js';
+import './fleet.js';
 
 const mapSelect = document.getElementById('map-select');
 const mapNote = document.getElementById('map-note');
@@ -33,7 +33,6 @@ async function showMap(id) {
     mapNote.textContent = `${places.length} landing places, ${stores.length} stores; times in ${state.mapInfo.time_zone}`;
     history.replaceState(null, '', `#map=${id}`);
     emit('map', state.mapInfo);
-    await detectFleet(id);
   });
   document.body.dataset.ready = 'true'; // the browser tests wait for this
 }

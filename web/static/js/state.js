@@ -8,6 +8,7 @@ export const state = {
   stores: [], // properties of the map's stores
   places: [], // properties of its landing places
   route: null, // {id, geojson} of the last planned route
+  fleet: null, // GET /api/v1/maps/{id}/missions: the map's fleet ({clock, total, missions})
 };
 
 const listeners = new Map();
