@@ -59,24 +59,37 @@ std::string format_degrees(double value) {
 }
 
 // GEOS's verdict on a ring in the local frame: "" when it is a valid polygon.
-std::string invalid_reason(const std::vector<std::pair<Km, Km>>& ring) {
+// GEOS's reason a ring (lon/lat as given, so that the place it names is the user's) is not a
+// valid polygon, "" when it is: "Self-intersection at [-111.95, 33.45]".
+std::string invalid_reason(const std::vector<LonLat>& ring) {
   GEOSContextHandle_t geos = GEOS_init_r();
   std::string reason;
   GEOSCoordSequence* sequence =
       GEOSCoordSeq_create_r(geos, static_cast<unsigned>(ring.size() + 1), 2);
   for (std::size_t i = 0; i <= ring.size(); ++i) {
-    const auto& [x, y] = ring[i % ring.size()];
-    GEOSCoordSeq_setXY_r(geos, sequence, static_cast<unsigned>(i), x, y);
+    const LonLat& at = ring[i % ring.size()];
+    GEOSCoordSeq_setXY_r(geos, sequence, static_cast<unsigned>(i), at.lon, at.lat);
   }
   GEOSGeometry* shell = GEOSGeom_createLinearRing_r(geos, sequence);
   GEOSGeometry* polygon =
       shell ? GEOSGeom_createPolygon_r(geos, shell, nullptr, 0) : nullptr;  // owns the shell
   if (!polygon) {
     reason = "not a closed ring of at least three positions";
-  } else if (GEOSisValid_r(geos, polygon) != 1) {
-    char* why = GEOSisValidReason_r(geos, polygon);
-    reason = why ? why : "invalid polygon";
-    GEOSFree_r(geos, why);
+  } else {
+    char* why = nullptr;
+    GEOSGeometry* location = nullptr;
+    if (GEOSisValidDetail_r(geos, polygon, 0, &why, &location) != 1) {
+      reason = why ? why : "invalid polygon";
+      double lon = 0, lat = 0;
+      if (location && GEOSGeomGetX_r(geos, location, &lon) == 1 &&
+          GEOSGeomGetY_r(geos, location, &lat) == 1) {
+        char text[64];
+        std::snprintf(text, sizeof text, " at [%.6f, %.6f]", lon, lat);
+        reason += text;
+      }
+    }
+    if (why) GEOSFree_r(geos, why);
+    if (location) GEOSGeom_destroy_r(geos, location);
   }
   if (polygon) GEOSGeom_destroy_r(geos, polygon);
   GEOS_finish_r(geos);
@@ -263,7 +276,8 @@ std::vector<dispatch::WeatherReport> to_weather_reports(const FleetGeoMap& map,
     if (first.lon != last.lon || first.lat != last.lat)
       fail(GeoErrorKind::invalid_data, area.where, "geometry",
            "a polygon's ring must end where it starts (RFC 7946)");
-    const std::string reason = invalid_reason(report.ring);
+    // The ring without its closing position, as given (projection keeps its topology).
+    const std::string reason = invalid_reason({ring.begin(), ring.end() - 1});
     if (!reason.empty())
       fail(GeoErrorKind::invalid_data, area.where, "geometry",
            "the area is not a valid polygon: " + reason);

@@ -263,6 +263,22 @@ TEST_CASE("a rain report re-plans the missions that cross it, and only those") {
                   "/properties/factor");
 }
 
+TEST_CASE("weather reports without an id are numbered across requests, not within each") {
+  const Server s;
+  REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo).result_int() == 201);
+  std::string unnamed = kRain;
+  unnamed.replace(unnamed.find("\"id\":\"storm-1\","), 15, "");
+  for (const char* expected : {"W1", "W2"}) {
+    const auto answer = s.call(http::verb::post, "/api/v1/maps/1/weather", unnamed);
+    INFO(answer.body());
+    REQUIRE(answer.result_int() == 200);
+    CHECK(body_of(answer)["reports"][0]["ref"] == expected);
+  }
+  const json listed = s.get("/api/v1/maps/1/weather");
+  REQUIRE(listed["features"].size() == 2);
+  CHECK(listed["features"][1]["properties"]["id"] == "W2");
+}
+
 TEST_CASE("UAVs and reservations at a time, from the store") {
   const Server s;
   CHECK(s.get("/api/v1/maps/1/uavs")["uavs"].empty());  // no fleet yet

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "core/dispatch/simulation.hpp"
@@ -180,7 +181,14 @@ TEST_CASE("weather areas become rings in km, and a bow tie is refused with GEOS'
       FAIL("no error");
     } catch (const geo::GeoError& error) {
       CHECK(error.where().field == "geometry");
-      CHECK_THAT(error.what(), Catch::Contains("Self-intersection"));
+      CHECK_THAT(error.what(), Catch::Contains("Self-intersection at ["));
+      // Where the ring crosses itself, in the report's own lon/lat: 0.5 km east and north.
+      const std::string text = error.what();
+      double lon = 0, lat = 0;
+      REQUIRE(std::sscanf(text.c_str() + text.find(" at [") + 5, "%lf, %lf", &lon, &lat) == 2);
+      const geo::LonLat crossing = km_from(kPhoenix, 0.5, 0.5);
+      CHECK(lon == Approx(crossing.lon).margin(1e-5));
+      CHECK(lat == Approx(crossing.lat).margin(1e-5));
     }
   }
   SECTION("a ring that is not closed, and one far from the map") {
