@@ -372,6 +372,7 @@ Response Api::get_map(const Call& call) const {
 Response Api::delete_map(const Call& call) const {
   if (!database_.delete_map(call.id("map")))
     fail(ProblemCode::NotFound, 404, "no map " + call.path.at("map"));
+  fleet_->service().forget(call.id("map"));  // its dispatcher, held in memory
   Response response{http::status::no_content, call.request.version()};
   response.keep_alive(call.request.keep_alive());
   response.prepare_payload();

@@ -66,6 +66,16 @@ void FleetService::forget() {
   fleets_.clear();
 }
 
+void FleetService::forget(std::int64_t map_id) {
+  std::lock_guard lock(fleets_mutex_);
+  fleets_.erase(map_id);
+}
+
+std::size_t FleetService::fleets_in_memory() const {
+  std::lock_guard lock(fleets_mutex_);
+  return fleets_.size();
+}
+
 std::shared_ptr<FleetService::Fleet> FleetService::fleet_of(std::int64_t map_id) {
   std::lock_guard lock(fleets_mutex_);
   auto& fleet = fleets_[map_id];

@@ -94,6 +94,9 @@ class FleetService {
   std::size_t replay_mismatches() const { return replay_mismatches_; }
   // Forgets every in-memory fleet (the next write replays from the store): a restart in tests.
   void forget();
+  // Forgets one map's fleet (its map was deleted; the store dropped its rows with it).
+  void forget(std::int64_t map_id);
+  std::size_t fleets_in_memory() const;  // for tests
 
  private:
   struct Fleet;
@@ -111,7 +114,7 @@ class FleetService {
   store::Database& database_;
   MapLoader maps_;
   FleetConfig config_;
-  std::mutex fleets_mutex_;
+  mutable std::mutex fleets_mutex_;
   std::map<std::int64_t, std::shared_ptr<Fleet>> fleets_;
   std::atomic<std::size_t> replay_mismatches_{0};
 };

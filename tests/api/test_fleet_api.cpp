@@ -333,6 +333,16 @@ TEST_CASE("a restart resumes with the same missions, reservations and reports") 
   CHECK(s.get("/api/v1/maps/1/missions")["total"] == 4);
 }
 
+TEST_CASE("deleting a map drops its fleet, in the store and in memory") {
+  const Server s;
+  REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo).result_int() == 201);
+  CHECK(s.api->fleet().service().fleets_in_memory() == 1);
+  REQUIRE(s.call(http::verb::delete_, "/api/v1/maps/1").result_int() == 204);
+  CHECK(s.api->fleet().service().fleets_in_memory() == 0);
+  require_problem(s.call(http::verb::get, "/api/v1/missions/1"), 404, "NotFound");
+  require_problem(s.call(http::verb::get, "/api/v1/maps/1/missions"), 404, "NotFound");
+}
+
 TEST_CASE("bounds: missions per request, and a write's planning time") {
   api::ApiConfig config;
   config.fleet.max_missions_per_request = 1;
