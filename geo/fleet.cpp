@@ -188,6 +188,7 @@ PlaceIndex add_point(FleetGeoMap& map, LonLat point) {
   place.x_km = local.x_km;
   place.y_km = local.y_km;
   place.capacity = 1;
+  place.destination_only = true;  // a customer's point, not an offered landing place
   // The sun there is the sun of the nearest landing place (a point has no measured rho).
   double best_km = std::numeric_limits<double>::infinity();
   for (PlaceIndex p = 0; p < map.map_places; ++p) {

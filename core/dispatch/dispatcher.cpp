@@ -189,6 +189,13 @@ struct Dispatcher::State {
   ProgressCallback progress;
   mutable std::vector<std::vector<Minutes>> bound_cache;  // [store][place], NaN: not yet
   double best_rho = 0;                                    // the best efficiency on the map
+  // Cloud reports so far, as applied (the window from the report on), for places added later.
+  struct Cloud {
+    std::vector<std::pair<Km, Km>> ring;
+    TimeWindow window;
+    double factor = 1;
+  };
+  std::vector<Cloud> clouds;
 
   // Router::static_bound from store s to place p, cached (not thread-safe: filled before any
   // parallel search).
@@ -207,18 +214,24 @@ struct Dispatcher::State {
   static constexpr std::size_t kBorder = 4;
   void compute_neighbours() {
     neighbours.assign(map.stores.size(), {});
+    // On the offered places only: delivery points (added at any time) must not change it.
     Instance instance;
     instance.uav = settings.uav;
-    for (const FleetPlace& p : map.places)
-      instance.places.push_back({p.id, p.x_km, p.y_km, p.rho});
+    std::vector<PlaceIndex> fleet_index;
+    for (PlaceIndex p = 0; p < map.places.size(); ++p) {
+      if (map.places[p].destination_only) continue;
+      fleet_index.push_back(p);
+      const FleetPlace& place = map.places[p];
+      instance.places.push_back({place.id, place.x_km, place.y_km, place.rho});
+    }
     if (instance.places.empty()) return;
     const Graph graph(instance);
     std::vector<std::vector<bool>> adjacent(map.stores.size(),
                                             std::vector<bool>(map.stores.size(), false));
-    for (PlaceIndex a = 0; a < map.places.size(); ++a) {
+    for (PlaceIndex a = 0; a < fleet_index.size(); ++a) {
       const auto edges = graph.out_edges(a);  // nearest first
       for (std::size_t i = 0; i < std::min(kBorder, edges.size()); ++i)
-        adjacent[map.region[a]][map.region[edges[i].to]] = true;
+        adjacent[map.region[fleet_index[a]]][map.region[fleet_index[edges[i].to]]] = true;
     }
     for (StoreIndex s = 0; s < map.stores.size(); ++s)
       for (StoreIndex t = 0; t < map.stores.size(); ++t)
@@ -982,6 +995,7 @@ struct Dispatcher::State {
       if (window.to_min <= window.from_min) return {};
       for (PlaceIndex p = 0; p < map.places.size(); ++p)
         if (inside[p]) world.factors[p].push_back({window, w.factor});
+      clouds.push_back({w.ring, window, w.factor});
       for (MissionIndex m = 0; m < slots.size(); ++m)
         if (slots[m].placed && charges_in(slots[m].row, inside, window, now)) affected.push_back(m);
       return replan_all(affected, now, RerouteReason::cloud, "cloud report " + w.id);
@@ -1173,6 +1187,33 @@ std::vector<MissionIndex> Dispatcher::report_closure(const ClosureReport& report
 }
 std::vector<RegionChange> Dispatcher::update_regions(Minutes at_min) {
   return state_->update_regions(at_min);
+}
+
+PlaceIndex Dispatcher::add_place(FleetPlace place, StoreIndex region) {
+  State& s = *state_;
+  if (!place.destination_only)
+    throw std::invalid_argument("place " + place.id +
+                                ": only delivery points (destination_only) are added later");
+  FleetMap grown = s.map;  // checked as the map it would make
+  grown.places.push_back(place);
+  grown.region.push_back(region);
+  const auto problems = fleet_problems(grown, s.settings);
+  if (!problems.empty()) throw std::invalid_argument(problems.front());
+  const auto index = static_cast<PlaceIndex>(s.map.places.size());
+  s.map.places.push_back(std::move(place));
+  s.map.region.push_back(region);
+  const FleetPlace& added = s.map.places.back();
+  s.world.closed.push_back(added.closed);
+  s.world.factors.emplace_back();
+  for (const State::Cloud& cloud : s.clouds)
+    if (inside_or_on(cloud.ring, added.x_km, added.y_km))
+      s.world.factors.back().push_back({cloud.window, cloud.factor});
+  s.ledger.add_place();
+  for (auto& row : s.bound_cache)
+    row.push_back(std::nan(""));
+  s.best_rho = std::max(s.best_rho, added.rho);
+  s.router.place_added();
+  return index;
 }
 
 std::size_t Dispatcher::mission_count() const {

@@ -71,6 +71,13 @@ class Dispatcher {
   // map. Missions already planned keep their stores. Returns what moved.
   std::vector<RegionChange> update_regions(Minutes at_min);
 
+  // Adds a delivery point (place.destination_only) to the map in `region` and returns its
+  // index, for missions to it that come later. The state is then the one a dispatcher given the
+  // point from the start would reach by the same calls (no other route uses it; cloud reports
+  // so far apply to it), so a server adds points as missions bring them without a replay.
+  // Throws std::invalid_argument for a place that is not destination_only or is not valid.
+  PlaceIndex add_place(FleetPlace place, StoreIndex region);
+
   std::size_t mission_count() const;
   const MissionResult& mission(MissionIndex index) const;
   std::vector<MissionResult> missions() const;  // a copy of every row, by index

@@ -43,6 +43,9 @@ struct FleetPlace {
   // Known closures (Section 6.2 "not open at certain times"): no UAV is on the ground here then.
   // Closures reported later arrive as ClosureReport.
   std::vector<TimeWindow> closed;
+  // A delivery point (a customer's [lon, lat], not an offered landing place): only the missions
+  // to it land here, and no other route uses it. So adding one later changes no other plan.
+  bool destination_only = false;
 };
 
 // A store: where packages wait and UAVs start and end their missions. At the store a UAV's

@@ -31,6 +31,7 @@ class Ledger {
   void add(MissionIndex mission, UavIndex uav, PlaceIndex place, Minutes from_min, Minutes to_min);
   void remove(MissionIndex mission);
   std::span<const LedgerEntry> at(PlaceIndex place) const { return places_[place]; }
+  void add_place() { places_.emplace_back(); }  // the map gained a place (empty so far)
 
   // Windows in which `place` already holds `capacity` UAVs other than `uav` (touching spans of
   // one UAV count once), from `from_min` on, each grown by `margin` on both sides, as half-open

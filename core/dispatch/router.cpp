@@ -25,16 +25,23 @@ Router::Router(const FleetMap& map, const RoutingSettings& settings)
   base_.budget = settings.budget;
   base_.heuristic = settings.heuristic;
   base_.monotone = false;
+  place_added();
+}
+
+void Router::place_added() {
+  // Per-place models (the rate at place p depends on p alone), so rebuilding them on the longer
+  // list changes nothing for the places before.
   Instance whole = base_;
-  for (const FleetPlace& p : map.places)
+  for (const FleetPlace& p : map_.places)
     whole.places.push_back({p.id, p.x_km, p.y_km, p.rho});
   charging_ = make_charging_model(whole);
   static_base_ = whole;
   static_base_.charging_model = "static";
   static_base_.night_flight = true;
   if (!charging_)
-    throw std::invalid_argument("unknown charging model \"" + settings.charging_model + "\"");
-  for (const FleetPlace& p : map.places)
+    throw std::invalid_argument("unknown charging model \"" + settings_.charging_model + "\"");
+  capacity_.clear();
+  for (const FleetPlace& p : map_.places)
     capacity_.push_back(p.capacity);
 }
 
@@ -114,6 +121,18 @@ Minutes Router::static_bound(PlaceIndex from, PlaceIndex to) const {
   Instance instance = static_base_;
   instance.source = from;
   instance.target = to;
+  // Delivery points are no stop of anyone else's (the bound is then the one a map without them
+  // gives, whenever they were added).
+  if (std::any_of(map_.places.begin(), map_.places.end(),
+                  [](const FleetPlace& p) { return p.destination_only; })) {
+    instance.places.clear();
+    for (PlaceIndex p = 0; p < map_.places.size(); ++p) {
+      if (map_.places[p].destination_only && p != from && p != to) continue;
+      if (p == from) instance.source = static_cast<PlaceIndex>(instance.places.size());
+      if (p == to) instance.target = static_cast<PlaceIndex>(instance.places.size());
+      instance.places.push_back(static_base_.places[p]);
+    }
+  }
   const Plan plan = solve(instance, "exact");
   return plan.status == Status::ok ? plan.total_min : std::numeric_limits<Minutes>::infinity();
 }
@@ -136,7 +155,9 @@ Plan Router::solve_on(const RouteRequest& request, const World& world, bool whol
   std::vector<PlaceIndex> fleet_of;  // search index -> fleet index
   std::vector<PlaceIndex> local(map_.places.size(), static_cast<PlaceIndex>(-1));
   for (PlaceIndex p = 0; p < map_.places.size(); ++p) {
-    const bool wanted = whole_map || p == request.source || p == request.target ||
+    const bool ends = p == request.source || p == request.target;
+    if (map_.places[p].destination_only && !ends) continue;  // only its own missions land there
+    const bool wanted = whole_map || ends ||
                         distance(request.source, p) + distance(p, request.target) <= leg + slack;
     if (!wanted) continue;
     local[p] = static_cast<PlaceIndex>(fleet_of.size());

@@ -79,6 +79,8 @@ class Router {
   Minutes daylight_minutes(Minutes t0, Minutes t1) const;
   const RoutingSettings& settings() const { return settings_; }
   RouterStats& stats() const { return stats_; }
+  // The map gained its last place (Dispatcher::add_place): the whole-map models take it in.
+  void place_added();
 
  private:
   Plan solve_on(const RouteRequest& request, const World& world, bool whole_map,

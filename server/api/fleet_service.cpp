@@ -196,7 +196,7 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
                      const std::vector<store::MissionRecord>& before,
                      const std::vector<std::string>& uav_names,
                      const std::vector<store::MissionRecord>& fresh, double at_utc_s,
-                     const std::string& replanned_reason, store::FleetWrite& write) {
+                     store::FleetWrite& write) {
   std::set<dispatch::MissionIndex> touched;
   for (std::size_t m = 0; m < dispatcher.mission_count(); ++m) {
     const auto index = static_cast<dispatch::MissionIndex>(m);
@@ -251,12 +251,10 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
             reroute.reason == dispatch::RerouteReason::delayed ? "delayed" : "rerouted",
             std::string(dispatch::to_string(reroute.reason)), reroute.detail);
     }
-    // A plan that changed without a reroute of the dispatcher's own: the map grew (a point
-    // destination) or the replay after a restart differs from what the store had.
+    // A plan that changed without a reroute of the dispatcher's own: the replay after a restart
+    // differs from what the store had (a search that hit its wall-clock budget).
     if (!is_new && events.empty() && planned)
-      event(at_utc_s, "replanned", replanned_reason,
-            replanned_reason == "map" ? "a point destination was added to the map"
-                                      : "the replay of the fleet's log gave another plan");
+      event(at_utc_s, "replanned", "replay", "the replay of the fleet's log gave another plan");
     if (!planned && (is_new || old_status != record.status))
       event(at_utc_s, "undeliverable", "", row.reason);
     if (!events.empty()) events.back().plan_json = plan;
@@ -422,15 +420,20 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
 
   // Plan. The live state runs ahead of the store until the commit; any failure on the way
   // leaves it to be replayed from the store.
-  const bool new_places = map.fleet.places.size() != fleet.map.fleet.places.size();
+  const std::size_t known_places = fleet.map.fleet.places.size();
+  const bool new_places = !creating && map.fleet.places.size() != known_places;
   fleet.loaded = false;
   const std::vector<store::MissionRecord> before = fleet.records;
   fleet.map = map;
   fleet.settings = settings;
-  if (creating || new_places) replay(fleet);  // a new map: the same calls on it (deterministic)
   if (creating) {
+    replay(fleet);  // a new dispatcher: nothing to replay yet but the empty log
     fleet.name_uavs();
   }
+  // Delivery points the missions brought: added to the dispatcher as they come, no other route
+  // uses them, so the state is the one a replay on the grown map (the new snapshot) gives.
+  for (std::size_t p = known_places; new_places && p < map.fleet.places.size(); ++p)
+    fleet.dispatcher->add_place(map.fleet.places[p], map.fleet.region[p]);
   within_time_limit(fleet, "planning these missions", ": post fewer at a time",
                     [&] { fleet.dispatcher->add_missions(missions, now); });
 
@@ -442,7 +445,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     payload["missions"].push_back(io::core_mission_json(m));
   write.input = {0, "missions", now, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, fresh, map.to_utc(now),
-                  new_places ? "map" : "replay", write);
+                  write);
   FleetOutcome outcome = commit(fleet, write);
   fleet.clock_min = now;
   fleet.loaded = true;
@@ -528,7 +531,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
   write.clock_utc_s = map.to_utc(latest);
   write.input = {0, "weather", latest, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, {}, map.to_utc(latest),
-                  "replay", write);
+                  write);
   for (std::size_t a = 0; a < areas.size(); ++a) {
     const geo::WeatherArea& area = areas[a];
     store::WeatherRecord record;
@@ -618,7 +621,7 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
   write.clock_utc_s = map.to_utc(latest);
   write.input = {0, "closure", latest, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, {}, map.to_utc(latest),
-                  "replay", write);
+                  write);
   FleetOutcome outcome = commit(fleet, write);
   for (const auto& missions : changed) {
     std::vector<std::int64_t> ids;

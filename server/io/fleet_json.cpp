@@ -811,6 +811,7 @@ ordered_json fleet_map_json(const geo::FleetGeoMap& map) {
                       {"rho", place.rho},
                       {"capacity", place.capacity},
                       {"closed", closed},
+                      {"destination_only", place.destination_only},
                       {"lon", map.positions[p].lon},
                       {"lat", map.positions[p].lat},
                       {"store", static_cast<bool>(map.is_store[p])},
@@ -846,6 +847,8 @@ geo::FleetGeoMap read_fleet_map_json(const json& j) {
     place.capacity = p.at("capacity");
     for (const json& w : p.at("closed"))
       place.closed.push_back({w.at(0).get<double>(), w.at(1).get<double>()});
+    // Fleets stored before delivery points were kept to their own missions: open to every route.
+    place.destination_only = p.value("destination_only", false);
     map.index.emplace(place.id, static_cast<PlaceIndex>(map.fleet.places.size()));
     map.fleet.places.push_back(std::move(place));
     map.positions.push_back({p.at("lon"), p.at("lat")});

@@ -349,6 +349,88 @@ TEST_CASE("a cloud report re-plans the missions that charge under it, from where
   CHECK(after[1].reroutes.empty());
 }
 
+TEST_CASE(
+    "a delivery point added later: no other route lands there, the state as if it were "
+    "always there",
+    "[dispatch]") {
+  // D is 2.4 km from S: reachable only with a stop, A (1.265 km each way) or the point P below
+  // it (1.2 km), which is a customer's [lon, lat], not an offered landing place.
+  FleetMap without =
+      fleet_map({"......A......", ".............", "S...........D"}, 0.2, {}, {{'S', 2}}, {}, 2);
+  FleetPlace point;
+  point.id = "P";
+  point.x_km = 1.2;
+  point.y_km = 0;
+  point.rho = 0.8;
+  point.destination_only = true;
+  FleetMap with = without;
+  with.places.push_back(point);
+  with.region.push_back(0);
+  const auto p = static_cast<PlaceIndex>(with.places.size() - 1);
+  const PlaceIndex d = place_of(without, 'D');
+  WeatherReport cloud;  // over P only, before the point is known
+  cloud.id = "overcast";
+  cloud.kind = WeatherKind::cloud;
+  cloud.factor = 0.5;
+  cloud.ring = {{1.1, -0.1}, {1.3, -0.1}, {1.3, 0.1}, {1.1, 0.1}};
+  cloud.window = {0, 2000};
+  cloud.arrival_min = 1;
+  const RoutingSettings settings = static_settings(Planner::prioritized);
+
+  // From the start (as a replay on the grown map sees it).
+  Dispatcher always(with, settings);
+  always.add_missions(std::vector{mission("far", d, 0)}, 0);
+  always.report_weather(cloud);
+  always.add_missions(std::vector{mission("to-p", p, 30)}, 30);
+  // Added when its mission comes (as a server does).
+  Dispatcher later(without, settings);
+  later.add_missions(std::vector{mission("far", d, 0)}, 0);
+  later.report_weather(cloud);
+  CHECK(later.add_place(point, 0) == p);
+  later.add_missions(std::vector{mission("to-p", p, 30)}, 30);
+
+  const auto rows = always.missions();
+  const auto same = later.missions();
+  require_consistent(with, settings, rows);
+  REQUIRE(rows.size() == 2);
+  REQUIRE(same.size() == 2);
+  for (std::size_t m = 0; m < rows.size(); ++m) {
+    INFO("mission " << rows[m].id);
+    CHECK(path_of(with, same[m].outbound) == path_of(with, rows[m].outbound));
+    CHECK(path_of(with, same[m].inbound) == path_of(with, rows[m].inbound));
+    CHECK(same[m].delivery_min == rows[m].delivery_min);
+    CHECK(same[m].return_min == rows[m].return_min);
+    CHECK(same[m].charge_min == rows[m].charge_min);
+  }
+  CHECK(path_of(with, rows[0].outbound) == "SAD");  // not by P, though it is shorter
+  CHECK(path_of(with, rows[1].outbound) == "SP");
+  // At P the UAV charges at rho 0.8 under the cloud's 0.5 (a factor that reached the point
+  // before the point was known).
+  for (const auto* row : {&rows[1], &same[1]}) {
+    const Stop& at_p = row->inbound.front();
+    REQUIRE(at_p.place == p);
+    REQUIRE(at_p.charge_min > 0);
+    CHECK(at_p.energy_out - at_p.energy_in == Approx(at_p.charge_min * 0.4 / kFull));
+  }
+  const auto held = always.reservations(0, 1e9);
+  const auto held_later = later.reservations(0, 1e9);
+  REQUIRE(held.size() == held_later.size());
+  for (std::size_t i = 0; i < held.size(); ++i) {
+    CHECK(held[i].place == held_later[i].place);
+    CHECK(held[i].from_min == held_later[i].from_min);
+    CHECK(held[i].to_min == held_later[i].to_min);
+  }
+
+  // Only delivery points are added later, and only valid ones.
+  FleetPlace offered = point;
+  offered.id = "Q";
+  offered.destination_only = false;
+  CHECK_THROWS_AS(later.add_place(offered, 0), std::invalid_argument);
+  FleetPlace nowhere = point;
+  nowhere.id = "R";
+  CHECK_THROWS_AS(later.add_place(nowhere, 7), std::invalid_argument);  // no store 7
+}
+
 TEST_CASE("the dispatcher refuses maps and settings it cannot use", "[dispatch]") {
   FleetMap map = fleet_map(kLine, 0.1, {}, {{'S', 1}});
   FleetMap no_store = map;
