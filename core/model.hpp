@@ -31,7 +31,8 @@ struct Place {
   Efficiency rho = 1;  // static charging efficiency (peak efficiency for dynamic models)
 };
 
-// Work limits for exponential searches (goa, goa-unpruned, exact). Both are always finite.
+// Work limits for the searches: max_expansions for goa, goa-unpruned and heuristic's path DFS;
+// time_limit_ms for those and dynamic exact. Both are always finite.
 struct SearchBudget {
   std::uint64_t max_expansions = 5'000'000;  // path extensions considered by the DFS
   double time_limit_ms = 60'000;             // wall clock for one search

@@ -36,6 +36,7 @@ struct MissionSpec {
 // A weather report as GeoJSON gives it: a (multi)polygon in WGS84 and times in UTC.
 struct WeatherArea {
   std::string id;
+  bool id_given = true;  // false: `id` is the reader's default ("W1", "W2", ... by position)
   dispatch::WeatherKind kind = dispatch::WeatherKind::rain;
   std::vector<Polygon> polygons;  // rings closed (first position repeated last)
   UtcSeconds from = 0, to = 0;    // the window [from, to)

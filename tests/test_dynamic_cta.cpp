@@ -518,7 +518,7 @@ TEST_CASE("heuristic: a truncated enumeration says so", "[heuristic][budget]") {
     instance.budget.time_limit_ms = 1e12;  // no clock: without the cap this runs for hours
     const Plan plan = run(instance, "heuristic");
     CHECK(plan.status == Status::budget_exceeded);
-    CHECK_THAT(plan.reason, Catch::Contains("truncated"));
+    CHECK_THAT(plan.reason, Catch::Contains("the extension budget (100000 path extensions)"));
     CHECK(places_of(plan) == std::vector<PlaceIndex>{0, 1, 2});
   }
 }

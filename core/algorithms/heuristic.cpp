@@ -111,7 +111,10 @@ class CandidateSearch {
       if (on_path_[child]) continue;
       // Both budgets bound the enumeration: paths that never reach the target (a far target
       // on a dense map) are not counted by max_paths.
-      if (++extensions > instance_.budget.max_expansions) return false;
+      if (++extensions > instance_.budget.max_expansions) {
+        extensions_ran_out_ = true;
+        return false;
+      }
       if ((extensions & 1023) == 0 &&
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
                   .count() > instance_.budget.time_limit_ms)
@@ -150,6 +153,7 @@ class CandidateSearch {
     return paths;
   }
   std::uint64_t generated() const { return generated_; }
+  bool extensions_ran_out() const { return extensions_ran_out_; }
 
  private:
   // Out-neighbours nearest to the target first (as goa does), so that cheap complete paths come
@@ -193,6 +197,7 @@ class CandidateSearch {
   std::vector<bool> children_ready_;
   std::priority_queue<Candidate> best_;  // the nop_max cheapest so far, the most expensive on top
   std::uint64_t generated_ = 0;
+  bool extensions_ran_out_ = false;
 };
 
 }  // namespace
@@ -224,9 +229,13 @@ Plan solve_heuristic(const Graph& graph, const ChargingModel& charging) {
     // best plan found. The plan is valid and never slower than W-Dij; only the candidate set may
     // differ from the one a full enumeration would rank.
     std::ostringstream why;
-    why << "the candidate set is from a truncated enumeration: the path budget ("
-        << instance.heuristic.max_paths << " paths, " << instance.budget.time_limit_ms
-        << " ms) ran out after " << search.generated()
+    why << "the candidate set is from a truncated enumeration: ";
+    if (search.extensions_ran_out())
+      why << "the extension budget (" << instance.budget.max_expansions << " path extensions)";
+    else
+      why << "the path budget (" << instance.heuristic.max_paths << " paths, "
+          << instance.budget.time_limit_ms << " ms)";
+    why << " ran out after " << search.generated()
         << " paths; the plan is the best of W-Dij and the " << instance.heuristic.nop_max
         << " cheapest of those by Equation 26";
     best.status = Status::budget_exceeded;

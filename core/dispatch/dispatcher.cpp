@@ -171,7 +171,7 @@ struct Dispatcher::State {
       }
     busy.resize(uav_store.size());
     for (const FleetPlace& p : map.places)
-      best_rho = std::max(best_rho, p.rho);
+      if (!p.destination_only) best_rho = std::max(best_rho, p.rho);
     compute_neighbours();
   }
 
@@ -188,7 +188,10 @@ struct Dispatcher::State {
   std::uint32_t repair_rounds = 0;
   ProgressCallback progress;
   mutable std::vector<std::vector<Minutes>> bound_cache;  // [store][place], NaN: not yet
-  double best_rho = 0;                                    // the best efficiency on the map
+  // The best efficiency of the offered places (delivery points, which may come later, left out;
+  // a bound takes the one it starts or ends at in with max_rho_at).
+  double best_rho = 0;
+  double max_rho_at(PlaceIndex p) const { return std::max(best_rho, map.places[p].rho); }
   // Cloud reports so far, as applied (the window from the report on), for places added later.
   struct Cloud {
     std::vector<std::pair<Km, Km>> ring;
@@ -494,7 +497,7 @@ struct Dispatcher::State {
     const Uav& uav = settings.uav;
     const Km km = router.distance(from, store);
     const Energy charge = std::max(0.0, uav.flight_energy(km) + uav.reserve - energy);
-    return uav.flight_min(km) + charge * uav.full_charge_min / best_rho;
+    return uav.flight_min(km) + charge * uav.full_charge_min / max_rho_at(from);
   }
 
   // A lower bound on a round trip's flying and charging minutes from store s: the outbound's
@@ -504,11 +507,9 @@ struct Dispatcher::State {
     const Uav& uav = settings.uav;
     const Km km = router.distance(map.stores[s].place, dest);
     const Energy charge = std::max(0.0, 2 * uav.flight_energy(km) + uav.reserve - 1);
-    double best_rho = 0;
-    for (const FleetPlace& p : map.places)
-      best_rho = std::max(best_rho, p.rho);
     const Minutes flight = uav.flight_min(km);
-    return std::max(bound(s, dest) + flight, 2 * flight + charge * uav.full_charge_min / best_rho);
+    return std::max(bound(s, dest) + flight,
+                    2 * flight + charge * uav.full_charge_min / max_rho_at(dest));
   }
 
   // The first gap of store s in which the round trip fits, or why there is none. Gaps whose
@@ -1040,7 +1041,8 @@ struct Dispatcher::State {
     std::vector<std::vector<std::pair<Minutes, StoreIndex>>> candidates(n);
     for (PlaceIndex p = 0; p < n; ++p) {
       best[p] = map.region[p];
-      if (is_store[p]) continue;
+      // A delivery point keeps the region it came with (it may come after this call).
+      if (is_store[p] || map.places[p].destination_only) continue;
       candidates[p].push_back({bound(map.region[p], p), map.region[p]});
       for (StoreIndex s : neighbours[map.region[p]])
         candidates[p].push_back({bound(s, p), s});
@@ -1211,7 +1213,6 @@ PlaceIndex Dispatcher::add_place(FleetPlace place, StoreIndex region) {
   s.ledger.add_place();
   for (auto& row : s.bound_cache)
     row.push_back(std::nan(""));
-  s.best_rho = std::max(s.best_rho, added.rho);
   s.router.place_added();
   return index;
 }

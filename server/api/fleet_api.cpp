@@ -409,8 +409,7 @@ Response FleetApi::post_weather(const Call& call) {
   const std::int64_t map_id = call.id("map");
   const auto routing = maps_(map_id);
   const json body = json_body(call);
-  std::vector<geo::WeatherArea> areas = io::read_weather(body, {"", ""}, routing->map.time_zone,
-                                                         database_.weather_reports(map_id).size());
+  std::vector<geo::WeatherArea> areas = io::read_weather(body, {"", ""}, routing->map.time_zone);
   const FleetOutcome outcome = service_.report_weather(map_id, std::move(areas));
   ordered_json reports = ordered_json::array();
   std::set<std::int64_t> wanted(outcome.reports.begin(), outcome.reports.end());

@@ -475,6 +475,11 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
       fail(ProblemCode::InvalidInput, 422, "this map cannot have a fleet: " + problems.front());
     clock_min = std::max(0.0, map.to_core(day));
   }
+  // Reports without an id are numbered after the map's stored ones (under the fleet's lock, so
+  // two requests cannot both take the same number).
+  const std::size_t stored = database_.weather_reports(map_id).size();
+  for (std::size_t a = 0; a < areas.size(); ++a)
+    if (!areas[a].id_given) areas[a].id = "W" + std::to_string(stored + a + 1);
   // Meaning against the fleet: arrivals at or after its clock, windows not over.
   std::vector<std::vector<dispatch::WeatherReport>> reports;
   Minutes latest = clock_min;
@@ -567,9 +572,15 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
              std::to_string(map_id) + "/landing-places/{place}");
   const geo::FleetGeoMap& map = fleet.map;
   // Meaning against the fleet: landing places, windows not over, arrivals not before its clock.
-  std::size_t known = 0;
+  std::set<std::string> known_ids;
   for (const store::FleetInput& input : fleet.log)
-    if (input.kind == "closure") known += json::parse(input.payload_json).at("closures").size();
+    if (input.kind == "closure") {
+      const json payload = json::parse(input.payload_json);
+      for (const json& r : payload.at("closures"))
+        known_ids.insert(r.at("id").get<std::string>());
+    }
+  const std::size_t known = known_ids.size();
+  std::set<std::string> batch_ids;
   std::vector<dispatch::ClosureReport> reports;
   Minutes latest = fleet.clock_min;
   for (std::size_t i = 0; i < closures.size(); ++i) {
@@ -589,9 +600,18 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
     if (map.to_core(c.to_utc_s) <= fleet.clock_min)
       bad(io::ErrorCode::invalid_value, at(c.where, "to"),
           "the closure ends before the fleet's clock (" + clock + ")");
-    if (c.id.empty()) c.id = ref_for(known + i);
+    if (!(c.to_utc_s > *c.arrival_utc_s))
+      bad(io::ErrorCode::invalid_value, at(c.where, "to"),
+          "the closure ends before it arrives (" + geo::format_iso8601_utc(*c.arrival_utc_s) +
+              "): it would change nothing");
+    if (!c.id.empty()) {
+      if (known_ids.count(c.id))
+        fail(ProblemCode::InvalidInput, 409,
+             "the map's fleet has a closure \"" + c.id + "\" already", at(c.where, "id"));
+      if (!batch_ids.insert(c.id).second)
+        bad(io::ErrorCode::duplicate_id, at(c.where, "id"), "closure id \"" + c.id + "\" twice");
+    }
     dispatch::ClosureReport report;
-    report.id = c.id;
     report.place = *place;
     report.window = {map.to_core(c.from_utc_s), map.to_core(c.to_utc_s)};
     report.arrival_min = map.to_core(*c.arrival_utc_s);
@@ -605,6 +625,19 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return reports[a].arrival_min < reports[b].arrival_min;
   });
+  // Default ids: "#n", n the closure's place in the fleet's closures (by arrival), unused.
+  std::size_t next = known;
+  for (const std::size_t i : order) {
+    if (closures[i].id.empty()) {
+      do
+        closures[i].id = ref_for(next++);
+      while (known_ids.count(closures[i].id) || batch_ids.count(closures[i].id));
+      batch_ids.insert(closures[i].id);
+    } else {
+      ++next;
+    }
+    reports[i].id = closures[i].id;
+  }
 
   fleet.loaded = false;
   const std::vector<store::MissionRecord> before = fleet.records;
@@ -634,24 +667,25 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
   return outcome;
 }
 
-std::vector<ClosureSpec> FleetService::closures(std::int64_t map_id) {
+std::vector<ClosureSpec> FleetService::closures(std::int64_t map_id) const {
   maps_(map_id);
-  const auto fleet_ptr = fleet_of(map_id);
-  Fleet& fleet = *fleet_ptr;
-  std::lock_guard lock(fleet.mutex);
-  if (!fleet.loaded) load(fleet);
+  // From the store (no replay): the log's closures, with place ids and times from the snapshot
+  // (places only grow, so every logged index is in it).
+  const auto info = database_.fleet(map_id);
+  if (!info) return {};
+  const geo::FleetGeoMap map = io::read_fleet_map_json(json::parse(info->snapshot_json).at("map"));
   std::vector<ClosureSpec> list;
-  for (const store::FleetInput& input : fleet.log) {
+  for (const store::FleetInput& input : database_.fleet_inputs(map_id)) {
     if (input.kind != "closure") continue;
     const json payload = json::parse(input.payload_json);  // kept: the loop reads into it
     for (const json& r : payload.at("closures")) {
       const dispatch::ClosureReport report = io::read_core_closure_json(r);
       ClosureSpec c;
       c.id = report.id;
-      c.place = fleet.map.fleet.places.at(report.place).id;
-      c.from_utc_s = fleet.to_utc(report.window.from_min);
-      c.to_utc_s = fleet.to_utc(report.window.to_min);
-      c.arrival_utc_s = fleet.to_utc(report.arrival_min);
+      c.place = map.fleet.places.at(report.place).id;
+      c.from_utc_s = map.to_utc(report.window.from_min);
+      c.to_utc_s = map.to_utc(report.window.to_min);
+      c.arrival_utc_s = map.to_utc(report.arrival_min);
       list.push_back(std::move(c));
     }
   }

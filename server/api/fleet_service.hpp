@@ -50,7 +50,8 @@ struct FleetOutcome {
 
 // A landing place reported closed to a running fleet (Section 6.2), in UTC seconds.
 struct ClosureSpec {
-  std::string id;     // the client's reference ("" : "#n", its place in the fleet's closures)
+  std::string id;     // the client's reference (unique in the fleet); "" gives "#n", n its place
+                      // among the fleet's closures by arrival
   std::string place;  // a landing place of the map
   double from_utc_s = 0;
   double to_utc_s = 0;
@@ -84,7 +85,7 @@ class FleetService {
   // Fills in each closure's id and arrival; outcome.changed_by follows the same order.
   FleetOutcome report_closures(std::int64_t map_id, std::vector<ClosureSpec>& closures);
   // The closures reported to the map's fleet, in the order they were reported (ids filled in).
-  std::vector<ClosureSpec> closures(std::int64_t map_id);
+  std::vector<ClosureSpec> closures(std::int64_t map_id) const;
 
   // The fleet's clock (UTC), or nothing when the map has no fleet yet.
   std::optional<double> clock(std::int64_t map_id) const;

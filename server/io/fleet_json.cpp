@@ -473,8 +473,7 @@ std::string write_missions_jsonl(const std::vector<geo::MissionSpec>& missions,
 }
 
 std::vector<geo::WeatherArea> read_weather(const json& document, const Where& where,
-                                           const std::string& time_zone,
-                                           std::size_t numbered_after) {
+                                           const std::string& time_zone) {
   // Syntax: a Feature or a FeatureCollection of Features, each with a geometry and properties.
   if (!document.is_object() || !document.contains("type") || !document["type"].is_string())
     bad(syntax_code(where, ErrorCode::wrong_type), where.here(),
@@ -536,7 +535,8 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
     const Where property = where.file.empty() ? Where{"", at.pointer + "/properties"} : at;
     geo::WeatherArea area;
     area.where = at.here().empty() ? "the report" : at.here();
-    area.id = properties.value("id", "W" + std::to_string(numbered_after + i + 1));
+    area.id_given = properties.contains("id");
+    area.id = properties.value("id", "W" + std::to_string(i + 1));
     if (!ids.insert(area.id).second)
       bad(meaning_code(where), property.at("id"), "report id \"" + area.id + "\" twice");
     const std::string kind = properties["kind"];

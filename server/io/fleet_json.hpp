@@ -55,11 +55,10 @@ std::string write_missions_jsonl(const std::vector<geo::MissionSpec>& missions,
 // A GeoJSON Feature or FeatureCollection of Polygons or MultiPolygons (lon, lat) whose properties
 // are kind (cloud, rain or wind), from, to (ISO 8601), optionally arrival (ISO 8601; without it
 // the area's arrival is left empty for the caller to fill), factor (cloud only, in [0, 1],
-// required for it) and id (else "W<n>" by position, n = numbered_after + 1, + 2, ...: a server
-// passes the reports it has, so that ids stay unique across requests). Syntax first, then meaning.
+// required for it) and id (else "W1", "W2", ... by position, with id_given false: a server
+// numbers those across its requests). Syntax first, then meaning.
 std::vector<geo::WeatherArea> read_weather(const nlohmann::json& document, const Where& where,
-                                           const std::string& time_zone,
-                                           std::size_t numbered_after = 0);
+                                           const std::string& time_zone);
 std::vector<geo::WeatherArea> read_weather_file(const std::string& path,
                                                 const std::string& time_zone);
 nlohmann::ordered_json weather_json(const geo::WeatherArea& area);  // a GeoJSON Feature

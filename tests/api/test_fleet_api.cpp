@@ -501,6 +501,30 @@ TEST_CASE("a closure reported to the fleet re-plans the missions on the ground t
   CHECK(s.api->fleet().service().replay_mismatches() == 0);
   CHECK(s.get(path)["closures"].size() == 2);
 
+  // Default ids follow the arrival order; ids are unique in the fleet.
+  const auto pair = s.call(http::verb::post, path, R"({"closures":[
+      {"place":"P0252","from":"2025-03-20T09:00:00","to":"2025-03-20T10:00:00","arrival":"2025-03-20T08:20:00"},
+      {"place":"P0253","from":"2025-03-20T09:00:00","to":"2025-03-20T10:00:00","arrival":"2025-03-20T08:10:00"}]})");
+  INFO(pair.body());
+  REQUIRE(pair.result_int() == 200);
+  CHECK(body_of(pair)["closures"][0]["id"] == "#4");
+  CHECK(body_of(pair)["closures"][1]["id"] == "#3");
+  CHECK(s.get(path)["closures"][2]["id"] == "#3");  // listed as reported: by arrival
+  require_problem(
+      s.call(
+          http::verb::post, path,
+          R"({"id":"roof-1","place":"P0250","from":"2025-03-20T09:00:00","to":"2025-03-20T10:00:00"})"),
+      409, "InvalidInput", "/id");
+  require_problem(s.call(http::verb::post, path, R"({"closures":[
+      {"id":"x","place":"P0250","from":"2025-03-20T09:00:00","to":"2025-03-20T10:00:00"},
+      {"id":"x","place":"P0251","from":"2025-03-20T09:00:00","to":"2025-03-20T10:00:00"}]})"),
+                  422, "InvalidInput", "/closures/1/id");
+  require_problem(
+      s.call(
+          http::verb::post, path,
+          R"({"place":"P0250","from":"2025-03-20T08:30:00","to":"2025-03-20T08:40:00","arrival":"2025-03-20T08:50:00"})"),
+      422, "InvalidInput", "/to");
+
   // Bad closures name their field; nothing is stored.
   require_problem(s.call(http::verb::post, path, "{\"place\":"), 400, "InvalidInput");
   require_problem(
@@ -528,6 +552,6 @@ TEST_CASE("a closure reported to the fleet re-plans the missions on the ground t
       s.call(http::verb::post, path,
              R"({"place":"P0250","from":"2025-03-20T06:00:00","to":"2025-03-20T07:00:00"})"),
       422, "InvalidInput", "/to");
-  CHECK(s.get(path)["closures"].size() == 2);
+  CHECK(s.get(path)["closures"].size() == 4);
 }
 }  // namespace sunroute::test
