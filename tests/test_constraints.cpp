@@ -370,6 +370,16 @@ TEST_CASE("a start battery below full charges at the source first", "[constraint
     // Each leg costs 0.8 and must leave 0.1: 0.8 charged at S (rho 0.2) and 0.8 at A (rho 1).
     CHECK(solve(instance, "exact").total_min == Approx(40 + 0.8 * kFull / 0.2 + 0.8 * kFull));
   }
+  SECTION("landed on the reserve under a time-dependent model: every dynamic algorithm") {
+    instance.charging_model = "kaplanis";
+    instance.uav.reserve = 0.1;
+    instance.start_energy = 0.1;
+    const Plan plan = solve(instance, "exact");
+    require_valid(instance, plan);
+    REQUIRE(plan.status == Status::ok);
+    CHECK(plan.stops[0].charge_min > 0);
+    check_exact_dynamic(instance);  // heuristic, dg-cta, cta, w-dij, d-dij: valid, none faster
+  }
   SECTION("the time-dependent models start there too") {
     instance.charging_model = "kaplanis";
     instance.start_energy = 0.75;
