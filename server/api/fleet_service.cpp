@@ -6,6 +6,7 @@
 #include <iostream>
 #include <limits>
 #include <set>
+#include <tuple>
 
 #include "geo/geo_error.hpp"
 #include "server/api/problem.hpp"
@@ -309,6 +310,17 @@ void FleetService::within_time_limit(Fleet& fleet, const std::string& doing,
   fleet.dispatcher->set_progress({});
 }
 
+std::pair<geo::FleetGeoMap, dispatch::RoutingSettings> FleetService::new_fleet(
+    const geo::RoutingMap& routing, double day_utc_s) const {
+  geo::FleetGeoMap map = geo::fleet_map(routing, day_utc_s, {config_.uavs_per_store});
+  dispatch::RoutingSettings settings = config_.settings;
+  if (settings.charging_model == "solar-position") settings.site = map.solar_site();
+  const auto problems = dispatch::fleet_problems(map.fleet, settings);
+  if (!problems.empty())
+    fail(ProblemCode::InvalidInput, 422, "this map cannot have a fleet: " + problems.front());
+  return {std::move(map), std::move(settings)};
+}
+
 store::FleetWrite FleetService::write_for(const Fleet& fleet, bool creating) const {
   store::FleetWrite write;
   write.map_id = fleet.map_id;
@@ -350,12 +362,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     for (const geo::MissionSpec& spec : request.missions)
       day = std::min(day, spec.release);
     if (request.now) day = std::min(day, *request.now);
-    map = geo::fleet_map(*routing, day, {config_.uavs_per_store});
-    settings = config_.settings;
-    if (settings.charging_model == "solar-position") settings.site = map.solar_site();
-    const auto problems = dispatch::fleet_problems(map.fleet, settings);
-    if (!problems.empty())
-      fail(ProblemCode::InvalidInput, 422, "this map cannot have a fleet: " + problems.front());
+    std::tie(map, settings) = new_fleet(*routing, day);
     clock_min = 0;
   }
 
@@ -467,12 +474,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
     double day = kInf;
     for (const geo::WeatherArea& area : areas)
       day = std::min(day, area.arrival.value_or(area.from));
-    map = geo::fleet_map(*routing, day, {config_.uavs_per_store});
-    settings = config_.settings;
-    if (settings.charging_model == "solar-position") settings.site = map.solar_site();
-    const auto problems = dispatch::fleet_problems(map.fleet, settings);
-    if (!problems.empty())
-      fail(ProblemCode::InvalidInput, 422, "this map cannot have a fleet: " + problems.front());
+    std::tie(map, settings) = new_fleet(*routing, day);
     clock_min = std::max(0.0, map.to_core(day));
   }
   // Reports without an id are numbered after the map's stored ones (under the fleet's lock, so

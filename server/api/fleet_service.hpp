@@ -17,6 +17,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/dispatch/dispatcher.hpp"
@@ -108,6 +109,10 @@ class FleetService {
   // "<doing> took longer than N s; nothing was changed<advice>".
   void within_time_limit(Fleet& fleet, const std::string& doing, const std::string& advice,
                          const std::function<void()>& work) const;
+  // A new fleet's map (the map as it is now, on the clock of the day of `day_utc_s`) and settings
+  // (the server's); 422 when the map cannot have a fleet.
+  std::pair<geo::FleetGeoMap, dispatch::RoutingSettings> new_fleet(const geo::RoutingMap& routing,
+                                                                   double day_utc_s) const;
   // A write of the fleet's changes; a new fleet's also records its map version and UAVs.
   store::FleetWrite write_for(const Fleet& fleet, bool creating) const;
   FleetOutcome commit(Fleet& fleet, const store::FleetWrite& write);
