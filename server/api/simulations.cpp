@@ -153,19 +153,7 @@ ordered_json read_settings(const json& body, dispatch::RoutingSettings& s,
     bad(ErrorCode::invalid_value, "/tau1", "\"tau1\" is in [0, 1]");
   s.max_delay_days = static_cast<std::uint32_t>(whole(body, "max_delay_days", 3, 0, 30));
   s.threads = static_cast<unsigned>(whole(body, "threads", 1, 1, 4));
-  return {{"planner", dispatch::to_string(s.planner)},
-          {"charging_model", s.charging_model},
-          {"algorithm", s.algorithm},
-          {"emergency_algorithm", s.emergency_algorithm},
-          {"emergency_nop_max", s.emergency_nop_max},
-          {"lookahead", ahead},
-          {"time_step_min", s.time_step_min},
-          {"horizon_km", s.horizon_km},
-          {"reserve", s.uav.reserve},
-          {"night_flight", s.night_flight},
-          {"tau1", s.tau1},
-          {"max_delay_days", s.max_delay_days},
-          {"threads", s.threads}};
+  return io::settings_summary_json(s, lookahead);
 }
 
 // Stops a simulation from its progress callback.

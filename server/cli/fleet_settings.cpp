@@ -3,6 +3,7 @@
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
 #include "server/io/errors.hpp"
+#include "server/io/fleet_json.hpp"
 
 namespace sunroute::cli {
 namespace {
@@ -110,20 +111,7 @@ FleetSettings read_fleet_settings(const po::variables_map& values, const std::st
 }
 
 nlohmann::ordered_json settings_summary(const FleetSettings& settings) {
-  const dispatch::RoutingSettings& s = settings.routing;
-  return {{"planner", dispatch::to_string(s.planner)},
-          {"charging_model", s.charging_model},
-          {"algorithm", s.algorithm},
-          {"emergency_algorithm", s.emergency_algorithm},
-          {"emergency_nop_max", s.emergency_nop_max},
-          {"lookahead", settings.lookahead == dispatch::Lookahead::day ? "day" : "release"},
-          {"time_step_min", s.time_step_min},
-          {"horizon_km", s.horizon_km},
-          {"reserve", s.uav.reserve},
-          {"night_flight", s.night_flight},
-          {"tau1", s.tau1},
-          {"max_delay_days", s.max_delay_days},
-          {"threads", s.threads}};
+  return io::settings_summary_json(settings.routing, settings.lookahead);
 }
 
 }  // namespace sunroute::cli

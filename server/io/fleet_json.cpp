@@ -798,6 +798,23 @@ dispatch::RoutingSettings read_settings_json(const json& j) {
   return s;
 }
 
+ordered_json settings_summary_json(const dispatch::RoutingSettings& s,
+                                   dispatch::Lookahead lookahead) {
+  return {{"planner", dispatch::to_string(s.planner)},
+          {"charging_model", s.charging_model},
+          {"algorithm", s.algorithm},
+          {"emergency_algorithm", s.emergency_algorithm},
+          {"emergency_nop_max", s.emergency_nop_max},
+          {"lookahead", lookahead == dispatch::Lookahead::day ? "day" : "release"},
+          {"time_step_min", s.time_step_min},
+          {"horizon_km", s.horizon_km},
+          {"reserve", s.uav.reserve},
+          {"night_flight", s.night_flight},
+          {"tau1", s.tau1},
+          {"max_delay_days", s.max_delay_days},
+          {"threads", s.threads}};
+}
+
 ordered_json fleet_map_json(const geo::FleetGeoMap& map) {
   ordered_json places = ordered_json::array();
   for (std::size_t p = 0; p < map.fleet.places.size(); ++p) {

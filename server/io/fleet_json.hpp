@@ -77,6 +77,9 @@ std::string mission_rows_csv(const geo::FleetGeoMap& map,
 // The totals of a day: Equation 7's total mission time, mean and 95th percentile delivery time,
 // missions delayed, the most UAVs at once per place (places that held any), UAV utilisation.
 nlohmann::ordered_json totals_json(const geo::FleetGeoMap& map, const dispatch::Totals& totals);
+// What a simulation's settings were, for its totals (`sunroute simulate` and the server's).
+nlohmann::ordered_json settings_summary_json(const dispatch::RoutingSettings& settings,
+                                             dispatch::Lookahead lookahead);
 
 // ---- The fleet's own state (what the server persists to replay it) -------------------------
 nlohmann::ordered_json settings_json(const dispatch::RoutingSettings& settings);
