@@ -37,16 +37,6 @@ double distance_km(const dispatch::FleetPlace& a, double x, double y) {
   return std::hypot(a.x_km - x, a.y_km - y);
 }
 
-StoreIndex nearest_store(const FleetGeoMap& map, double x, double y) {
-  StoreIndex best = 0;
-  double best_km = std::numeric_limits<double>::infinity();
-  for (StoreIndex s = 0; s < map.fleet.stores.size(); ++s) {
-    const double km = distance_km(map.fleet.places[map.fleet.stores[s].place], x, y);
-    if (km < best_km) best_km = km, best = s;
-  }
-  return best;
-}
-
 std::string format_degrees(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.7f", value);
@@ -170,7 +160,8 @@ FleetGeoMap fleet_map(const RoutingMap& map, UtcSeconds day, const FleetOptions&
       continue;
     }
     const dispatch::FleetPlace& place = out.fleet.places[p];
-    const StoreIndex nearest = stores ? nearest_store(out, place.x_km, place.y_km) : 0;
+    const StoreIndex nearest =
+        stores ? dispatch::nearest_store(out.fleet, place.x_km, place.y_km) : 0;
     out.fleet.region.push_back(nearest);
     if (stores)
       out.warnings.push_back("place " + place.id + " has no store in the partition: " +
@@ -197,8 +188,8 @@ PlaceIndex add_point(FleetGeoMap& map, LonLat point) {
     if (km < best_km) best_km = km, place.rho = map.fleet.places[p].rho;
   }
   const auto index = static_cast<PlaceIndex>(map.fleet.places.size());
-  map.fleet.region.push_back(map.fleet.stores.empty() ? 0
-                                                      : nearest_store(map, local.x_km, local.y_km));
+  map.fleet.region.push_back(
+      map.fleet.stores.empty() ? 0 : dispatch::nearest_store(map.fleet, local.x_km, local.y_km));
   map.fleet.places.push_back(std::move(place));
   map.positions.push_back(point);
   map.is_store.push_back(false);

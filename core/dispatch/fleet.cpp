@@ -1,6 +1,8 @@
 #include "core/dispatch/fleet.hpp"
 
 #include <array>
+#include <cmath>
+#include <limits>
 
 namespace sunroute::dispatch {
 namespace {
@@ -49,6 +51,17 @@ constexpr std::array kEvents{std::pair{EventKind::release, std::string_view("rel
                              std::pair{EventKind::reroute, std::string_view("reroute")}};
 
 }  // namespace
+
+StoreIndex nearest_store(const FleetMap& map, Km x_km, Km y_km) {
+  StoreIndex best = 0;
+  Km best_km = std::numeric_limits<Km>::infinity();
+  for (StoreIndex s = 0; s < map.stores.size(); ++s) {
+    const FleetPlace& store = map.places[map.stores[s].place];
+    const Km km = std::hypot(store.x_km - x_km, store.y_km - y_km);
+    if (km < best_km) best_km = km, best = s;
+  }
+  return best;
+}
 
 std::string_view to_string(Planner planner) {
   return name_of(kPlanners, planner);

@@ -66,6 +66,10 @@ struct FleetMap {
   std::vector<StoreIndex> region;
 };
 
+// The store nearest to (x_km, y_km) in a straight line (ties: the first store); 0 without
+// stores. The default region of a place.
+StoreIndex nearest_store(const FleetMap& map, Km x_km, Km y_km);
+
 // ---------------------------------------------------------------------------------------------
 // Demand
 // ---------------------------------------------------------------------------------------------

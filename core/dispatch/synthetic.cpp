@@ -49,16 +49,8 @@ SimulationInput synthetic_day(const SyntheticDaySpec& spec) {
     map.places.push_back({id, x, y, uniform(spec.min_efficiency, 1.0), spec.capacity, {}});
   }
   // Regions: the nearest store.
-  for (const FleetPlace& p : map.places) {
-    StoreIndex best = 0;
-    double best_d = 1e300;
-    for (StoreIndex s = 0; s < map.stores.size(); ++s) {
-      const FleetPlace& store = map.places[map.stores[s].place];
-      const double d = std::hypot(store.x_km - p.x_km, store.y_km - p.y_km);
-      if (d < best_d) best_d = d, best = s;
-    }
-    map.region.push_back(best);
-  }
+  for (const FleetPlace& p : map.places)
+    map.region.push_back(nearest_store(map, p.x_km, p.y_km));
   // Destinations weighted by place (some addresses order more), releases uniform over the day.
   std::vector<double> cumulative;
   double total = 0;

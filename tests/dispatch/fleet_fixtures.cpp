@@ -29,16 +29,8 @@ FleetMap fleet_map(const std::vector<std::string>& rows, Km km_per_cell,
   }
   for (const auto& [c, uavs] : stores)
     map.stores.push_back({place_of(map, c), uavs});
-  for (const FleetPlace& p : map.places) {
-    StoreIndex best = 0;
-    double best_d = 1e300;
-    for (StoreIndex s = 0; s < map.stores.size(); ++s) {
-      const FleetPlace& store = map.places[map.stores[s].place];
-      const double d = std::hypot(store.x_km - p.x_km, store.y_km - p.y_km);
-      if (d < best_d - 1e-12) best_d = d, best = s;
-    }
-    map.region.push_back(best);
-  }
+  for (const FleetPlace& p : map.places)
+    map.region.push_back(nearest_store(map, p.x_km, p.y_km));
   return map;
 }
 
