@@ -1,5 +1,5 @@
 #pragma once
-// The fleet-dispatch constraints of an instance (issue 7): the start battery, place blocks,
+// The fleet-dispatch constraints of an instance: the start battery, place blocks,
 // no-fly zones and charge factors of core/model.hpp. Their input check, and the small queries
 // the schedule builder and the solvers share: is a place blocked during a span, does a leg cross
 // a zone. core/validator.cpp checks plans against the same rules with code of its own.

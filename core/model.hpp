@@ -105,7 +105,7 @@ struct Instance {
   PlaceIndex target = 0;
   Minutes start_min = 0;    // departure time on the instance's clock
   Energy start_energy = 1;  // battery at start_min, [reserve, 1]: below full after a delivery
-  // Fleet dispatch (issue 7). Every algorithm's plan must pass the validator with these; the exact
+  // Fleet dispatch. Every algorithm's plan must pass the validator with these; the exact
   // time-dependent solver is optimal under them (to its certified gap). Blocks, zones or factors
   // make `exact` use the time-dependent solver even for static charging.
   std::vector<PlaceBlock> blocks;

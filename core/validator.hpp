@@ -4,7 +4,7 @@
 // place where the plan disagrees with the physics. Shared by all tests; every algorithm's results
 // must pass it.
 //
-// The fleet-dispatch constraints (issue 7) too, with code of its own (not core/constraints.cpp):
+// The fleet-dispatch constraints too, with code of its own (not core/constraints.cpp):
 // the battery at the source is instance.start_energy; no stop is on the ground during a block of
 // its place (its span [arrive_min, depart_min]); no leg whose flight [depart, arrive] meets a
 // zone's window crosses or touches its polygon (closest distance of segments, winding number);

@@ -1,5 +1,5 @@
 #pragma once
-// Fleet dispatch on a real map (issue 7): the GIS side of core/dispatch. A GeoMap (landing places,
+// Fleet dispatch on a real map: the GIS side of core/dispatch. A GeoMap (landing places,
 // stores, the stored partition, closures in UTC) becomes a dispatch::FleetMap in km on the
 // core's clock; missions and weather reports given with WGS84 positions and ISO 8601 times
 // become the core's Missions and WeatherReports; and a simulated day comes back as GIS features

@@ -3,7 +3,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
 # Persistence (SQLite) and the HTTP server (Boost.Beast): libraries of their own.
-add_subdirectory(store)
+add_subdirectory(db)
 add_subdirectory(http)
 
 # JSON reading and writing of the core's model (the "io" edge).
@@ -32,7 +32,7 @@ add_library(sunroute_api STATIC
   api/simulations.cpp
   api/fleet_api.cpp
 )
-target_link_libraries(sunroute_api PUBLIC sunroute_io sunroute_store sunroute_http
+target_link_libraries(sunroute_api PUBLIC sunroute_io sunroute_db sunroute_http
                       PRIVATE sunroute_warnings)
 target_compile_definitions(sunroute_api PRIVATE SUNROUTE_VERSION="${PROJECT_VERSION}")
 

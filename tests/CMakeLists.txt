@@ -78,7 +78,7 @@ target_compile_definitions(geo_tests PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE
 catch_discover_tests(geo_tests TEST_PREFIX "geo: ")
 
 # The SQLite store and the HTTP server, each with its own tests.
-add_subdirectory(store)
+add_subdirectory(db)
 add_subdirectory(http)
 add_subdirectory(api)
 add_subdirectory(integration)

@@ -1,4 +1,4 @@
-// Fleet dispatch (issue 7): start battery, place blocks, no-fly zones and charge factors. The
+// Fleet dispatch: start battery, place blocks, no-fly zones and charge factors. The
 // factor decorator against numerical integration, the geometry, the input checks, the schedule
 // builder's waiting, the validator's reports, and the exact solver against brute force over a
 // time grid on small maps with all four.

@@ -393,7 +393,7 @@ TEST_CASE("exact equals the best walk found by enumeration on tiny maps", "[exac
 }
 
 TEST_CASE("exact equals the best walk with a start battery below full", "[exact][random][start]") {
-  // Issue 7: a UAV back from a delivery starts with less than a full battery. The gas station
+  // A UAV back from a delivery starts with less than a full battery. The gas station
   // greedy with initial fuel is still optimal on a fixed walk, so enumeration still gives the
   // optimum; the exact solver must now also leave the source without charging for any place in
   // reach, whose landing level is on no rung.

@@ -6,7 +6,7 @@
 // place where nothing is charged can be skipped, since a straight leg is never longer, and under
 // monotone it is still forward). So the UAV lands at v either with the reserve, or with
 // 1 - d(u,v)/d_max after filling up at u, or, leaving the source s without charging there (a
-// start battery below full, issue 7), with start_energy - d(s,v)/d_max.
+// start battery below full), with start_energy - d(s,v)/d_max.
 //
 // Each place u gets an energy "ladder": the levels reserve + d(u,v)/d_max at which it can leave
 // for each out-neighbour v, sorted, topped by a full battery. Climbing a rung costs the charging
@@ -176,7 +176,7 @@ class ExactSearch {
     if (graph_.is_edge(place, instance_.target) &&
         uav_.reserve + uav_.flight_energy(to_target) <= level + kEpsilon)
       fly(id, instance_.target, to_target, target_node_);
-    // From the source a battery below full (issue 7) may also leave without charging for any
+    // From the source a battery below full may also leave without charging for any
     // place it reaches: elsewhere a place that charges nothing is skipped (the straight leg is no
     // longer), but the source cannot be skipped, and its start level is on no rung.
     if (id == start_ && level < 1.0)

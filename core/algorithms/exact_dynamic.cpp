@@ -20,7 +20,7 @@
 // A label is also pruned when even the best place on the map could not charge what is missing in
 // time to beat the best arrival found (ChargingModel::earliest_gain_bound).
 //
-// Fleet dispatch (issue 7): the source starts with instance.start_energy; no label lies on a
+// Fleet dispatch: the source starts with instance.start_energy; no label lies on a
 // place during one of its blocks (landing, waiting, the source's start included), no take-off
 // flies a leg through an active no-fly zone, and charge factors are in the charging model. Both
 // searches look the windows up in a Limits (the blocks of each place merged; per leg the merged
@@ -200,7 +200,7 @@ Limits make_limits(const Graph& graph) {
 }
 
 // kWindows: the instance has blocks or zones. Without them the search is instantiated with every
-// constraint check compiled out, so that its hot loop is the one it was before issue 7.
+// constraint check compiled out, so that its hot loop is the one it was before fleet dispatch.
 template <bool kWindows>
 class TimeGridSearch {
  public:

@@ -30,7 +30,7 @@ struct Candidate {
 // (Equation 14, whose sum the paper sets to 0 when the trip needs no charging), so it is clamped at
 // 0: as printed it goes negative for a trip shorter than one battery and would then rank paths
 // through poor places first. A path without intermediate places charges nowhere: term 0. With a
-// start battery below full (issue 7) "one battery" is the one it starts with: T_fm times
+// start battery below full "one battery" is the one it starts with: T_fm times
 // start_energy in the numerator (the same ranking when it is full).
 class Eq26 {
  public:

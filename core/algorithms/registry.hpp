@@ -17,7 +17,7 @@ struct AlgorithmInfo {
   std::string_view summary;
   SolveFunction solve;
   // Works with the static model (Section 4). goa and goa-unpruned need it plain: charge factors
-  // (issue 7) make its rates time-dependent, and they throw std::invalid_argument.
+  // make its rates time-dependent, and they throw std::invalid_argument.
   bool static_charging;
   bool dynamic_charging;  // works with time-dependent models (Section 5), factored static included
 };

@@ -1,5 +1,5 @@
 #pragma once
-// The dispatcher (issue 7): missions in, plans and reservations out, as a state that changes
+// The dispatcher: missions in, plans and reservations out, as a state that changes
 // only through the calls below, in the order they are made. The same calls in the same order
 // give the same state (no clocks, no randomness, threads only for independent searches), so a
 // server may persist its inputs and replay them after a restart.

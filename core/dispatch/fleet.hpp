@@ -1,5 +1,5 @@
 #pragma once
-// Fleet dispatch (issue 7; Sections 3.4 and 6 of the paper): the problem a dispatcher solves and
+// Fleet dispatch (Sections 3.4 and 6 of the paper): the problem a dispatcher solves and
 // what it answers, in core terms. Places are in km in the local frame, times are minutes of the
 // instance clock (minute 0 = 06:00 local time of day 0, 1440 minutes a day), indices point into
 // the vectors of FleetMap and of the mission list. Pure C++20, standard library only: the server

@@ -1,5 +1,5 @@
 #pragma once
-// A day (or several) as a discrete-event simulation (issue 7): missions released over time,
+// A day (or several) as a discrete-event simulation: missions released over time,
 // UAVs dispatched, charging, deliveries, returns, weather and closure reports arriving, reroutes.
 // Pure core: no I/O; the CLI writes the rows, totals and tracks as CSV, JSON and GeoJSON.
 #include <span>

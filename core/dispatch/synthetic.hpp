@@ -25,7 +25,7 @@ struct SyntheticDaySpec {
 // and default settings with "kaplanis" (dynamic) charging.
 SimulationInput synthetic_day(const SyntheticDaySpec& spec);
 
-// The benchmark hook (issue 7, `sunroute bench --fleet`): plans the synthetic day (no weather)
+// The benchmark hook (`sunroute bench --fleet`): plans the synthetic day (no weather)
 // and returns the wall time of the planning with the result's totals.
 struct BenchmarkOptions {
   Planner planner = Planner::prioritized;

@@ -24,7 +24,7 @@
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
 #include "server/io/solve.hpp"
-#include "server/store/store_error.hpp"
+#include "server/db/db_error.hpp"
 
 namespace sunroute::api {
 namespace {
@@ -38,15 +38,15 @@ constexpr std::string_view kGeoJson = "application/geo+json";
 [[noreturn]] void rethrow_as_problem(const std::exception_ptr& caught) {
   try {
     std::rethrow_exception(caught);
-  } catch (const store::StoreError& error) {
+  } catch (const db::DbError& error) {
     switch (error.kind()) {
-      case store::StoreErrorKind::unavailable:
+      case db::DbErrorKind::unavailable:
         fail(ProblemCode::Unavailable, 503, "the database is unavailable; nothing was changed");
-      case store::StoreErrorKind::not_found:
+      case db::DbErrorKind::not_found:
         fail(ProblemCode::NotFound, 404, error.what());
-      case store::StoreErrorKind::conflict:
+      case db::DbErrorKind::conflict:
         fail(ProblemCode::InvalidInput, 409, error.what());
-      case store::StoreErrorKind::invalid:
+      case db::DbErrorKind::invalid:
         fail(ProblemCode::InvalidInput, 422, error.what());
       default:
         throw;
@@ -122,7 +122,7 @@ std::string safe_name(const std::string& name) {
   return out.empty() ? "upload" : out.substr(0, 64);
 }
 
-ordered_json map_json(const store::MapInfo& info) {
+ordered_json map_json(const db::MapInfo& info) {
   const std::string self = "/api/v1/maps/" + std::to_string(info.id);
   return {{"id", info.id},
           {"name", info.name},
@@ -142,7 +142,7 @@ ordered_json map_json(const store::MapInfo& info) {
 
 }  // namespace
 
-Api::Api(store::Database& database, ApiConfig config)
+Api::Api(db::Database& database, ApiConfig config)
     : database_(database), config_(std::move(config)) {
   metrics_.add_counter("sunroute_http_requests_total",
                        "HTTP requests answered, by route and status");
@@ -396,7 +396,7 @@ Response Api::patch_place(const Call& call) const {
   const json body = json_body(call);
   if (!body.is_object())
     throw io::InputError(io::ErrorCode::wrong_type, "", "a patch is a JSON object");
-  store::PlacePatch patch;
+  db::PlacePatch patch;
   for (const auto& [key, value] : body.items()) {
     const std::string pointer = "/" + key;
     if (key == "rho") {

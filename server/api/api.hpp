@@ -16,7 +16,7 @@
 #include "server/api/fleet_service.hpp"
 #include "server/api/router.hpp"
 #include "server/http/metrics.hpp"
-#include "server/store/database.hpp"
+#include "server/db/database.hpp"
 
 namespace sunroute::api {
 
@@ -36,7 +36,7 @@ class FleetApi;
 
 class Api {
  public:
-  Api(store::Database& database, ApiConfig config);
+  Api(db::Database& database, ApiConfig config);
   Response operator()(const Request& request) const;
 
   // For the transport: the body limit of a request (from its header), problem+json for the
@@ -71,7 +71,7 @@ class Api {
   Response get_route(const Call& call) const;
   Response metrics(const Call& call) const;
 
-  store::Database& database_;
+  db::Database& database_;
   ApiConfig config_;
   Router router_;
   std::shared_ptr<const StaticFiles> static_files_;  // the web page at /, if static_dir is set

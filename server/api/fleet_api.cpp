@@ -48,7 +48,7 @@ std::int64_t count_param(const Call& call, const std::string& name, std::int64_t
 }
 
 // Where a mission is in its life at `clock` (UTC), from its stored times.
-std::string state_at(const store::MissionRecord& m, std::optional<double> clock) {
+std::string state_at(const db::MissionRecord& m, std::optional<double> clock) {
   if (m.status != "planned" || !m.departure_utc_s) return m.status;
   if (!clock || *clock < *m.departure_utc_s) return "planned";
   if (*clock < *m.delivery_utc_s) return "outbound";
@@ -56,12 +56,12 @@ std::string state_at(const store::MissionRecord& m, std::optional<double> clock)
   return "completed";
 }
 
-ordered_json destination_json(const store::MissionRecord& m) {
+ordered_json destination_json(const db::MissionRecord& m) {
   if (m.dest_point) return ordered_json::array({m.dest_point->lon, m.dest_point->lat});
   return m.dest_place_id;
 }
 
-ordered_json mission_summary(const store::MissionRecord& m, std::optional<double> clock) {
+ordered_json mission_summary(const db::MissionRecord& m, std::optional<double> clock) {
   ordered_json out{{"id", m.id},
                    {"ref", m.client_ref},
                    {"status", m.status},
@@ -86,14 +86,14 @@ ordered_json mission_summary(const store::MissionRecord& m, std::optional<double
 }
 
 // The missions a write touched, read back from the store (what a GET will answer).
-ordered_json summaries(store::Database& database, const std::vector<std::int64_t>& ids,
+ordered_json summaries(db::Database& database, const std::vector<std::int64_t>& ids,
                        std::optional<double> clock) {
   ordered_json out = ordered_json::array();
   for (const std::int64_t id : ids)
     if (const auto stored = database.load_mission(id)) {
       ordered_json summary = mission_summary(stored->mission, clock);
       if (!stored->history.empty()) {
-        const store::MissionEvent& last = stored->history.back();
+        const db::MissionEvent& last = stored->history.back();
         summary["last_event"] = {{"at", iso(last.at_utc_s)},
                                  {"kind", last.kind},
                                  {"reason", last.reason},
@@ -193,7 +193,7 @@ ordered_json closure_json(const ClosureSpec& c) {
 
 }  // namespace
 
-FleetApi::FleetApi(store::Database& database, MapLoader maps, FleetConfig config)
+FleetApi::FleetApi(db::Database& database, MapLoader maps, FleetConfig config)
     : database_(database),
       maps_(maps),
       service_(database, maps, config),
@@ -279,7 +279,7 @@ Response FleetApi::list_missions(const Call& call) const {
       count_param(call, "offset", 0, std::numeric_limits<std::int32_t>::max());
   const auto clock = service_.clock(map_id);
   ordered_json missions = ordered_json::array();
-  for (const store::MissionRecord& m : database_.list_missions(map_id, limit, offset))
+  for (const db::MissionRecord& m : database_.list_missions(map_id, limit, offset))
     missions.push_back(mission_summary(m, clock));
   ordered_json answer{{"clock", clock ? json(iso(*clock)) : json(nullptr)},
                       {"total", database_.count_missions(map_id)},
@@ -298,7 +298,7 @@ Response FleetApi::get_mission(const Call& call) const {
   answer["clock"] = clock ? json(iso(*clock)) : json(nullptr);
   answer["plan"] = ordered_json::parse(stored->mission.plan_json);
   ordered_json history = ordered_json::array();
-  for (const store::MissionEvent& e : stored->history)
+  for (const db::MissionEvent& e : stored->history)
     history.push_back({{"seq", e.seq},
                        {"at", iso(e.at_utc_s)},
                        {"kind", e.kind},
@@ -321,10 +321,10 @@ Response FleetApi::get_uavs(const Call& call) const {
     stores[store.id] = store.position;
   if (clock && at) {
     // Each UAV: on a mission at `at` (where its plan has it), else idle at home.
-    std::map<std::int64_t, store::MissionRecord> busy;
-    for (store::MissionRecord& m : database_.active_missions(map_id, *at, *at))
+    std::map<std::int64_t, db::MissionRecord> busy;
+    for (db::MissionRecord& m : database_.active_missions(map_id, *at, *at))
       if (m.uav_index && !busy.count(*m.uav_index)) busy.emplace(*m.uav_index, std::move(m));
-    for (const store::UavRecord& uav : database_.fleet_uavs(map_id)) {
+    for (const db::UavRecord& uav : database_.fleet_uavs(map_id)) {
       const geo::LonLat home = stores.count(uav.store_id) ? stores[uav.store_id] : geo::LonLat{};
       ordered_json entry{{"id", uav.name}, {"store", uav.store_id}};
       const auto mission = busy.find(uav.uav_index);
@@ -390,7 +390,7 @@ Response FleetApi::get_reservations(const Call& call) const {
     throw io::InputError(io::ErrorCode::invalid_argument, "to", "\"to\" is before \"from\"");
   const std::string place = call.param("place");
   ordered_json list = ordered_json::array();
-  for (const store::ReservationRecord& r : database_.reservations(map_id, from, to)) {
+  for (const db::ReservationRecord& r : database_.reservations(map_id, from, to)) {
     if (!place.empty() && r.place_id != place) continue;
     list.push_back({{"place", r.place_id},
                     {"from", iso(r.from_utc_s)},
@@ -413,7 +413,7 @@ Response FleetApi::post_weather(const Call& call) {
   const FleetOutcome outcome = service_.report_weather(map_id, std::move(areas));
   ordered_json reports = ordered_json::array();
   std::set<std::int64_t> wanted(outcome.reports.begin(), outcome.reports.end());
-  for (const store::WeatherRecord& w : database_.weather_reports(map_id)) {
+  for (const db::WeatherRecord& w : database_.weather_reports(map_id)) {
     if (!wanted.count(w.id)) continue;
     ordered_json report{{"id", w.id},
                         {"ref", w.client_ref},
@@ -436,7 +436,7 @@ Response FleetApi::list_weather(const Call& call) const {
   const std::int64_t map_id = call.id("map");
   maps_(map_id);
   ordered_json features = ordered_json::array();
-  for (const store::WeatherRecord& w : database_.weather_reports(map_id)) {
+  for (const db::WeatherRecord& w : database_.weather_reports(map_id)) {
     geo::WeatherArea area;
     area.id = w.client_ref;
     area.kind = dispatch::weather_kind_from_string(w.kind).value_or(dispatch::WeatherKind::rain);

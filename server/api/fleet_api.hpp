@@ -1,5 +1,5 @@
 #pragma once
-// The fleet endpoints of the REST API v1 (issue 7, docs/API.md "Fleet dispatch"): missions,
+// The fleet endpoints of the REST API v1 (docs/API.md "Fleet dispatch"): missions,
 // their plans and history, UAVs, reservations, weather reports and day simulations. Handlers
 // are pure functions of the request like the rest of the API; the state lives in FleetService
 // (persisted in the store) and the simulations in SimulationRunner's background worker.
@@ -10,13 +10,13 @@
 #include "server/api/fleet_service.hpp"
 #include "server/api/router.hpp"
 #include "server/api/simulations.hpp"
-#include "server/store/database.hpp"
+#include "server/db/database.hpp"
 
 namespace sunroute::api {
 
 class FleetApi {
  public:
-  FleetApi(store::Database& database, MapLoader maps, FleetConfig config);
+  FleetApi(db::Database& database, MapLoader maps, FleetConfig config);
 
   // Registers every fleet route through `add` (the Api's, which turns store and GIS errors into
   // problems).
@@ -39,7 +39,7 @@ class FleetApi {
   Response post_simulation(const Call& call);
   Response get_simulation(const Call& call) const;
 
-  store::Database& database_;
+  db::Database& database_;
   MapLoader maps_;
   FleetService service_;
   SimulationRunner simulations_;

@@ -38,9 +38,9 @@ struct FleetService::Fleet {
   geo::FleetGeoMap map;
   dispatch::RoutingSettings settings;
   std::unique_ptr<dispatch::Dispatcher> dispatcher;
-  std::vector<store::FleetInput> log;
+  std::vector<db::FleetInput> log;
   double clock_min = 0;
-  std::vector<store::MissionRecord> records;  // per mission index, as stored
+  std::vector<db::MissionRecord> records;  // per mission index, as stored
   std::set<std::string> refs;
   std::vector<std::string> uav_names;
 
@@ -57,7 +57,7 @@ struct FleetService::Fleet {
   double to_utc(Minutes t) const { return map.to_utc(t); }
 };
 
-FleetService::FleetService(store::Database& database, MapLoader maps, FleetConfig config)
+FleetService::FleetService(db::Database& database, MapLoader maps, FleetConfig config)
     : database_(database), maps_(std::move(maps)), config_(std::move(config)) {}
 
 FleetService::~FleetService() = default;
@@ -95,7 +95,7 @@ std::optional<double> FleetService::clock(std::int64_t map_id) const {
 
 void FleetService::replay(Fleet& fleet) const {
   fleet.dispatcher = std::make_unique<dispatch::Dispatcher>(fleet.map.fleet, fleet.settings);
-  for (const store::FleetInput& input : fleet.log) {
+  for (const db::FleetInput& input : fleet.log) {
     const json payload = json::parse(input.payload_json);
     if (input.kind == "missions") {
       std::vector<dispatch::Mission> missions;
@@ -131,11 +131,11 @@ void FleetService::load(Fleet& fleet) {
   fleet.clock_min = fleet.to_core(info->clock_utc_s);
   fleet.log = database_.fleet_inputs(fleet.map_id);
   fleet.uav_names.clear();
-  for (const store::UavRecord& uav : database_.fleet_uavs(fleet.map_id))
+  for (const db::UavRecord& uav : database_.fleet_uavs(fleet.map_id))
     fleet.uav_names.push_back(uav.name);
   replay(fleet);
   fleet.records = database_.list_missions(fleet.map_id);
-  for (const store::MissionRecord& record : fleet.records)
+  for (const db::MissionRecord& record : fleet.records)
     fleet.refs.insert(record.client_ref);
   // The replay must give what was stored: the dispatcher is deterministic (as long as no search
   // hit its wall-clock budget). A difference is logged; the next write stores the replay's.
@@ -159,8 +159,8 @@ void FleetService::load(Fleet& fleet) {
   fleet.loaded = true;
 }
 
-FleetOutcome FleetService::commit(Fleet& fleet, const store::FleetWrite& write) {
-  store::FleetWritten written;
+FleetOutcome FleetService::commit(Fleet& fleet, const db::FleetWrite& write) {
+  db::FleetWritten written;
   try {
     written = database_.write_fleet(write);
   } catch (...) {
@@ -169,7 +169,7 @@ FleetOutcome FleetService::commit(Fleet& fleet, const store::FleetWrite& write) 
   }
   FleetOutcome outcome;
   for (std::size_t i = 0; i < write.missions.size(); ++i) {
-    store::MissionRecord record = write.missions[i];
+    db::MissionRecord record = write.missions[i];
     record.id = written.mission_ids[i];
     const auto index = static_cast<std::size_t>(record.mission_index);
     if (index >= fleet.records.size()) {
@@ -182,7 +182,7 @@ FleetOutcome FleetService::commit(Fleet& fleet, const store::FleetWrite& write) 
     fleet.records[index] = std::move(record);
   }
   outcome.reports = written.weather_ids;
-  store::FleetInput input = write.input;
+  db::FleetInput input = write.input;
   input.seq = write.expected_inputs;
   fleet.log.push_back(std::move(input));
   fleet.exists = true;
@@ -194,10 +194,10 @@ namespace {
 
 // The rows that a call changed, as the store's records, their history and reservations.
 void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& dispatcher,
-                     const std::vector<store::MissionRecord>& before,
+                     const std::vector<db::MissionRecord>& before,
                      const std::vector<std::string>& uav_names,
-                     const std::vector<store::MissionRecord>& fresh, double at_utc_s,
-                     store::FleetWrite& write) {
+                     const std::vector<db::MissionRecord>& fresh, double at_utc_s,
+                     db::FleetWrite& write) {
   std::set<dispatch::MissionIndex> touched;
   for (std::size_t m = 0; m < dispatcher.mission_count(); ++m) {
     const auto index = static_cast<dispatch::MissionIndex>(m);
@@ -205,7 +205,7 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
     const std::string plan = io::mission_row_json(map, row, uav_names).dump();
     const bool is_new = m >= before.size();
     if (!is_new && before[m].plan_json == plan) continue;
-    store::MissionRecord record = is_new ? fresh.at(m - before.size()) : before[m];
+    db::MissionRecord record = is_new ? fresh.at(m - before.size()) : before[m];
     record.mission_index = static_cast<std::int64_t>(m);
     record.status = std::string(dispatch::to_string(row.status));
     record.plan_json = plan;
@@ -227,9 +227,9 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
       known_reroutes = old.contains("reroutes") ? old["reroutes"].size() : 0;
       old_status = old.value("status", "");
     }
-    std::vector<store::MissionEvent> events;
+    std::vector<db::MissionEvent> events;
     auto event = [&](double at, std::string kind, std::string reason, std::string detail) {
-      store::MissionEvent e;
+      db::MissionEvent e;
       e.mission_index = static_cast<std::int64_t>(m);
       e.at_utc_s = at;
       e.kind = std::move(kind);
@@ -259,7 +259,7 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
     if (!planned && (is_new || old_status != record.status))
       event(at_utc_s, "undeliverable", "", row.reason);
     if (!events.empty()) events.back().plan_json = plan;
-    for (store::MissionEvent& e : events)
+    for (db::MissionEvent& e : events)
       write.events.push_back(std::move(e));
     if (!is_new) write.replace_reservations_of.push_back(static_cast<std::int64_t>(m));
     touched.insert(index);
@@ -269,7 +269,7 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
   // The dispatcher joins a UAV's touching spans at a place into one stay.
   for (const dispatch::Reservation& r : dispatcher.reservations(-kInf, kInf)) {
     if (!touched.count(r.mission)) continue;
-    store::ReservationRecord record;
+    db::ReservationRecord record;
     record.place_id = map.id(r.place);
     record.mission_index = r.mission;
     record.uav_index = r.uav;
@@ -321,8 +321,8 @@ std::pair<geo::FleetGeoMap, dispatch::RoutingSettings> FleetService::new_fleet(
   return {std::move(map), std::move(settings)};
 }
 
-store::FleetWrite FleetService::write_for(const Fleet& fleet, bool creating) const {
-  store::FleetWrite write;
+db::FleetWrite FleetService::write_for(const Fleet& fleet, bool creating) const {
+  db::FleetWrite write;
   write.map_id = fleet.map_id;
   if (creating) {
     write.create_from_version = database_.map_version(fleet.map_id).value_or(0);
@@ -369,7 +369,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   // Meaning: ids, stores, times (JSON pointers into the request).
   std::set<std::string> batch_refs;
   std::vector<dispatch::Mission> missions;
-  std::vector<store::MissionRecord> fresh;
+  std::vector<db::MissionRecord> fresh;
   Minutes earliest = kInf;
   const std::size_t first_index = fleet.records.size();
   for (std::size_t i = 0; i < request.missions.size(); ++i) {
@@ -402,7 +402,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     named.id = ref;
     dispatch::Mission mission = geo::to_mission(map, named);  // a point becomes a place
     earliest = std::min(earliest, mission.release_min);
-    store::MissionRecord record;
+    db::MissionRecord record;
     record.client_ref = ref;
     if (spec.point)
       record.dest_point = spec.point;
@@ -430,7 +430,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   const std::size_t known_places = fleet.map.fleet.places.size();
   const bool new_places = !creating && map.fleet.places.size() != known_places;
   fleet.loaded = false;
-  const std::vector<store::MissionRecord> before = fleet.records;
+  const std::vector<db::MissionRecord> before = fleet.records;
   fleet.map = map;
   fleet.settings = settings;
   if (creating) {
@@ -444,7 +444,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   within_time_limit(fleet, "planning these missions", ": post fewer at a time",
                     [&] { fleet.dispatcher->add_missions(missions, now); });
 
-  store::FleetWrite write = write_for(fleet, creating);
+  db::FleetWrite write = write_for(fleet, creating);
   if (creating || new_places) write.snapshot_json = fleet.snapshot();
   write.clock_utc_s = map.to_utc(now);
   ordered_json payload{{"missions", ordered_json::array()}};
@@ -515,7 +515,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
   }
 
   fleet.loaded = false;
-  const std::vector<store::MissionRecord> before = fleet.records;
+  const std::vector<db::MissionRecord> before = fleet.records;
   fleet.map = map;
   fleet.settings = settings;
   if (creating) {
@@ -533,7 +533,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
       }
   });
 
-  store::FleetWrite write = write_for(fleet, creating);
+  db::FleetWrite write = write_for(fleet, creating);
   if (creating) write.snapshot_json = fleet.snapshot();
   write.clock_utc_s = map.to_utc(latest);
   write.input = {0, "weather", latest, payload.dump()};
@@ -541,7 +541,7 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
                   write);
   for (std::size_t a = 0; a < areas.size(); ++a) {
     const geo::WeatherArea& area = areas[a];
-    store::WeatherRecord record;
+    db::WeatherRecord record;
     record.client_ref = area.id;
     record.kind = std::string(dispatch::to_string(area.kind));
     if (area.kind == dispatch::WeatherKind::cloud) record.factor = area.factor;
@@ -575,7 +575,7 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
   const geo::FleetGeoMap& map = fleet.map;
   // Meaning against the fleet: landing places, windows not over, arrivals not before its clock.
   std::set<std::string> known_ids;
-  for (const store::FleetInput& input : fleet.log)
+  for (const db::FleetInput& input : fleet.log)
     if (input.kind == "closure") {
       const json payload = json::parse(input.payload_json);
       for (const json& r : payload.at("closures"))
@@ -642,7 +642,7 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
   }
 
   fleet.loaded = false;
-  const std::vector<store::MissionRecord> before = fleet.records;
+  const std::vector<db::MissionRecord> before = fleet.records;
   std::vector<std::set<dispatch::MissionIndex>> changed(reports.size());
   ordered_json payload{{"closures", ordered_json::array()}};
   within_time_limit(fleet, "re-planning after these closures", "", [&] {
@@ -652,7 +652,7 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
       payload["closures"].push_back(io::core_closure_json(reports[i]));
     }
   });
-  store::FleetWrite write = write_for(fleet, false);
+  db::FleetWrite write = write_for(fleet, false);
   write.clock_utc_s = map.to_utc(latest);
   write.input = {0, "closure", latest, payload.dump()};
   collect_changes(fleet.map, *fleet.dispatcher, before, fleet.uav_names, {}, map.to_utc(latest),
@@ -677,7 +677,7 @@ std::vector<ClosureSpec> FleetService::closures(std::int64_t map_id) const {
   if (!info) return {};
   const geo::FleetGeoMap map = io::read_fleet_map_json(json::parse(info->snapshot_json).at("map"));
   std::vector<ClosureSpec> list;
-  for (const store::FleetInput& input : database_.fleet_inputs(map_id)) {
+  for (const db::FleetInput& input : database_.fleet_inputs(map_id)) {
     if (input.kind != "closure") continue;
     const json payload = json::parse(input.payload_json);  // kept: the loop reads into it
     for (const json& r : payload.at("closures")) {

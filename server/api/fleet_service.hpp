@@ -1,5 +1,5 @@
 #pragma once
-// Every map's fleet on the server (issue 7): a dispatch::Dispatcher per map, driven by the API's
+// Every map's fleet on the server: a dispatch::Dispatcher per map, driven by the API's
 // writes, with everything persisted so that a restart resumes with the same state.
 //
 // How it persists (docs/FLEET.md, "Restart"): the dispatcher is deterministic, so each write
@@ -23,7 +23,7 @@
 #include "core/dispatch/dispatcher.hpp"
 #include "geo/fleet.hpp"
 #include "geo/route.hpp"
-#include "server/store/database.hpp"
+#include "server/db/database.hpp"
 
 namespace sunroute::api {
 
@@ -70,7 +70,7 @@ struct MissionsRequest {
 
 class FleetService {
  public:
-  FleetService(store::Database& database, MapLoader maps, FleetConfig config);
+  FleetService(db::Database& database, MapLoader maps, FleetConfig config);
   ~FleetService();
 
   // Adds and plans missions. Throws io::InputError (pointers into the request) for ids that name
@@ -114,10 +114,10 @@ class FleetService {
   std::pair<geo::FleetGeoMap, dispatch::RoutingSettings> new_fleet(const geo::RoutingMap& routing,
                                                                    double day_utc_s) const;
   // A write of the fleet's changes; a new fleet's also records its map version and UAVs.
-  store::FleetWrite write_for(const Fleet& fleet, bool creating) const;
-  FleetOutcome commit(Fleet& fleet, const store::FleetWrite& write);
+  db::FleetWrite write_for(const Fleet& fleet, bool creating) const;
+  FleetOutcome commit(Fleet& fleet, const db::FleetWrite& write);
 
-  store::Database& database_;
+  db::Database& database_;
   MapLoader maps_;
   FleetConfig config_;
   mutable std::mutex fleets_mutex_;

@@ -84,7 +84,7 @@ void check_parameters(const Call& call, const std::set<std::string>& allowed) {
 }
 
 // The features of a collection as GeoJSON Feature objects, each with an "id".
-json features_of(const store::Database& database, const CollectionId& id) {
+json features_of(const db::Database& database, const CollectionId& id) {
   json features = json::array();
   if (id.layer == "route-legs" || id.layer == "route-stops") {
     const std::string kind = id.layer == "route-legs" ? "leg" : "stop";
@@ -203,7 +203,7 @@ std::size_t parse_count(const Call& call, const std::string& name, std::size_t f
   return std::min(value, highest);
 }
 
-json collection_json(const std::string& root, const store::MapInfo& info, const std::string& layer,
+json collection_json(const std::string& root, const db::MapInfo& info, const std::string& layer,
                      const std::string& title, const json& bbox) {
   const std::string id = collection_name(info.id, layer);
   const std::string self = root + "/collections/" + id;
@@ -220,7 +220,7 @@ json collection_json(const std::string& root, const store::MapInfo& info, const 
 
 }  // namespace
 
-void add_ogcapi_routes(Router& router, const store::Database& database) {
+void add_ogcapi_routes(Router& router, const db::Database& database) {
   const std::string path = kRoot;
   router.add(http::verb::get, path, [](const Call& call) {
     const std::string root = base_of(call);

@@ -262,9 +262,9 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
   return out;
 }
 
-SimulationRunner::SimulationRunner(store::Database& database, MapLoader maps, FleetConfig config)
+SimulationRunner::SimulationRunner(db::Database& database, MapLoader maps, FleetConfig config)
     : database_(database), maps_(std::move(maps)), config_(std::move(config)) {
-  for (const store::SimulationRecord& record : database_.unfinished_simulations())
+  for (const db::SimulationRecord& record : database_.unfinished_simulations())
     queue_.push_back(record.id);
   worker_ = std::thread([this] { work(); });
 }

@@ -17,7 +17,7 @@
 #include "core/dispatch/simulation.hpp"
 #include "geo/fleet.hpp"
 #include "server/api/fleet_service.hpp"
-#include "server/store/database.hpp"
+#include "server/db/database.hpp"
 
 namespace sunroute::api {
 
@@ -36,7 +36,7 @@ PreparedSimulation prepare_simulation(const nlohmann::json& body, const geo::Rou
 class SimulationRunner {
  public:
   // Starts the worker; simulations the store has as queued or running are queued again.
-  SimulationRunner(store::Database& database, MapLoader maps, FleetConfig config);
+  SimulationRunner(db::Database& database, MapLoader maps, FleetConfig config);
   ~SimulationRunner();  // stops the worker: a simulation running is interrupted, and resumed at
                         // the next start
   SimulationRunner(const SimulationRunner&) = delete;
@@ -52,7 +52,7 @@ class SimulationRunner {
   void work();
   void execute(std::int64_t id);
 
-  store::Database& database_;
+  db::Database& database_;
   MapLoader maps_;
   FleetConfig config_;
   std::mutex mutex_;

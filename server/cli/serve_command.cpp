@@ -13,7 +13,7 @@
 #include "server/io/instance_json.hpp"
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
-#include "server/store/database.hpp"
+#include "server/db/database.hpp"
 
 namespace sunroute::cli {
 namespace {
@@ -33,7 +33,7 @@ std::string default_database() {
 }
 
 // A new database gets the sample city, so that the first run has a map to show.
-void seed(store::Database& database, const std::string& file, std::ostream& err) {
+void seed(db::Database& database, const std::string& file, std::ostream& err) {
   if (!database.list_maps().empty() || file.empty()) return;
   // Named by its file name only: the server's paths are nobody's business.
   geo::ImportResult imported =
@@ -115,7 +115,7 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       }
       const std::string path = values["db"].as<std::string>();
       std::filesystem::create_directories(std::filesystem::absolute(path).parent_path());
-      store::Database database(path);
+      db::Database database(path);
       seed(database, values["seed-map"].as<std::string>(), err);
 
       api::ApiConfig api_config;
@@ -182,7 +182,7 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       server.run();
       err << "sunroute stopped\n";
       return 0;
-    } catch (const store::StoreError& error) {
+    } catch (const db::DbError& error) {
       err << "cannot use the database: " << error.what() << "\n";
       return 1;
     }

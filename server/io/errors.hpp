@@ -1,5 +1,5 @@
 #pragma once
-// The one table of input error codes, shared by the command line and (later) the HTTP API.
+// The one table of input error codes, shared by the command line and the HTTP API.
 // An InputError names what is wrong and where: a JSON pointer into the request, or an option.
 #include <stdexcept>
 #include <string>

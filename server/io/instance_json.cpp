@@ -122,7 +122,7 @@ TimeWindow read_window(ObjectReader& object) {
   return window;
 }
 
-// Fleet dispatch (issue 7): blocks, no-fly zones and charge factors, each an array of objects.
+// Fleet dispatch: blocks, no-fly zones and charge factors, each an array of objects.
 void read_constraints(ObjectReader& top, Syntax& syntax) {
   Instance& instance = syntax.request.instance;
   if (top.has("blocks")) {

@@ -10,7 +10,7 @@ namespace sunroute::test {
 
 struct ApiFixture {
   TempDir dir;
-  store::Database database{dir.path("api.db")};
+  db::Database database{dir.path("api.db")};
   api::Api api{database, {}};
   std::int64_t city = 0;  // the sample city's map id (1)
 

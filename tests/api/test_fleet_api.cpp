@@ -41,7 +41,7 @@ struct Server {
   TempDir dir;
   std::string path = dir.path("fleet.db");
   api::ApiConfig config;
-  std::unique_ptr<store::Database> database;
+  std::unique_ptr<db::Database> database;
   std::unique_ptr<api::Api> api;
 
   explicit Server(api::ApiConfig c = {}) : config(std::move(c)) {
@@ -51,7 +51,7 @@ struct Server {
     REQUIRE(database->insert_map(imported.map, summary.dump()) == 1);
   }
   void start() {
-    database = std::make_unique<store::Database>(path);
+    database = std::make_unique<db::Database>(path);
     api = std::make_unique<api::Api>(*database, config);
   }
   void restart() {

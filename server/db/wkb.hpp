@@ -8,12 +8,12 @@
 
 #include "geo/geo_map.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 
 std::vector<unsigned char> encode_wkb(const std::vector<geo::Polygon>& polygons);
 
 // The inverse of encode_wkb. Accepts exactly what it writes (little-endian MultiPolygon of
-// Polygons, nothing after); anything else throws StoreError(corrupt).
+// Polygons, nothing after); anything else throws DbError(corrupt).
 std::vector<geo::Polygon> decode_wkb(std::span<const unsigned char> wkb);
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

@@ -1,19 +1,19 @@
 # The SQLite store: round trips (a hand-built map and the Phoenix sample city), migrations,
 # failures that change nothing, SIGKILL, corruption, threads. Each test uses a temporary file.
 find_package(Threads REQUIRED)
-add_executable(store_tests
+add_executable(db_tests
   ../test_main.cpp
   ../temp_dir.cpp
-  store_support.cpp
+  db_support.cpp
   test_database.cpp
   test_migrations.cpp
   test_failures.cpp
   test_concurrency.cpp
   test_wkb.cpp
 )
-target_include_directories(store_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(db_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # sunroute_geo and GDAL: the tests import the sample city and read WKB with GDAL.
-target_link_libraries(store_tests PRIVATE sunroute_store sunroute_geo GDAL::GDAL Threads::Threads
+target_link_libraries(db_tests PRIVATE sunroute_db sunroute_geo GDAL::GDAL Threads::Threads
                       Catch2::Catch2 sunroute_warnings)
-target_compile_definitions(store_tests PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-catch_discover_tests(store_tests TEST_PREFIX "store: ")
+target_compile_definitions(db_tests PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+catch_discover_tests(db_tests TEST_PREFIX "db: ")

@@ -6,9 +6,9 @@
 #include <string>
 #include <string_view>
 
-namespace sunroute::store {
+namespace sunroute::db {
 
-enum class StoreErrorKind {
+enum class DbErrorKind {
   unavailable,   // busy past the timeout, disk full, I/O error, cannot open: nothing was written
   not_found,     // a row the call needs does not exist (a route's map)
   conflict,      // a unique key is taken (two places of one map with the same id)
@@ -18,18 +18,18 @@ enum class StoreErrorKind {
   internal,      // a bug: SQL that does not prepare, misuse of the API
 };
 
-std::string_view to_string(StoreErrorKind kind);
+std::string_view to_string(DbErrorKind kind);
 
-class StoreError : public std::runtime_error {
+class DbError : public std::runtime_error {
  public:
   // sqlite_code is SQLite's extended result code, 0 when the error is not SQLite's own.
-  StoreError(StoreErrorKind kind, const std::string& message, int sqlite_code = 0);
-  StoreErrorKind kind() const { return kind_; }
+  DbError(DbErrorKind kind, const std::string& message, int sqlite_code = 0);
+  DbErrorKind kind() const { return kind_; }
   int sqlite_code() const { return sqlite_code_; }
 
  private:
-  StoreErrorKind kind_;
+  DbErrorKind kind_;
   int sqlite_code_;
 };
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

@@ -12,13 +12,13 @@
 #include <limits>
 #include <set>
 
-#include "server/store/database.hpp"
-#include "tests/store/store_support.hpp"
+#include "server/db/database.hpp"
+#include "tests/db/db_support.hpp"
 
 using namespace sunroute;
-using store::Database;
-using store::StoreError;
-using store::StoreErrorKind;
+using db::Database;
+using db::DbError;
+using db::DbErrorKind;
 
 namespace {
 
@@ -32,14 +32,14 @@ std::int64_t all_rows(const std::string& path) {
 }
 
 template <class F>
-StoreError error_of(F&& call) {
+DbError error_of(F&& call) {
   try {
     call();
-  } catch (const StoreError& error) {
+  } catch (const DbError& error) {
     return error;
   }
-  FAIL("no StoreError");
-  return StoreError(StoreErrorKind::internal, "");
+  FAIL("no DbError");
+  return DbError(DbErrorKind::internal, "");
 }
 
 }  // namespace
@@ -54,38 +54,38 @@ TEST_CASE("a map that breaks a constraint in its second place is not stored at a
   struct Case {
     const char* what;
     void (*spoil)(geo::GeoMap&);
-    StoreErrorKind kind;
+    DbErrorKind kind;
   };
   const Case cases[] = {
-      {"rho above 1", [](geo::GeoMap& m) { m.places[1].rho = 1.5; }, StoreErrorKind::invalid},
+      {"rho above 1", [](geo::GeoMap& m) { m.places[1].rho = 1.5; }, DbErrorKind::invalid},
       {"NaN longitude",
        [](geo::GeoMap& m) { m.places[1].position.lon = std::numeric_limits<double>::quiet_NaN(); },
-       StoreErrorKind::invalid},
+       DbErrorKind::invalid},
       {"latitude beyond the pole", [](geo::GeoMap& m) { m.places[1].position.lat = 90.5; },
-       StoreErrorKind::invalid},
-      {"capacity 0", [](geo::GeoMap& m) { m.places[1].capacity = 0; }, StoreErrorKind::invalid},
+       DbErrorKind::invalid},
+      {"capacity 0", [](geo::GeoMap& m) { m.places[1].capacity = 0; }, DbErrorKind::invalid},
       {"a closure that ends before it starts",
        [](geo::GeoMap& m) {
          m.places[1].closed = {{100, 50}};
        },
-       StoreErrorKind::invalid},
+       DbErrorKind::invalid},
       {"a store that does not exist", [](geo::GeoMap& m) { m.places[1].store_id = "S9"; },
-       StoreErrorKind::invalid},
+       DbErrorKind::invalid},
       {"a region of a store that does not exist",
        [](geo::GeoMap& m) {
          m.regions.push_back({"S9", {}, false});
        },
-       StoreErrorKind::invalid},
+       DbErrorKind::invalid},
       {"a repeated place id", [](geo::GeoMap& m) { m.places[1].id = m.places[0].id; },
-       StoreErrorKind::conflict},
+       DbErrorKind::conflict},
       {"a repeated store id", [](geo::GeoMap& m) { m.stores.push_back(m.stores[0]); },
-       StoreErrorKind::conflict},
+       DbErrorKind::conflict},
   };
   for (const auto& c : cases) {
     INFO(c.what);
     geo::GeoMap map = test::small_map();
     c.spoil(map);
-    const StoreError error = error_of([&] { db.insert_map(map, "{}"); });
+    const DbError error = error_of([&] { db.insert_map(map, "{}"); });
     CHECK(error.kind() == c.kind);
     CHECK(db.list_maps().size() == 1);
     CHECK(all_rows(path) == rows);
@@ -98,7 +98,7 @@ TEST_CASE("a map that breaks a constraint in its second place is not stored at a
 TEST_CASE("a full disk fails the write with unavailable (SQLITE_FULL) and changes nothing") {
   test::TempDir dir;
   const std::string path = dir.path("store.db");
-  store::DatabaseOptions options;
+  db::DatabaseOptions options;
   options.max_size_bytes = 512 * 1024;  // the schema takes ~150 KiB
   Database db(path, options);
   const auto small = db.insert_map(test::small_map(), "{}");
@@ -107,8 +107,8 @@ TEST_CASE("a full disk fails the write with unavailable (SQLITE_FULL) and change
   geo::GeoMap huge = test::small_map(4000);
   for (auto& place : huge.places)
     place.name = std::string(200, 'n');  // ~1 MB in all
-  const StoreError error = error_of([&] { db.insert_map(huge, "{}"); });
-  CHECK(error.kind() == StoreErrorKind::unavailable);
+  const DbError error = error_of([&] { db.insert_map(huge, "{}"); });
+  CHECK(error.kind() == DbErrorKind::unavailable);
   CHECK((error.sqlite_code() & 0xff) == SQLITE_FULL);
   CHECK(db.list_maps().size() == 1);
   CHECK(all_rows(path) == rows);
@@ -123,7 +123,7 @@ TEST_CASE("a full disk fails the write with unavailable (SQLITE_FULL) and change
 TEST_CASE("a write waits out another process's lock for the busy timeout, then is unavailable") {
   test::TempDir dir;
   const std::string path = dir.path("store.db");
-  store::DatabaseOptions options;
+  db::DatabaseOptions options;
   options.busy_timeout_ms = 300;
   Database db(path, options);
   const auto id = db.insert_map(test::small_map(), "{}");
@@ -131,9 +131,9 @@ TEST_CASE("a write waits out another process's lock for the busy timeout, then i
   test::RawDb other(path);  // another process, as far as SQLite's locks go
   other.exec("BEGIN IMMEDIATE");
   const auto start = std::chrono::steady_clock::now();
-  const StoreError error = error_of([&] { db.insert_map(test::small_map(), "{}"); });
+  const DbError error = error_of([&] { db.insert_map(test::small_map(), "{}"); });
   const auto waited = std::chrono::steady_clock::now() - start;
-  CHECK(error.kind() == StoreErrorKind::unavailable);
+  CHECK(error.kind() == DbErrorKind::unavailable);
   CHECK((error.sqlite_code() & 0xff) == SQLITE_BUSY);
   CHECK(waited >= std::chrono::milliseconds(250));
   // WAL: readers go on while someone holds the write lock.
@@ -160,15 +160,15 @@ TEST_CASE("a damaged file is refused as corrupt when it is opened (quick_check)"
 
   SECTION("garbage over four pages in the middle of the tables") {
     test::scribble(copy, size / 2, 16 * 1024);
-    const StoreError error = error_of([&] { Database db(copy); });
-    CHECK(error.kind() == StoreErrorKind::corrupt);
+    const DbError error = error_of([&] { Database db(copy); });
+    CHECK(error.kind() == DbErrorKind::corrupt);
     CHECK(std::string(error.what()).find(copy) != std::string::npos);
   }
   SECTION("the cell pointers of the last page: quick_check reports it") {
     const auto page = static_cast<std::uintmax_t>(test::RawDb(path).scalar("PRAGMA page_size"));
     test::scribble(copy, size - page + 12, 48);  // after the page header's first 12 bytes
-    const StoreError error = error_of([&] { Database db(copy); });
-    CHECK(error.kind() == StoreErrorKind::corrupt);
+    const DbError error = error_of([&] { Database db(copy); });
+    CHECK(error.kind() == DbErrorKind::corrupt);
     CHECK(std::string(error.what()).find("quick_check failed") != std::string::npos);
     CHECK(std::string(error.what()).find('\n') == std::string::npos);
   }
@@ -181,8 +181,8 @@ TEST_CASE("a file that is not a database is refused as corrupt") {
   test::TempDir dir;
   const std::string path = dir.path("garbage.db");
   { std::ofstream(path, std::ios::binary) << std::string(8192, 'G'); }
-  const StoreError error = error_of([&] { Database db(path); });
-  CHECK(error.kind() == StoreErrorKind::corrupt);
+  const DbError error = error_of([&] { Database db(path); });
+  CHECK(error.kind() == DbErrorKind::corrupt);
   CHECK((error.sqlite_code() & 0xff) == SQLITE_NOTADB);
 }
 
@@ -197,7 +197,7 @@ TEST_CASE("a region whose stored geometry is damaged reads as corrupt, and other
     raw.exec("UPDATE regions SET polygons_wkb = x'0106000000ffffff7f' WHERE map_id = " +
              std::to_string(bad));
   }
-  CHECK(error_of([&] { db.load_map(bad); }).kind() == StoreErrorKind::corrupt);
+  CHECK(error_of([&] { db.load_map(bad); }).kind() == DbErrorKind::corrupt);
   CHECK(db.load_map(good));
   CHECK(db.list_maps().size() == 2);
 }

@@ -16,9 +16,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "server/store/store_error.hpp"
+#include "server/db/db_error.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 
 struct SqliteCloser {
   // close_v2: a statement still alive (a bug) defers the close instead of leaking the handle.
@@ -30,10 +30,10 @@ struct StatementFinalizer {
 using SqlitePtr = std::unique_ptr<sqlite3, SqliteCloser>;
 using StatementPtr = std::unique_ptr<sqlite3_stmt, StatementFinalizer>;
 
-// The kind of StoreError for an (extended) SQLite result code.
-StoreErrorKind kind_of(int sqlite_code);
+// The kind of DbError for an (extended) SQLite result code.
+DbErrorKind kind_of(int sqlite_code);
 
-// Throws the StoreError for a failed call on `db` (its message is sqlite3_errmsg's).
+// Throws the DbError for a failed call on `db` (its message is sqlite3_errmsg's).
 [[noreturn]] void throw_sqlite(int sqlite_code, sqlite3* db, std::string_view doing);
 
 // One use of a prepared statement: bind, step, read columns. Bind indexes start at 1 (?1, ?2, as
@@ -70,7 +70,7 @@ class Statement {
     return *this;
   }
 
-  bool step();   // true: a row is ready; false: done. Throws StoreError.
+  bool step();   // true: a row is ready; false: done. Throws DbError.
   void run();    // steps a statement that returns no row (an INSERT, UPDATE, DELETE)
   void reset();  // ready to bind and step again (a loop of INSERTs)
 
@@ -126,4 +126,4 @@ class Connection {
   std::unordered_map<std::string, Cached> cache_;
 };
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

@@ -4,14 +4,14 @@
 
 #include <fstream>
 
-#include "server/store/database.hpp"
-#include "server/store/schema.hpp"
-#include "tests/store/store_support.hpp"
+#include "server/db/database.hpp"
+#include "server/db/schema.hpp"
+#include "tests/db/db_support.hpp"
 
 using namespace sunroute;
-using store::Database;
-using store::StoreError;
-using store::StoreErrorKind;
+using db::Database;
+using db::DbError;
+using db::DbErrorKind;
 
 namespace {
 
@@ -20,25 +20,25 @@ std::int64_t tables(test::RawDb& raw, const std::string& name) {
                     "'");
 }
 
-StoreErrorKind open_error(const std::string& path, std::string* message = nullptr) {
+DbErrorKind open_error(const std::string& path, std::string* message = nullptr) {
   try {
     Database db(path);
-  } catch (const StoreError& error) {
+  } catch (const DbError& error) {
     if (message) *message = error.what();
     return error.kind();
   }
   FAIL("the database opened");
-  return StoreErrorKind::internal;
+  return DbErrorKind::internal;
 }
 
 }  // namespace
 
 TEST_CASE("the migration steps are numbered 1, 2, ... and the latest is the schema version") {
-  const auto steps = store::migrations();
+  const auto steps = db::migrations();
   REQUIRE(steps.size() >= 2);
   for (std::size_t i = 0; i < steps.size(); ++i)
     CHECK(steps[i].version == static_cast<int>(i) + 1);
-  CHECK(store::schema_version() == steps.back().version);
+  CHECK(db::schema_version() == steps.back().version);
 }
 
 TEST_CASE("a new file gets every step: user_version, application_id and every table") {
@@ -46,8 +46,8 @@ TEST_CASE("a new file gets every step: user_version, application_id and every ta
   const std::string path = dir.path("new.db");
   { Database db(path); }
   test::RawDb raw(path);
-  CHECK(raw.scalar("PRAGMA user_version") == store::schema_version());
-  CHECK(raw.scalar("PRAGMA application_id") == store::kApplicationId);
+  CHECK(raw.scalar("PRAGMA user_version") == db::schema_version());
+  CHECK(raw.scalar("PRAGMA application_id") == db::kApplicationId);
   for (const char* table : {"maps", "map_warnings", "stores", "landing_places", "place_closures",
                             "regions", "routes", "fleets", "fleet_inputs", "uavs", "missions",
                             "mission_events", "reservations", "weather_reports", "simulations"}) {
@@ -69,8 +69,8 @@ TEST_CASE("a database at version 1 is upgraded to the latest and keeps its data"
   test::TempDir dir;
   const std::string path = dir.path("v1.db");
   {
-    store::Connection c(path, store::Connection::Role::writer, 1000);
-    store::migrate(c, store::migrations().first(1));
+    db::Connection c(path, db::Connection::Role::writer, 1000);
+    db::migrate(c, db::migrations().first(1));
     CHECK(c.query_int("PRAGMA user_version") == 1);
     CHECK(c.query_int("SELECT count(*) FROM sqlite_schema WHERE name = 'missions'") == 0);
     c.exec(
@@ -91,7 +91,7 @@ TEST_CASE("a database at version 1 is upgraded to the latest and keeps its data"
   REQUIRE(route);
   CHECK(route->geojson == "{\"old\":true}");
   test::RawDb raw(path);
-  CHECK(raw.scalar("PRAGMA user_version") == store::schema_version());
+  CHECK(raw.scalar("PRAGMA user_version") == db::schema_version());
   CHECK(tables(raw, "missions") == 1);
   CHECK(tables(raw, "weather_reports") == 1);
 }
@@ -100,8 +100,8 @@ TEST_CASE("a database at version 2 gets the dispatch tables of version 3 and kee
   test::TempDir dir;
   const std::string path = dir.path("v2.db");
   {
-    store::Connection c(path, store::Connection::Role::writer, 1000);
-    store::migrate(c, store::migrations().first(2));
+    db::Connection c(path, db::Connection::Role::writer, 1000);
+    db::migrate(c, db::migrations().first(2));
     c.exec(
         "INSERT INTO maps (name, time_zone, created_utc_s, summary_json)"
         " VALUES ('old', 'UTC', 1700000000, '{}')");
@@ -127,7 +127,7 @@ TEST_CASE("opening an up-to-date database again changes nothing") {
   { Database db(path); }
   test::RawDb raw(path);
   CHECK(raw.text("SELECT group_concat(sql, ';') FROM sqlite_schema") == schema);
-  CHECK(raw.scalar("PRAGMA user_version") == store::schema_version());
+  CHECK(raw.scalar("PRAGMA user_version") == db::schema_version());
 }
 
 TEST_CASE("a database newer than this build is refused with a clear error, and left alone") {
@@ -139,7 +139,7 @@ TEST_CASE("a database newer than this build is refused with a clear error, and l
     raw.exec("PRAGMA user_version = 99");
   }
   std::string message;
-  CHECK(open_error(path, &message) == StoreErrorKind::incompatible);
+  CHECK(open_error(path, &message) == DbErrorKind::incompatible);
   CHECK(message.find("99") != std::string::npos);
   CHECK(message.find("newer") != std::string::npos);
   CHECK(message.find(path) != std::string::npos);
@@ -156,7 +156,7 @@ TEST_CASE("another program's SQLite file is refused, not migrated") {
       raw.exec("CREATE TABLE maps (anything TEXT)");
     }
     std::string message;
-    CHECK(open_error(path, &message) == StoreErrorKind::incompatible);
+    CHECK(open_error(path, &message) == DbErrorKind::incompatible);
     CHECK(message.find("not a sunroute database") != std::string::npos);
   }
   SECTION("another application_id") {
@@ -165,23 +165,23 @@ TEST_CASE("another program's SQLite file is refused, not migrated") {
       test::RawDb raw(path);
       raw.exec("PRAGMA application_id = 1196444487");  // GeoPackage's "GPKG"
     }
-    CHECK(open_error(path) == StoreErrorKind::incompatible);
+    CHECK(open_error(path) == DbErrorKind::incompatible);
   }
 }
 
 TEST_CASE("a failing migration step is rolled back whole, and the steps before it stay") {
   test::TempDir dir;
   const std::string path = dir.path("failing.db");
-  const store::Migration steps[] = {
-      store::migrations()[0],
+  const db::Migration steps[] = {
+      db::migrations()[0],
       {2, "a broken step", "CREATE TABLE half (x INTEGER); INSERT INTO nowhere VALUES (1);"},
   };
-  store::Connection c(path, store::Connection::Role::writer, 1000);
+  db::Connection c(path, db::Connection::Role::writer, 1000);
   try {
-    store::migrate(c, steps);
-    FAIL("no StoreError");
-  } catch (const StoreError& error) {
-    CHECK(error.kind() == StoreErrorKind::internal);  // "no such table": a bug in the step
+    db::migrate(c, steps);
+    FAIL("no DbError");
+  } catch (const DbError& error) {
+    CHECK(error.kind() == DbErrorKind::internal);  // "no such table": a bug in the step
     CHECK(std::string(error.what()).find("schema version 2 (a broken step)") != std::string::npos);
   }
   CHECK(c.query_int("PRAGMA user_version") == 1);

@@ -9,17 +9,17 @@
 #include "geo/frame.hpp"
 #include "geo/import.hpp"
 #include "geo/regions.hpp"
-#include "server/store/database.hpp"
-#include "server/store/schema.hpp"
-#include "tests/store/store_support.hpp"
+#include "server/db/database.hpp"
+#include "server/db/schema.hpp"
+#include "tests/db/db_support.hpp"
 
 using namespace sunroute;
-using store::Database;
-using store::FleetWrite;
-using store::MissionRecord;
-using store::StoreError;
-using store::StoreErrorKind;
-using store::WeatherRecord;
+using db::Database;
+using db::FleetWrite;
+using db::MissionRecord;
+using db::DbError;
+using db::DbErrorKind;
+using db::WeatherRecord;
 
 namespace {
 
@@ -152,7 +152,7 @@ TEST_CASE("update_place patches rho, capacity and closures, and bumps the map's 
   const auto other = db.insert_map(test::small_map(), "{}");
   CHECK(db.map_version(id) == 1);
 
-  store::PlacePatch rho;
+  db::PlacePatch rho;
   rho.rho = 0.25;
   REQUIRE(db.update_place(id, "P1", rho));
   CHECK(db.map_version(id) == 2);
@@ -164,7 +164,7 @@ TEST_CASE("update_place patches rho, capacity and closures, and bumps the map's 
   CHECK(stored->map.places[0].closed.size() == 2);             // unchanged
   CHECK(stored->map.places[1].rho == original.places[1].rho);  // other places unchanged
 
-  store::PlacePatch both;
+  db::PlacePatch both;
   both.capacity = 7;
   both.closed = std::vector<geo::ClosedInterval>{{100.5, 200.25}};
   REQUIRE(db.update_place(id, "ü-P3", both));
@@ -178,7 +178,7 @@ TEST_CASE("update_place patches rho, capacity and closures, and bumps the map's 
   CHECK(stored->map.places[2].closed[0].to_utc_s == 200.25);
   CHECK(stored->map.places[0].closed.size() == 2);  // another place's closures stay
 
-  store::PlacePatch reopen;
+  db::PlacePatch reopen;
   reopen.closed = std::vector<geo::ClosedInterval>{};  // an empty list: open all the time
   REQUIRE(db.update_place(id, "P1", reopen));
   stored = db.load_map(id);
@@ -186,7 +186,7 @@ TEST_CASE("update_place patches rho, capacity and closures, and bumps the map's 
   CHECK(stored->map.places[0].closed.empty());
   CHECK(stored->map.places[0].rho == 0.25);
 
-  store::PlacePatch nothing;  // an empty patch still counts as an update
+  db::PlacePatch nothing;  // an empty patch still counts as an update
   REQUIRE(db.update_place(id, "P2", nothing));
   CHECK(db.map_version(id) == 5);
 
@@ -199,10 +199,10 @@ TEST_CASE("update_place patches rho, capacity and closures, and bumps the map's 
     CHECK_FALSE(db.map_version(id + other + 1));
   }
 
-  SECTION("invalid values throw StoreError(invalid) and change nothing") {
+  SECTION("invalid values throw DbError(invalid) and change nothing") {
     const auto before = db.load_map(id);
     REQUIRE(before);
-    store::PlacePatch bad;
+    db::PlacePatch bad;
     for (int which = 0; which < 6; ++which) {
       bad = {};
       if (which == 0) bad.rho = 0.0;
@@ -217,9 +217,9 @@ TEST_CASE("update_place patches rho, capacity and closures, and bumps the map's 
       INFO("case " << which);
       try {
         db.update_place(id, "P1", bad);
-        FAIL("no StoreError");
-      } catch (const StoreError& error) {
-        CHECK(error.kind() == StoreErrorKind::invalid);
+        FAIL("no DbError");
+      } catch (const DbError& error) {
+        CHECK(error.kind() == DbErrorKind::invalid);
       }
     }
     const auto after = db.load_map(id);
@@ -236,7 +236,7 @@ TEST_CASE("routes round-trip with their map and map version, and list_routes lea
   const auto other = db.insert_map(test::small_map(), "{}");
   const std::string big(3 << 20, 'x');  // 3 MiB: larger than SQLite's pages by far
   const auto r1 = db.insert_route(map, R"({"from":"S1","to":"P2"})", big, R"({"arrival":1})");
-  store::PlacePatch patch;
+  db::PlacePatch patch;
   patch.capacity = 3;
   REQUIRE(db.update_place(map, "P1", patch));
   const auto r2 = db.insert_route(map, "{}", "{\"type\":\"FeatureCollection\"}", "{}");
@@ -266,9 +266,9 @@ TEST_CASE("routes round-trip with their map and map version, and list_routes lea
 
   try {
     db.insert_route(other + 1, "{}", "{}", "{}");
-    FAIL("no StoreError");
-  } catch (const StoreError& error) {
-    CHECK(error.kind() == StoreErrorKind::not_found);
+    FAIL("no DbError");
+  } catch (const DbError& error) {
+    CHECK(error.kind() == DbErrorKind::not_found);
   }
 }
 
@@ -345,7 +345,7 @@ TEST_CASE("reopening keeps every map, route and version, and ids are never given
     Database db(path);
     a = db.insert_map(test::tricky_map(), R"({"x":1})");
     b = db.insert_map(test::small_map(), "{}");
-    store::PlacePatch patch;
+    db::PlacePatch patch;
     patch.rho = 0.125;
     REQUIRE(db.update_place(a, "P2", patch));
     route = db.insert_route(a, "{\"r\":1}", "{\"g\":1}", "{\"t\":1}");
@@ -375,7 +375,7 @@ TEST_CASE("reopening keeps every map, route and version, and ids are never given
 TEST_CASE("every connection uses WAL, synchronous FULL, foreign keys and the busy timeout") {
   test::TempDir dir;
   const std::string path = dir.path("store.db");
-  store::DatabaseOptions options;
+  db::DatabaseOptions options;
   options.busy_timeout_ms = 1234;
   Database db(path, options);
   for (const auto& settings : {db.writer_settings(), db.reader_settings()}) {
@@ -390,7 +390,7 @@ TEST_CASE("every connection uses WAL, synchronous FULL, foreign keys and the bus
   // WAL is a property of the file: another connection sees it too.
   test::RawDb raw(path);
   CHECK(raw.text("PRAGMA journal_mode") == "wal");
-  CHECK(raw.scalar("PRAGMA application_id") == store::kApplicationId);
+  CHECK(raw.scalar("PRAGMA application_id") == db::kApplicationId);
 }
 
 TEST_CASE("paths that would give each connection a database of its own are refused") {
@@ -398,9 +398,9 @@ TEST_CASE("paths that would give each connection a database of its own are refus
     INFO(path);
     try {
       Database db(path);
-      FAIL("no StoreError");
-    } catch (const StoreError& error) {
-      CHECK(error.kind() == StoreErrorKind::invalid);
+      FAIL("no DbError");
+    } catch (const DbError& error) {
+      CHECK(error.kind() == DbErrorKind::invalid);
     }
   }
 }
@@ -414,9 +414,9 @@ TEST_CASE("a Database can be moved, and a missing directory is unavailable") {
   CHECK(second.path() == dir.path("store.db"));
   try {
     Database db(dir.path("no/such/dir/store.db"));
-    FAIL("no StoreError");
-  } catch (const StoreError& error) {
-    CHECK(error.kind() == StoreErrorKind::unavailable);
+    FAIL("no DbError");
+  } catch (const DbError& error) {
+    CHECK(error.kind() == DbErrorKind::unavailable);
     CHECK(std::string(error.what()).find("no/such/dir") != std::string::npos);
   }
 }
@@ -510,9 +510,9 @@ TEST_CASE("write_fleet commits a dispatcher call whole: log, missions, history, 
     stale.missions[0].mission_index = 1;
     try {
       db.write_fleet(stale);
-      FAIL("no StoreError");
-    } catch (const StoreError& error) {
-      CHECK(error.kind() == StoreErrorKind::conflict);
+      FAIL("no DbError");
+    } catch (const DbError& error) {
+      CHECK(error.kind() == DbErrorKind::conflict);
     }
     CHECK(db.fleet_inputs(map).size() == 1);
     CHECK(db.count_missions(map) == 1);
@@ -526,9 +526,9 @@ TEST_CASE("write_fleet commits a dispatcher call whole: log, missions, history, 
     again.reservations.clear();
     try {
       db.write_fleet(again);
-      FAIL("no StoreError");
-    } catch (const StoreError& error) {
-      CHECK(error.kind() == StoreErrorKind::conflict);
+      FAIL("no DbError");
+    } catch (const DbError& error) {
+      CHECK(error.kind() == DbErrorKind::conflict);
     }
     CHECK(db.fleet_inputs(map).size() == 1);
   }

@@ -1,20 +1,20 @@
-#include "server/store/sqlite.hpp"
+#include "server/db/sqlite.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 
-StoreErrorKind kind_of(int sqlite_code) {
+DbErrorKind kind_of(int sqlite_code) {
   switch (sqlite_code & 0xff) {  // the primary code; the extended one refines constraints
     case SQLITE_CONSTRAINT:
       return sqlite_code == SQLITE_CONSTRAINT_PRIMARYKEY || sqlite_code == SQLITE_CONSTRAINT_UNIQUE
-                 ? StoreErrorKind::conflict
-                 : StoreErrorKind::invalid;
+                 ? DbErrorKind::conflict
+                 : DbErrorKind::invalid;
     case SQLITE_TOOBIG:
     case SQLITE_MISMATCH:
     case SQLITE_RANGE:
-      return StoreErrorKind::invalid;
+      return DbErrorKind::invalid;
     case SQLITE_CORRUPT:
     case SQLITE_NOTADB:
-      return StoreErrorKind::corrupt;
+      return DbErrorKind::corrupt;
     case SQLITE_BUSY:
     case SQLITE_LOCKED:
     case SQLITE_NOMEM:
@@ -26,9 +26,9 @@ StoreErrorKind kind_of(int sqlite_code) {
     case SQLITE_PROTOCOL:
     case SQLITE_PERM:
     case SQLITE_NOLFS:
-      return StoreErrorKind::unavailable;
+      return DbErrorKind::unavailable;
     default:
-      return StoreErrorKind::internal;
+      return DbErrorKind::internal;
   }
 }
 
@@ -38,7 +38,7 @@ void throw_sqlite(int sqlite_code, sqlite3* db, std::string_view doing) {
   // errmsg describes the last failure on this connection; without one, the code's own text.
   message += db ? sqlite3_errmsg(db) : sqlite3_errstr(sqlite_code);
   message += " (SQLite code " + std::to_string(sqlite_code) + ")";
-  throw StoreError(kind_of(sqlite_code), message, sqlite_code);
+  throw DbError(kind_of(sqlite_code), message, sqlite_code);
 }
 
 // --- Statement
@@ -100,8 +100,8 @@ bool Statement::step() {
 
 void Statement::run() {
   if (step())
-    throw StoreError(
-        StoreErrorKind::internal,
+    throw DbError(
+        DbErrorKind::internal,
         std::string("a statement returned a row where none was expected: ") + sqlite3_sql(stmt_));
 }
 
@@ -152,7 +152,7 @@ Connection::Connection(const std::string& path, Role role, int busy_timeout_ms) 
     // WAL is a property of the file; it persists. Readers then never wait for the writer.
     const std::string mode = query_text("PRAGMA journal_mode = WAL");
     if (mode != "wal")
-      throw StoreError(StoreErrorKind::unavailable,
+      throw DbError(DbErrorKind::unavailable,
                        path + ": cannot use write-ahead logging (journal mode \"" + mode +
                            "\"); the file system must support shared memory");
   } else {
@@ -179,14 +179,14 @@ Statement Connection::prepare(const std::string& sql) {
     if (rc != SQLITE_OK || !raw) {
       cache_.erase(it);
       if (rc != SQLITE_OK) throw_sqlite(rc, db_.get(), "preparing SQL");
-      throw StoreError(StoreErrorKind::internal, "empty SQL statement");
+      throw DbError(DbErrorKind::internal, "empty SQL statement");
     }
     if (tail && std::string_view(tail).find_first_not_of(" \t\n;") != std::string_view::npos) {
       cache_.erase(it);
-      throw StoreError(StoreErrorKind::internal, "more than one SQL statement: " + sql);
+      throw DbError(DbErrorKind::internal, "more than one SQL statement: " + sql);
     }
   }
-  if (cached.in_use) throw StoreError(StoreErrorKind::internal, "statement already in use: " + sql);
+  if (cached.in_use) throw DbError(DbErrorKind::internal, "statement already in use: " + sql);
   cached.in_use = true;
   return Statement(cached.stmt.get(), &cached.in_use);
 }
@@ -205,4 +205,4 @@ void Connection::rollback_quietly() noexcept {
   if (in_transaction()) sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

@@ -1,4 +1,4 @@
-#include "tests/store/store_support.hpp"
+#include "tests/db/db_support.hpp"
 
 #include <bit>
 #include <cmath>

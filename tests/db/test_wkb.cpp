@@ -7,9 +7,9 @@
 #include <cmath>
 #include <limits>
 
-#include "server/store/store_error.hpp"
-#include "server/store/wkb.hpp"
-#include "tests/store/store_support.hpp"
+#include "server/db/db_error.hpp"
+#include "server/db/wkb.hpp"
+#include "tests/db/db_support.hpp"
 
 using namespace sunroute;
 
@@ -31,7 +31,7 @@ bool same(const std::vector<geo::Polygon>& a, const std::vector<geo::Polygon>& b
 }  // namespace
 
 TEST_CASE("WKB: GDAL reads what encode_wkb writes, and decode_wkb reads what GDAL writes") {
-  const auto wkb = store::encode_wkb(two_polygons());
+  const auto wkb = db::encode_wkb(two_polygons());
   OGRGeometry* geometry = nullptr;
   REQUIRE(OGRGeometryFactory::createFromWkb(wkb.data(), nullptr, &geometry, wkb.size()) ==
           OGRERR_NONE);
@@ -42,7 +42,7 @@ TEST_CASE("WKB: GDAL reads what encode_wkb writes, and decode_wkb reads what GDA
   std::vector<unsigned char> from_gdal(static_cast<std::size_t>(geometry->WkbSize()));
   REQUIRE(geometry->exportToWkb(wkbNDR, from_gdal.data(), wkbVariantIso) == OGRERR_NONE);
   CHECK(from_gdal == wkb);
-  CHECK(same(store::decode_wkb(from_gdal), two_polygons()));
+  CHECK(same(db::decode_wkb(from_gdal), two_polygons()));
   OGRGeometryFactory::destroyGeometry(geometry);
 }
 
@@ -59,7 +59,7 @@ TEST_CASE("WKB keeps every double bit for bit, -0.0, infinities and NaN payloads
     for (const double y : values)
       ring.push_back({x, y});
   const std::vector<geo::Polygon> polygons{geo::Polygon{{ring}}, geo::Polygon{}};
-  const auto decoded = store::decode_wkb(store::encode_wkb(polygons));
+  const auto decoded = db::decode_wkb(db::encode_wkb(polygons));
   REQUIRE(decoded.size() == 2);
   REQUIRE(decoded[0].rings.size() == 1);
   REQUIRE(decoded[0].rings[0].size() == ring.size());
@@ -68,17 +68,17 @@ TEST_CASE("WKB keeps every double bit for bit, -0.0, infinities and NaN payloads
     CHECK(test::bits(decoded[0].rings[0][i].lat) == test::bits(ring[i].lat));
   }
   CHECK(decoded[1].rings.empty());
-  CHECK(store::decode_wkb(store::encode_wkb({})).empty());
+  CHECK(db::decode_wkb(db::encode_wkb({})).empty());
 }
 
 TEST_CASE("WKB that is not exactly what encode_wkb writes is corrupt") {
-  const auto good = store::encode_wkb(two_polygons());
+  const auto good = db::encode_wkb(two_polygons());
   auto check_corrupt = [](std::vector<unsigned char> bytes) {
     try {
-      store::decode_wkb(bytes);
+      db::decode_wkb(bytes);
       FAIL("decoded");
-    } catch (const store::StoreError& error) {
-      CHECK(error.kind() == store::StoreErrorKind::corrupt);
+    } catch (const db::DbError& error) {
+      CHECK(error.kind() == db::DbErrorKind::corrupt);
     }
   };
   check_corrupt({});

@@ -1,12 +1,12 @@
-// The fleet's part of the store (issue 7): fleets with their input logs, UAVs, missions with
+// The fleet's part of the store: fleets with their input logs, UAVs, missions with
 // their history, reservations, weather reports and simulations. docs/STORE.md.
 #include <map>
 
-#include "server/store/database.hpp"
-#include "server/store/database_impl.hpp"
-#include "server/store/wkb.hpp"
+#include "server/db/database.hpp"
+#include "server/db/database_impl.hpp"
+#include "server/db/wkb.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 namespace {
 
 std::optional<std::string_view> null_if_empty(const std::string& text) {
@@ -77,7 +77,7 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
     {
       Statement exists = c.prepare("SELECT 1 FROM maps WHERE id = ?1");
       if (!exists.bind(1, map).step())
-        throw StoreError(StoreErrorKind::not_found, "no map " + std::to_string(map));
+        throw DbError(DbErrorKind::not_found, "no map " + std::to_string(map));
     }
     if (write.create_from_version) {
       c.prepare(
@@ -98,13 +98,13 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
           .bind_all(map, null_if_empty(write.snapshot_json), write.clock_utc_s, now)
           .run();
       if (c.changes() == 0)
-        throw StoreError(StoreErrorKind::not_found, "map " + std::to_string(map) + " has no fleet");
+        throw DbError(DbErrorKind::not_found, "map " + std::to_string(map) + " has no fleet");
     }
     {
       Statement count = c.prepare("SELECT count(*) FROM fleet_inputs WHERE map_id = ?1");
       count.bind(1, map).step();
       if (count.int64(0) != write.expected_inputs)
-        throw StoreError(StoreErrorKind::conflict,
+        throw DbError(DbErrorKind::conflict,
                          "the fleet of map " + std::to_string(map) +
                              " changed meanwhile (another writer on this database?)");
     }
@@ -131,12 +131,12 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
                       m.delivery_utc_s, m.return_utc_s, m.plan_json, now, m.mission_index)
             .run();
         if (c.changes() == 0)
-          throw StoreError(
-              StoreErrorKind::not_found,
+          throw DbError(
+              DbErrorKind::not_found,
               "no mission " + std::to_string(id) + " at that index in map " + std::to_string(map));
       } else {
         if (m.client_ref.empty())
-          throw StoreError(StoreErrorKind::invalid, "a mission needs a client_ref");
+          throw DbError(DbErrorKind::invalid, "a mission needs a client_ref");
         c.prepare(
              "INSERT INTO missions (map_id, mission_index, client_ref, dest_place_id, dest_lon,"
              " dest_lat, release_utc_s, weight, fixed_store_id, status, store_id, uav_id,"
@@ -160,7 +160,7 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
       Statement find =
           c.prepare("SELECT id FROM missions WHERE map_id = ?1 AND mission_index = ?2");
       if (!find.bind_all(map, index).step())
-        throw StoreError(StoreErrorKind::invalid,
+        throw DbError(DbErrorKind::invalid,
                          "no mission with index " + std::to_string(index) + " in the fleet");
       return id_of_index[index] = find.int64(0);
     };
@@ -380,7 +380,7 @@ void Database::update_simulation(const SimulationRecord& s) {
                   null_if_empty(s.error), s.started_utc_s, s.finished_utc_s)
         .run();
     if (c.changes() == 0)
-      throw StoreError(StoreErrorKind::not_found, "no simulation " + std::to_string(s.id));
+      throw DbError(DbErrorKind::not_found, "no simulation " + std::to_string(s.id));
   });
 }
 
@@ -411,4 +411,4 @@ std::vector<SimulationRecord> Database::unfinished_simulations() const {
   });
 }
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

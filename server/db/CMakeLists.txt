@@ -2,15 +2,15 @@
 # STRICT tables and sqlite3_changes64 need SQLite 3.37 (Debian 12 has 3.40).
 find_package(SQLite3 3.37 REQUIRED)
 
-add_library(sunroute_store STATIC
-  store_error.cpp
+add_library(sunroute_db STATIC
+  db_error.cpp
   sqlite.cpp
   wkb.cpp
   schema.cpp
   database.cpp
-  fleet_store.cpp
+  fleet_tables.cpp
 )
 # The store uses geo/geo_map.hpp only, a header without GDAL: the include path is enough, and
 # the store does not pull GDAL into what links it.
-target_include_directories(sunroute_store PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sunroute_store PUBLIC SQLite::SQLite3 PRIVATE sunroute_warnings)
+target_include_directories(sunroute_db PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sunroute_db PUBLIC SQLite::SQLite3 PRIVATE sunroute_warnings)

@@ -6,9 +6,9 @@
 #include <span>
 #include <string_view>
 
-#include "server/store/sqlite.hpp"
+#include "server/db/sqlite.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 
 struct Migration {
   int version;            // user_version after this step: 1, 2, ... in order
@@ -25,9 +25,9 @@ int schema_version();
 // PRAGMA application_id of a sunroute database ("SRDB"): tells our files from other SQLite files.
 inline constexpr std::int32_t kApplicationId = 0x53524442;
 
-// Brings `db` (the writer) up to the last of `steps`. Throws StoreError(incompatible) for a
-// database newer than `steps` or one that is not sunroute's, and the step's StoreError when a
+// Brings `db` (the writer) up to the last of `steps`. Throws DbError(incompatible) for a
+// database newer than `steps` or one that is not sunroute's, and the step's DbError when a
 // step fails (that step is rolled back; the ones before it stay).
 void migrate(Connection& db, std::span<const Migration> steps = migrations());
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

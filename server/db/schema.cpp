@@ -1,9 +1,9 @@
-#include "server/store/schema.hpp"
+#include "server/db/schema.hpp"
 
 #include <array>
 #include <string>
 
-namespace sunroute::store {
+namespace sunroute::db {
 namespace {
 
 // Conventions: STRICT tables (a value of the wrong type is an error, not converted); ids that
@@ -183,7 +183,7 @@ CREATE TABLE weather_reports (
 CREATE INDEX weather_by_map ON weather_reports (map_id, from_utc_s);
 )sql";
 
-// The fleet as the dispatcher (core/dispatch) persists it (issue 7). The v2 fleet tables had no
+// The fleet as the dispatcher (core/dispatch) persists it. The v2 fleet tables had no
 // writer (no code ever inserted into them), so they are replaced by tables that fit: a fleet per
 // map with its snapshot (the map in km on the fleet's clock, the settings) and the log of every
 // call made to its dispatcher, replayed in order at start-up; the missions with their plans and
@@ -341,12 +341,12 @@ int checked_version(Connection& db, int latest) {
     // A new database (no tables at all) becomes ours; anything else belongs to someone else.
     const bool empty = db.query_int("SELECT count(*) FROM sqlite_schema") == 0;
     if (application != 0 || version != 0 || !empty)
-      throw StoreError(StoreErrorKind::incompatible,
+      throw DbError(DbErrorKind::incompatible,
                        "not a sunroute database (application_id " + std::to_string(application) +
                            ", user_version " + std::to_string(version) + ")");
   }
   if (version > latest)
-    throw StoreError(StoreErrorKind::incompatible,
+    throw DbError(DbErrorKind::incompatible,
                      "the database has schema version " + std::to_string(version) +
                          ", newer than this build of sunroute (which knows versions up to " +
                          std::to_string(latest) + "): use a newer sunroute or another file");
@@ -373,15 +373,15 @@ void migrate(Connection& db, std::span<const Migration> steps) {
       const int current = checked_version(db, latest);
       if (current < step.version) {
         if (current != step.version - 1)
-          throw StoreError(StoreErrorKind::internal, "migration steps are not numbered 1, 2, ...");
+          throw DbError(DbErrorKind::internal, "migration steps are not numbered 1, 2, ...");
         db.exec(step.sql);
         // PRAGMA takes no bound parameters; the number is this library's constant.
         db.exec(("PRAGMA user_version = " + std::to_string(step.version)).c_str());
       }
       db.exec("COMMIT");
-    } catch (const StoreError& error) {
+    } catch (const DbError& error) {
       db.rollback_quietly();
-      throw StoreError(error.kind(),
+      throw DbError(error.kind(),
                        "migrating to schema version " + std::to_string(step.version) + " (" +
                            std::string(step.what) + "): " + error.what(),
                        error.sqlite_code());
@@ -392,4 +392,4 @@ void migrate(Connection& db, std::span<const Migration> steps) {
   }
 }
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

@@ -1,7 +1,7 @@
 #pragma once
 // Database's implementation (internal to the store): the writer with its group commit, the pool
 // of readers, and the helpers the methods share. database.cpp has the map and route methods,
-// fleet_store.cpp the fleet's (issue 7).
+// fleet_tables.cpp the fleet's.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,11 +16,11 @@
 #include <utility>
 #include <vector>
 
-#include "server/store/database.hpp"
-#include "server/store/schema.hpp"
-#include "server/store/sqlite.hpp"
+#include "server/db/database.hpp"
+#include "server/db/schema.hpp"
+#include "server/db/sqlite.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 
 inline std::int64_t now_utc_s() {
   using namespace std::chrono;
@@ -31,19 +31,19 @@ inline std::string checked_path(const std::string& path) {
   // Every connection must open the same file: ":memory:" and "" give each connection a private
   // database, and a file: URI can turn off locking or journaling.
   if (path.empty() || path == ":memory:" || path.starts_with("file:"))
-    throw StoreError(StoreErrorKind::invalid,
+    throw DbError(DbErrorKind::invalid,
                      "database path \"" + path +
                          "\": give a file name (not empty, \":memory:\" or a file: URI)");
   return path;
 }
 
-// Runs `open` and puts the file name in front of its StoreError's message.
+// Runs `open` and puts the file name in front of its DbError's message.
 template <class F>
 auto naming(const std::string& path, F&& open) {
   try {
     return open();
-  } catch (const StoreError& error) {
-    throw StoreError(error.kind(), path + ": " + error.what(), error.sqlite_code());
+  } catch (const DbError& error) {
+    throw DbError(error.kind(), path + ": " + error.what(), error.sqlite_code());
   }
 }
 
@@ -70,7 +70,7 @@ struct Database::Impl {
     // Closing the writer, the last connection, then checkpoints the WAL into the file.
     try {
       writer.exec("PRAGMA optimize");
-    } catch (const StoreError&) {
+    } catch (const DbError&) {
       // Closing goes on; there is nobody to tell.
     }
   }
@@ -88,7 +88,7 @@ struct Database::Impl {
       problems += line;
     }
     if (!problems.empty())
-      throw StoreError(StoreErrorKind::corrupt, "PRAGMA quick_check failed: " + problems);
+      throw DbError(DbErrorKind::corrupt, "PRAGMA quick_check failed: " + problems);
   }
 
   // Runs `body(writer)` in a BEGIN IMMEDIATE transaction and returns once that transaction has
@@ -226,4 +226,4 @@ struct Database::Impl {
   std::vector<std::unique_ptr<Connection>> idle_readers;  // guarded by pool_mutex
 };
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

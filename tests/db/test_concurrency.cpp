@@ -7,16 +7,16 @@
 #include <set>
 #include <thread>
 
-#include "server/store/database.hpp"
-#include "tests/store/store_support.hpp"
+#include "server/db/database.hpp"
+#include "tests/db/db_support.hpp"
 
 using namespace sunroute;
-using store::Database;
-using store::StoreError;
+using db::Database;
+using db::DbError;
 
 TEST_CASE("readers and writers on several threads: no errors, and every read is a snapshot") {
   test::TempDir dir;
-  store::DatabaseOptions options;
+  db::DatabaseOptions options;
   options.max_idle_readers = 2;  // fewer than the readers: connections are opened and closed too
   Database db(dir.path("store.db"), options);
   const auto main_map = db.insert_map(test::small_map(50, "main"), "{}");
@@ -34,7 +34,7 @@ TEST_CASE("readers and writers on several threads: no errors, and every read is 
   std::thread updater([&] {
     try {
       for (int k = 1; k <= 120; ++k) {
-        store::PlacePatch patch;
+        db::PlacePatch patch;
         patch.capacity = k;
         patch.closed = std::vector<geo::ClosedInterval>();
         for (int i = 0; i < k; ++i)
@@ -131,7 +131,7 @@ TEST_CASE("concurrent writes share commits, and a failing one undoes only itself
       const std::int64_t target = w % 3 == 0 ? map_id + 1000 : map_id;
       try {
         ids[w] = db.insert_route(target, "{\"w\":" + std::to_string(w) + "}", "{}", "{}");
-      } catch (const StoreError& error) {
+      } catch (const DbError& error) {
         failures[w] = error.what();
       }
     });

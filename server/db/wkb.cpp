@@ -1,12 +1,12 @@
-#include "server/store/wkb.hpp"
+#include "server/db/wkb.hpp"
 
 #include <bit>
 #include <cstdint>
 #include <string>
 
-#include "server/store/store_error.hpp"
+#include "server/db/db_error.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 namespace {
 
 constexpr unsigned char kLittleEndian = 1;  // WKB's byte order flag (NDR)
@@ -65,7 +65,7 @@ class Reader {
     if (bytes_.size() - at_ < n) fail("truncated");
   }
   [[noreturn]] void fail(const std::string& why) const {
-    throw StoreError(StoreErrorKind::corrupt,
+    throw DbError(DbErrorKind::corrupt,
                      "region geometry: invalid WKB at byte " + std::to_string(at_) + ": " + why);
   }
 
@@ -112,4 +112,4 @@ std::vector<geo::Polygon> decode_wkb(std::span<const unsigned char> wkb) {
   return polygons;
 }
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

@@ -6,7 +6,7 @@
 // Thread-safe: any thread may call any method at any time. Writes go through one connection,
 // one at a time (BEGIN IMMEDIATE); reads run on connections of their own, concurrently with each
 // other and with the writer, each on one consistent snapshot. A write either commits entirely
-// before it returns or throws StoreError and changes nothing.
+// before it returns or throws DbError and changes nothing.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -15,13 +15,13 @@
 #include <vector>
 
 #include "geo/geo_map.hpp"
-#include "server/store/store_error.hpp"
+#include "server/db/db_error.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 
 struct DatabaseOptions {
   int busy_timeout_ms = 5000;        // how long a write waits for another process's lock before
-                                     // failing with StoreError(unavailable)
+                                     // failing with DbError(unavailable)
   std::size_t max_idle_readers = 4;  // reader connections kept open between reads
   std::int64_t max_size_bytes = 0;   // 0: no limit; else a write that would grow the file past
                                      // it fails as on a full disk (SQLITE_FULL, unavailable)
@@ -65,7 +65,7 @@ struct PlacePatch {
   std::optional<std::vector<geo::ClosedInterval>> closed;  // replaces the whole list
 };
 
-// ---- Fleet dispatch (issue 7). Missions, events and reservations name the dispatcher's own
+// ---- Fleet dispatch. Missions, events and reservations name the dispatcher's own
 // indices (mission_index, uav_index); the store turns them into its ids. docs/STORE.md. ----
 
 struct FleetInfo {
@@ -197,7 +197,7 @@ struct ConnectionSettings {
 class Database {
  public:
   // Opens `path` (created if missing), checks it (PRAGMA quick_check) and brings its schema up
-  // to date. Throws StoreError: corrupt for a damaged file, incompatible for another program's
+  // to date. Throws DbError: corrupt for a damaged file, incompatible for another program's
   // database or a newer schema, unavailable when it cannot be opened, invalid for ":memory:" or
   // a URI (each connection would see a database of its own, or lose WAL's guarantees).
   explicit Database(const std::string& path, const DatabaseOptions& options = {});
@@ -206,8 +206,8 @@ class Database {
   Database& operator=(Database&&) noexcept;  // a moved-from Database may only be destroyed
 
   // Maps. Invalid values (rho outside (0, 1], NaN, a closure that does not end after it starts,
-  // a store_id that names no store) throw StoreError(invalid), a repeated place or store id
-  // StoreError(conflict); nothing is stored then.
+  // a store_id that names no store) throw DbError(invalid), a repeated place or store id
+  // DbError(conflict); nothing is stored then.
   std::int64_t insert_map(const geo::GeoMap& map, const std::string& summary_json);
   std::vector<MapInfo> list_maps() const;  // by id
   std::optional<MapInfo> map_info(std::int64_t id) const;
@@ -219,13 +219,13 @@ class Database {
   // changed) when the map or the place does not exist.
   bool update_place(std::int64_t map_id, const std::string& place_id, const PlacePatch& patch);
 
-  // Routes. insert_route throws StoreError(not_found) for an unknown map.
+  // Routes. insert_route throws DbError(not_found) for an unknown map.
   std::int64_t insert_route(std::int64_t map_id, const std::string& request_json,
                             const std::string& geojson, const std::string& totals_json);
   std::optional<StoredRoute> load_route(std::int64_t id) const;
   std::vector<RouteInfo> list_routes(std::int64_t map_id) const;  // by id; empty if no map
 
-  // Fleets. write_fleet throws StoreError(not_found) for an unknown map, conflict when the
+  // Fleets. write_fleet throws DbError(not_found) for an unknown map, conflict when the
   // fleet's log is not `expected_inputs` long (another writer got there first) or a
   // client_ref repeats, invalid for a value out of range; nothing is stored then.
   FleetWritten write_fleet(const FleetWrite& write);
@@ -267,4 +267,4 @@ class Database {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db

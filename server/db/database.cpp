@@ -1,4 +1,4 @@
-#include "server/store/database.hpp"
+#include "server/db/database.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -12,12 +12,12 @@
 #include <unordered_map>
 #include <utility>
 
-#include "server/store/database_impl.hpp"
-#include "server/store/schema.hpp"
-#include "server/store/sqlite.hpp"
-#include "server/store/wkb.hpp"
+#include "server/db/database_impl.hpp"
+#include "server/db/schema.hpp"
+#include "server/db/sqlite.hpp"
+#include "server/db/wkb.hpp"
 
-namespace sunroute::store {
+namespace sunroute::db {
 namespace {
 
 // GeoMap's "" (not partitioned) is SQL NULL, so that the foreign key to stores applies only to a
@@ -207,7 +207,7 @@ std::optional<StoredMap> Database::load_map(std::int64_t id) const {
     while (closures.step()) {
       const auto at = place_index.find(closures.text(0));
       if (at == place_index.end())  // the foreign key makes this impossible in a sound file
-        throw StoreError(StoreErrorKind::corrupt, "a closure of an unknown place");
+        throw DbError(DbErrorKind::corrupt, "a closure of an unknown place");
       map.places[at->second].closed.push_back({closures.real(1), closures.real(2)});
     }
 
@@ -268,7 +268,7 @@ std::int64_t Database::insert_route(std::int64_t map_id, const std::string& requ
     {
       Statement row = c.prepare("SELECT version FROM maps WHERE id = ?1");
       if (!row.bind(1, map_id).step())
-        throw StoreError(StoreErrorKind::not_found, "no map " + std::to_string(map_id));
+        throw DbError(DbErrorKind::not_found, "no map " + std::to_string(map_id));
       version = row.int64(0);
     }
     c.prepare(
@@ -323,4 +323,4 @@ ConnectionSettings Database::reader_settings() const {
   return impl_->read([](Connection& c) { return settings_of(c); });
 }
 
-}  // namespace sunroute::store
+}  // namespace sunroute::db
