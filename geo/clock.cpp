@@ -27,7 +27,7 @@ const date::time_zone* zone(const std::string& time_zone) {
     return date::locate_zone(time_zone);
   } catch (const std::exception&) {
     throw GeoError(
-        GeoErrorKind::invalid_option, {},
+        ErrorCode::invalid_argument, {},
         "unknown time zone \"" + time_zone + "\" (an IANA name such as America/Phoenix)");
   }
 }
@@ -76,7 +76,7 @@ UtcSeconds parse_iso8601(std::string_view text_view, const std::string& time_zon
       return seconds(date::zoned_time<Millis>(tz, local, date::choose::earliest).get_sys_time());
     }
   }
-  throw GeoError(GeoErrorKind::invalid_option, {},
+  throw GeoError(ErrorCode::invalid_argument, {},
                  "\"" + std::string(text_view) +
                      "\" is not an ISO 8601 time (expected e.g. 2026-06-21T09:30:00-07:00)");
 }

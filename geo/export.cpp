@@ -135,7 +135,7 @@ class MemoryDirectory {
 
 [[noreturn]] void fail(const std::string& what, const detail::ErrorCapture& capture) {
   const std::string why = capture.last_error();
-  throw GeoError(GeoErrorKind::write_failed, {}, what + (why.empty() ? "" : ": " + why));
+  throw GeoError(ErrorCode::io_error, {}, what + (why.empty() ? "" : ": " + why));
 }
 
 void write_layer(GDALDataset& dataset, const FeatureLayer& layer, ExportFormat format,
@@ -208,7 +208,7 @@ std::string_view file_extension(ExportFormat format) {
 std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat format) {
   if (format == ExportFormat::geojson) {
     if (layers.size() != 1)
-      throw GeoError(GeoErrorKind::write_failed, {}, "a GeoJSON file holds exactly one layer");
+      throw GeoError(ErrorCode::io_error, {}, "a GeoJSON file holds exactly one layer");
     return write_geojson(layers.front());
   }
   detail::ensure_gdal();
@@ -324,7 +324,7 @@ FeatureLayer read_geojson(std::string_view text, const std::string& name) {
   GDALDatasetUniquePtr dataset(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY,
                                                  drivers, nullptr, nullptr));
   if (!dataset || dataset->GetLayerCount() != 1)
-    throw GeoError(GeoErrorKind::invalid_data, {},
+    throw GeoError(ErrorCode::invalid_data, {},
                    "not a GeoJSON FeatureCollection: " + capture.last_error());
   OGRLayer& source = *dataset->GetLayer(0);
   FeatureLayer layer;

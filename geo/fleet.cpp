@@ -43,9 +43,9 @@ std::string format_degrees(double value) {
   return text;
 }
 
-[[noreturn]] void fail(GeoErrorKind kind, const std::string& where, const std::string& field,
+[[noreturn]] void fail(ErrorCode code, const std::string& where, const std::string& field,
                        const std::string& message) {
-  throw GeoError(kind, Location{where, "", -1, field}, message);
+  throw GeoError(code, Location{where, "", -1, field}, message);
 }
 
 // GEOS's verdict on a ring in the local frame: "" when it is a valid polygon.
@@ -204,28 +204,28 @@ dispatch::Mission to_mission(FleetGeoMap& map, const MissionSpec& spec) {
   if (!spec.to.empty()) {
     const auto place = map.place(spec.to);
     if (!place)
-      fail(GeoErrorKind::not_found, spec.where, "to", "no landing place \"" + spec.to + "\"");
+      fail(ErrorCode::unknown_place, spec.where, "to", "no landing place \"" + spec.to + "\"");
     if (map.is_store[*place])
-      fail(GeoErrorKind::invalid_data, spec.where, "to",
+      fail(ErrorCode::invalid_data, spec.where, "to",
            "\"" + spec.to + "\" is a store, not a landing place to deliver to");
     mission.destination = *place;
   } else if (spec.point) {
     mission.destination = add_point(map, *spec.point);
   } else {
-    fail(GeoErrorKind::invalid_data, spec.where, "to", "a mission needs a destination");
+    fail(ErrorCode::invalid_data, spec.where, "to", "a mission needs a destination");
   }
   mission.release_min = map.to_core(spec.release);
   if (mission.release_min < 0)
-    fail(GeoErrorKind::invalid_data, spec.where, "release",
+    fail(ErrorCode::invalid_data, spec.where, "release",
          "the release " + format_iso8601_utc(spec.release) + " is before the fleet's first day (" +
              format_iso8601_utc(map.clock.origin) + ", 06:00 local time)");
   if (!(spec.weight > 0) || !std::isfinite(spec.weight))
-    fail(GeoErrorKind::invalid_data, spec.where, "weight", "the weight must be a number > 0");
+    fail(ErrorCode::invalid_data, spec.where, "weight", "the weight must be a number > 0");
   mission.weight = spec.weight;
   if (!spec.store.empty()) {
     const auto store = map.store(spec.store);
     if (!store)
-      fail(GeoErrorKind::not_found, spec.where, "store", "no store \"" + spec.store + "\"");
+      fail(ErrorCode::unknown_place, spec.where, "store", "no store \"" + spec.store + "\"");
     mission.store = *store;
   }
   return mission;
@@ -234,19 +234,19 @@ dispatch::Mission to_mission(FleetGeoMap& map, const MissionSpec& spec) {
 std::vector<dispatch::WeatherReport> to_weather_reports(const FleetGeoMap& map,
                                                         const WeatherArea& area) {
   if (area.polygons.empty())
-    fail(GeoErrorKind::invalid_data, area.where, "geometry", "a weather report needs an area");
+    fail(ErrorCode::invalid_data, area.where, "geometry", "a weather report needs an area");
   if (!(area.to > area.from))
-    fail(GeoErrorKind::invalid_data, area.where, "to", "the window must end after it starts");
+    fail(ErrorCode::invalid_data, area.where, "to", "the window must end after it starts");
   const UtcSeconds arrival = area.arrival.value_or(area.from);
   if (arrival > area.to)
-    fail(GeoErrorKind::invalid_data, area.where, "arrival",
+    fail(ErrorCode::invalid_data, area.where, "arrival",
          "a report cannot arrive after its window ends");
   const LocalFrame& frame = frame_of(map);
   std::vector<dispatch::WeatherReport> out;
   for (std::size_t k = 0; k < area.polygons.size(); ++k) {
     const Polygon& polygon = area.polygons[k];
     if (polygon.rings.empty() || polygon.rings.front().size() < 4)
-      fail(GeoErrorKind::invalid_data, area.where, "geometry",
+      fail(ErrorCode::invalid_data, area.where, "geometry",
            "a polygon's ring needs at least four positions (the first repeated last)");
     const Ring& ring = polygon.rings.front();
     dispatch::WeatherReport report;
@@ -259,19 +259,19 @@ std::vector<dispatch::WeatherReport> to_weather_reports(const FleetGeoMap& map,
       const LonLat at = ring[i];
       if (std::abs(at.lon - map.frame_centre.lon) > 3 ||
           std::abs(at.lat - map.frame_centre.lat) > 3)
-        fail(GeoErrorKind::invalid_data, area.where, "geometry",
+        fail(ErrorCode::invalid_data, area.where, "geometry",
              "the area is more than 3 degrees from the map (is it [lon, lat]?)");
       const XyKm xy = frame.to_local(at);
       report.ring.emplace_back(xy.x_km, xy.y_km);
     }
     const LonLat first = ring.front(), last = ring.back();
     if (first.lon != last.lon || first.lat != last.lat)
-      fail(GeoErrorKind::invalid_data, area.where, "geometry",
+      fail(ErrorCode::invalid_data, area.where, "geometry",
            "a polygon's ring must end where it starts (RFC 7946)");
     // The ring without its closing position, as given (projection keeps its topology).
     const std::string reason = invalid_reason({ring.begin(), ring.end() - 1});
     if (!reason.empty())
-      fail(GeoErrorKind::invalid_data, area.where, "geometry",
+      fail(ErrorCode::invalid_data, area.where, "geometry",
            "the area is not a valid polygon: " + reason);
     out.push_back(std::move(report));
   }

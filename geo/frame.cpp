@@ -54,10 +54,10 @@ LocalFrame::LocalFrame(int epsg, LonLat centroid)
   const detail::ErrorCapture capture;  // PROJ's "crs not found" becomes the GeoError below
   OGRSpatialReference projected;
   if (projected.importFromEPSG(epsg) != OGRERR_NONE)
-    throw GeoError(GeoErrorKind::invalid_option, {},
+    throw GeoError(ErrorCode::invalid_argument, {},
                    "EPSG:" + std::to_string(epsg) + " is unknown");
   if (!projected.IsProjected() || std::abs(projected.GetLinearUnits() - 1.0) > 1e-12)
-    throw GeoError(GeoErrorKind::invalid_option, {},
+    throw GeoError(ErrorCode::invalid_argument, {},
                    "EPSG:" + std::to_string(epsg) + " is not a projected CRS in metres");
   crs_name_ = projected.GetName() ? projected.GetName() : "";
   transforms_->forward = detail::make_transform(detail::wgs84(), projected);
@@ -126,7 +126,7 @@ const LocalFrame& LocalFrame::cached_for_map(const GeoMap& map, int epsg) {
 XyKm LocalFrame::to_local(LonLat position) const {
   double x = position.lon, y = position.lat;
   if (!transforms_->forward->Transform(1, &x, &y))
-    throw GeoError(GeoErrorKind::invalid_data, {},
+    throw GeoError(ErrorCode::invalid_data, {},
                    "position (" + std::to_string(position.lon) + ", " +
                        std::to_string(position.lat) + ") cannot be projected to " + crs_name_);
   return {x / 1000.0 * scale_, y / 1000.0 * scale_};
@@ -135,7 +135,7 @@ XyKm LocalFrame::to_local(LonLat position) const {
 LonLat LocalFrame::to_lon_lat(XyKm position) const {
   double x = position.x_km / scale_ * 1000.0, y = position.y_km / scale_ * 1000.0;
   if (!transforms_->inverse->Transform(1, &x, &y))
-    throw GeoError(GeoErrorKind::invalid_data, {}, "a local position cannot be unprojected");
+    throw GeoError(ErrorCode::invalid_data, {}, "a local position cannot be unprojected");
   return {x, y};
 }
 

@@ -86,7 +86,7 @@ TransformPtr make_transform(const OGRSpatialReference& from, const OGRSpatialRef
   target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   TransformPtr transform(OGRCreateCoordinateTransformation(&source, &target));
   if (!transform)
-    throw GeoError(GeoErrorKind::invalid_data, {},
+    throw GeoError(ErrorCode::invalid_data, {},
                    "no coordinate transformation from " +
                        std::string(source.GetName() ? source.GetName() : "?") + " to " +
                        std::string(target.GetName() ? target.GetName() : "?"));

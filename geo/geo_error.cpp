@@ -15,9 +15,9 @@ std::string describe(const Location& where) {
   return text;
 }
 
-GeoError::GeoError(GeoErrorKind kind, const Location& where, const std::string& message)
-    : std::runtime_error(describe(where).empty() ? message : describe(where) + ": " + message),
-      kind_(kind),
+GeoError::GeoError(ErrorCode code, const Location& where, const std::string& message)
+    : Error(code, describe(where).empty() ? message : describe(where) + ": " + message,
+            describe(where)),
       where_(where) {}
 
 }  // namespace sunroute::geo

@@ -1,20 +1,12 @@
 #pragma once
-// Errors of the GIS layer. Each names where the problem is (file, layer, feature, field) so that
-// a user can find it in QGIS; the server maps the kind onto its one table of error codes.
-#include <stdexcept>
+// Errors of the GIS layer, with codes from the one table (core/error.hpp). Each names where the
+// problem is (file, layer, feature, field) so that a user can find it in QGIS: the Error's
+// pointer is that place in words, and where() keeps its parts.
 #include <string>
 
-namespace sunroute::geo {
+#include "core/error.hpp"
 
-enum class GeoErrorKind {
-  unreadable,      // the file cannot be opened or is not one of the accepted vector formats
-  invalid_data,    // a feature or field is wrong (geometry, range, type, CRS)
-  duplicate_id,    // two features of one kind share an id
-  not_found,       // an id or layer that the request names does not exist
-  invalid_option,  // a mapping, CRS or time zone option is wrong
-  write_failed,    // an export could not be written
-  too_big,         // over a bound on work or memory (file size, features, polygon vertices)
-};
+namespace sunroute::geo {
 
 // Where in a dataset an error is. Empty parts are left out of the message.
 struct Location {
@@ -24,18 +16,19 @@ struct Location {
   std::string field;
 };
 
-class GeoError : public std::runtime_error {
+// "file.gpkg, layer stores, feature 12, field rho" (the parts that are set).
+std::string describe(const Location& where);
+
+class GeoError : public Error {
  public:
-  GeoError(GeoErrorKind kind, const Location& where, const std::string& message);
-  GeoErrorKind kind() const { return kind_; }
+  // Codes used here: io_error (unreadable, or an export that cannot be written), invalid_data,
+  // duplicate_id, unknown_place (an id or layer the request names), invalid_argument (a
+  // mapping, CRS or time zone option), too_big (file size, features, polygon vertices).
+  GeoError(ErrorCode code, const Location& where, const std::string& message);
   const Location& where() const { return where_; }
 
  private:
-  GeoErrorKind kind_;
   Location where_;
 };
-
-// "file.gpkg, layer stores, feature 12, field rho: " (the parts that are set).
-std::string describe(const Location& where);
 
 }  // namespace sunroute::geo

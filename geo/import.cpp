@@ -69,11 +69,11 @@ void check_local_path(const std::string& path, const Location& where) {
   const std::string name = lower(path);
   if (name.rfind("/vsi", 0) == 0 || name.find("://") != std::string::npos ||
       name.find(":/") != std::string::npos)
-    throw GeoError(GeoErrorKind::unreadable, where,
+    throw GeoError(ErrorCode::io_error, where,
                    "only local files can be imported (no /vsi paths or URLs)");
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error))
-    throw GeoError(GeoErrorKind::unreadable, where, "no such file");
+    throw GeoError(ErrorCode::io_error, where, "no such file");
 }
 
 class LayerReader {
@@ -84,7 +84,7 @@ class LayerReader {
     try {
       to_wgs84_ = detail::make_transform(source, detail::wgs84());
     } catch (const GeoError& error) {
-      throw GeoError(GeoErrorKind::invalid_data, where, error.what());
+      throw GeoError(ErrorCode::invalid_data, where, error.what());
     }
   }
 
@@ -160,11 +160,11 @@ class LayerReader {
       const char* end = raw.data() + raw.size();
       auto [stop, error] = std::from_chars(raw.data(), end, value);
       if (error != std::errc() || stop != end)
-        throw GeoError(GeoErrorKind::invalid_data, at(feature, key),
+        throw GeoError(ErrorCode::invalid_data, at(feature, key),
                        "\"" + raw + "\" is not a number");
     }
     if (!std::isfinite(value))
-      throw GeoError(GeoErrorKind::invalid_data, at(feature, key), "is not a finite number");
+      throw GeoError(ErrorCode::invalid_data, at(feature, key), "is not a finite number");
     return value;
   }
 
@@ -173,7 +173,7 @@ class LayerReader {
     const auto value = number(feature, key);
     if (!value) return std::nullopt;
     if (*value != std::floor(*value) || *value < lowest || *value > highest)
-      throw GeoError(GeoErrorKind::invalid_data, at(feature, key),
+      throw GeoError(ErrorCode::invalid_data, at(feature, key),
                      "must be a whole number from " + std::to_string(lowest) + " to " +
                          std::to_string(highest) + ", not " + std::to_string(*value));
     return static_cast<int>(*value);
@@ -182,7 +182,7 @@ class LayerReader {
   std::string id(const OGRFeature& feature) const {
     if (auto value = text(feature, "id")) return *value;
     if (id_is_fid() || field("id") < 0) return std::to_string(feature.GetFID());
-    throw GeoError(GeoErrorKind::invalid_data, at(feature, "id"), "has no id");
+    throw GeoError(ErrorCode::invalid_data, at(feature, "id"), "has no id");
   }
 
   // A point feature's position in WGS84, checked.
@@ -197,11 +197,11 @@ class LayerReader {
         char* end = nullptr;
         const double value = std::strtod(raw.c_str(), &end);
         if (raw.empty() || *end != '\0' || !std::isfinite(value))
-          throw GeoError(GeoErrorKind::invalid_data, at(feature, key),
+          throw GeoError(ErrorCode::invalid_data, at(feature, key),
                          raw.empty() ? std::string("is empty or not a number (a coordinate)")
                                      : "\"" + raw + "\" is not a finite coordinate");
       }
-      throw GeoError(GeoErrorKind::invalid_data, at(feature),
+      throw GeoError(ErrorCode::invalid_data, at(feature),
                      std::string("has no geometry (a ") + what + " needs a Point)");
     }
     const auto type = wkbFlatten(geometry->getGeometryType());
@@ -211,14 +211,14 @@ class LayerReader {
     else if (type == wkbMultiPoint && geometry->toMultiPoint()->getNumGeometries() == 1)
       point = geometry->toMultiPoint()->getGeometryRef(0);
     if (!point)
-      throw GeoError(GeoErrorKind::invalid_data, at(feature),
+      throw GeoError(ErrorCode::invalid_data, at(feature),
                      std::string("is a ") + geometry->getGeometryName() + " where a " + what +
                          " needs a Point");
     double x = point->getX(), y = point->getY();
     if (!std::isfinite(x) || !std::isfinite(y))
-      throw GeoError(GeoErrorKind::invalid_data, at(feature), "has a NaN or infinite coordinate");
+      throw GeoError(ErrorCode::invalid_data, at(feature), "has a NaN or infinite coordinate");
     if (!to_wgs84_->Transform(1, &x, &y))
-      throw GeoError(GeoErrorKind::invalid_data, at(feature),
+      throw GeoError(ErrorCode::invalid_data, at(feature),
                      "has coordinates outside what its CRS can express");
     check_lon_lat(feature, x, y);
     return {x, y};
@@ -229,22 +229,22 @@ class LayerReader {
                                 std::vector<std::string>& warnings) const {
     const OGRGeometry* geometry = feature.GetGeometryRef();
     if (!geometry || geometry->IsEmpty())
-      throw GeoError(GeoErrorKind::invalid_data, at(feature),
+      throw GeoError(ErrorCode::invalid_data, at(feature),
                      "has no geometry (a region needs a Polygon)");
     const auto type = wkbFlatten(geometry->getGeometryType());
     if (type != wkbPolygon && type != wkbMultiPolygon)
-      throw GeoError(GeoErrorKind::invalid_data, at(feature),
+      throw GeoError(ErrorCode::invalid_data, at(feature),
                      std::string("is a ") + geometry->getGeometryName() +
                          " where a region needs a Polygon or MultiPolygon");
     // GEOS's validity check is quadratic in the worst case: bound the vertices first.
     const std::size_t points = count_points(*geometry);
     if (points > max_polygon_points_)
-      throw GeoError(GeoErrorKind::too_big, at(feature),
+      throw GeoError(ErrorCode::too_big, at(feature),
                      "has " + std::to_string(points) + " vertices; a region may have at most " +
                          std::to_string(max_polygon_points_));
     std::unique_ptr<OGRGeometry> copy(geometry->clone());
     if (copy->transform(to_wgs84_.get()) != OGRERR_NONE)
-      throw GeoError(GeoErrorKind::invalid_data, at(feature),
+      throw GeoError(ErrorCode::invalid_data, at(feature),
                      "has coordinates outside what its CRS can express");
     OGREnvelope envelope;
     copy->getEnvelope(&envelope);
@@ -255,11 +255,11 @@ class LayerReader {
       const auto notes = capture.warnings();
       const std::string why = notes.empty() ? "" : " (" + notes.back() + ")";
       if (!repair)
-        throw GeoError(GeoErrorKind::invalid_data, at(feature), "is an invalid polygon" + why);
+        throw GeoError(ErrorCode::invalid_data, at(feature), "is an invalid polygon" + why);
       std::unique_ptr<OGRGeometry> valid(copy->MakeValid());
       std::vector<Polygon> repaired = valid ? detail::polygons_of(*valid) : std::vector<Polygon>{};
       if (repaired.empty())
-        throw GeoError(GeoErrorKind::invalid_data, at(feature),
+        throw GeoError(ErrorCode::invalid_data, at(feature),
                        "is an invalid polygon that MakeValid could not repair" + why);
       warnings.push_back(describe(at(feature)) + ": invalid polygon" + why +
                          " repaired with MakeValid");
@@ -271,9 +271,9 @@ class LayerReader {
  private:
   void check_lon_lat(const OGRFeature& feature, double lon, double lat) const {
     if (!std::isfinite(lon) || !std::isfinite(lat))
-      throw GeoError(GeoErrorKind::invalid_data, at(feature), "has a NaN or infinite coordinate");
+      throw GeoError(ErrorCode::invalid_data, at(feature), "has a NaN or infinite coordinate");
     if (lon < -180 || lon > 180 || lat < -90 || lat > 90)
-      throw GeoError(GeoErrorKind::invalid_data, at(feature),
+      throw GeoError(ErrorCode::invalid_data, at(feature),
                      "has a position outside the world (longitude " + std::to_string(lon) +
                          ", latitude " + std::to_string(lat) + "); is the CRS right?");
   }
@@ -330,12 +330,12 @@ struct Importer {
     std::error_code error;
     const auto bytes = std::filesystem::file_size(path, error);
     if (!error && bytes > options.max_file_bytes)
-      throw GeoError(GeoErrorKind::too_big, where,
+      throw GeoError(ErrorCode::too_big, where,
                      "is " + std::to_string(bytes) + " bytes; at most " +
                          std::to_string(options.max_file_bytes) + " are read");
     const auto format = format_for(path);
     if (!format)
-      throw GeoError(GeoErrorKind::unreadable, where,
+      throw GeoError(ErrorCode::io_error, where,
                      "unsupported file type (GeoJSON, Shapefile, zipped Shapefile, GeoPackage, "
                      "CSV or KML)");
     std::string open_path = path;
@@ -367,17 +367,17 @@ struct Importer {
     if (!dataset) {
       const std::string why = capture.last_error();
       throw GeoError(
-          GeoErrorKind::unreadable, where,
+          ErrorCode::io_error, where,
           std::string("cannot be read as ") + format->driver + (why.empty() ? "" : ": " + why));
     }
     // A file that names a remote resource (a GeoJSON "crs" link, say) was not fetched: it is
     // refused rather than read without what it asked for.
     if (capture.last_error().find("network access is off") != std::string::npos)
       throw GeoError(
-          GeoErrorKind::invalid_data, where,
+          ErrorCode::invalid_data, where,
           "refers to a remote resource, and network access is off: " + capture.last_error());
     if (dataset->GetLayerCount() == 0)
-      throw GeoError(GeoErrorKind::invalid_data, where, "holds no vector layer");
+      throw GeoError(ErrorCode::invalid_data, where, "holds no vector layer");
     for (OGRLayer* layer : dataset->GetLayers())
       read_layer(*layer, *format, where, *dataset);
   }
@@ -396,19 +396,19 @@ struct Importer {
       if (srs.SetFromUserInput(options.source_crs.c_str(),
                                OGRSpatialReference::SET_FROM_USER_INPUT_LIMITATIONS_get()) !=
           OGRERR_NONE)
-        throw GeoError(GeoErrorKind::invalid_option, {},
+        throw GeoError(ErrorCode::invalid_argument, {},
                        "--source-crs \"" + options.source_crs + "\" is not a CRS");
       return srs;
     }
     if (format.wgs84_by_definition) return detail::wgs84();
-    throw GeoError(GeoErrorKind::invalid_data, where,
+    throw GeoError(ErrorCode::invalid_data, where,
                    "has no CRS (a Shapefile needs its .prj file, a GeoPackage layer an SRS); "
                    "give the CRS with --source-crs");
   }
 
   void count_feature(const Location& where) {
     if (++features > options.max_features)
-      throw GeoError(GeoErrorKind::too_big, where,
+      throw GeoError(ErrorCode::too_big, where,
                      "more than " + std::to_string(options.max_features) + " features");
   }
 
@@ -418,7 +418,7 @@ struct Importer {
     where.layer = layer.GetName();
     const auto role = role_of(layer, options.mapping);
     if (!role)
-      throw GeoError(GeoErrorKind::invalid_data, where,
+      throw GeoError(ErrorCode::invalid_data, where,
                      "cannot tell whether it holds landing places, stores or regions; say so "
                      "with --mapping layer:" +
                          where.layer + "=places|stores|regions|ignore");
@@ -436,7 +436,7 @@ struct Importer {
       const auto mapped = options.mapping.fields.find(key);
       if (mapped != options.mapping.fields.end() && reader.field(key) < 0 &&
           !(std::string(key) == "id" && reader.id_is_fid()) && *role == LayerRole::places)
-        throw GeoError(GeoErrorKind::invalid_option, where,
+        throw GeoError(ErrorCode::invalid_argument, where,
                        "the mapping names field \"" + mapped->second + "\" for " + key +
                            ", which this layer does not have");
     }
@@ -450,7 +450,7 @@ struct Importer {
       if (*role == LayerRole::regions) read_region(reader, *feature);
     }
     if (!capture.last_error().empty())
-      throw GeoError(GeoErrorKind::invalid_data, where, "reading failed: " + capture.last_error());
+      throw GeoError(ErrorCode::invalid_data, where, "reading failed: " + capture.last_error());
     result.layers.push_back(summary);
   }
 
@@ -458,11 +458,11 @@ struct Importer {
     auto value = reader.number(feature, "rho");
     if (!value) value = fallback;
     if (!value)
-      throw GeoError(GeoErrorKind::invalid_data, reader.at(feature, "rho"),
+      throw GeoError(ErrorCode::invalid_data, reader.at(feature, "rho"),
                      "has no charging efficiency (rho); give one, or a default with "
                      "--default-rho");
     if (!(*value > 0 && *value <= 1))
-      throw GeoError(GeoErrorKind::invalid_data, reader.at(feature, "rho"),
+      throw GeoError(ErrorCode::invalid_data, reader.at(feature, "rho"),
                      "rho must be in (0, 1], not " + std::to_string(*value));
     return *value;
   }
@@ -478,7 +478,7 @@ struct Importer {
     const auto from = reader.time_text(feature, "closed_from");
     const auto to = reader.time_text(feature, "closed_to");
     if (from.has_value() != to.has_value())
-      throw GeoError(GeoErrorKind::invalid_data,
+      throw GeoError(ErrorCode::invalid_data,
                      reader.at(feature, from ? "closed_to" : "closed_from"),
                      "a closure needs both closed_from and closed_to");
     PendingPlace pending{std::move(place), reader.at(feature, "id"), {}};
@@ -504,7 +504,7 @@ struct Importer {
     Region region;
     const auto store = reader.text(feature, "store_id");
     if (!store)
-      throw GeoError(GeoErrorKind::invalid_data, reader.at(feature, "store_id"),
+      throw GeoError(ErrorCode::invalid_data, reader.at(feature, "store_id"),
                      "a region needs the id of its store");
     region.store_id = *store;
     region.polygons = reader.polygons(feature, options.repair_polygons, result.map.warnings);
@@ -516,7 +516,7 @@ struct Importer {
     std::set<std::string> ids;
     auto unique = [&ids](const std::string& id, const Location& where) {
       if (!ids.insert(id).second)
-        throw GeoError(GeoErrorKind::duplicate_id, where, "duplicate id \"" + id + "\"");
+        throw GeoError(ErrorCode::duplicate_id, where, "duplicate id \"" + id + "\"");
     };
     for (auto& [store, where] : pending_stores)
       unique(store.id, where);
@@ -527,13 +527,13 @@ struct Importer {
       store_ids.insert(store.id);
     for (auto& [region, where] : pending_regions)
       if (!store_ids.count(region.store_id))
-        throw GeoError(GeoErrorKind::invalid_data, where,
+        throw GeoError(ErrorCode::invalid_data, where,
                        "names store \"" + region.store_id + "\", which no stores layer has");
     for (auto& pending : pending_places) {
       Location field = pending.where;
       field.field = "store_id";
       if (!pending.place.store_id.empty() && !store_ids.count(pending.place.store_id))
-        throw GeoError(GeoErrorKind::invalid_data, field,
+        throw GeoError(ErrorCode::invalid_data, field,
                        "names store \"" + pending.place.store_id + "\", which no stores layer has");
     }
 
@@ -545,7 +545,7 @@ struct Importer {
       map.time_zone = *data_time_zones.begin();
       check_time_zone(map.time_zone);
     } else if (data_time_zones.size() > 1) {
-      throw GeoError(GeoErrorKind::invalid_data, {},
+      throw GeoError(ErrorCode::invalid_data, {},
                      "the stores name " + std::to_string(data_time_zones.size()) +
                          " different time zones; give one with --time-zone");
     } else {
@@ -556,7 +556,7 @@ struct Importer {
       for (const auto& [from, to] : closures) {
         ClosedInterval closed{time_at(from, map.time_zone), time_at(to, map.time_zone)};
         if (!(closed.to_utc_s > closed.from_utc_s))
-          throw GeoError(GeoErrorKind::invalid_data, to.second,
+          throw GeoError(ErrorCode::invalid_data, to.second,
                          "the closure must end after it starts");
         place.closed.push_back(closed);
       }
@@ -567,14 +567,14 @@ struct Importer {
     for (auto& [region, where] : pending_regions)
       map.regions.push_back(std::move(region));
     if (map.places.empty() && map.stores.empty())
-      throw GeoError(GeoErrorKind::invalid_data, {}, "no landing places or stores in the files");
+      throw GeoError(ErrorCode::invalid_data, {}, "no landing places or stores in the files");
   }
 
   static UtcSeconds time_at(const std::pair<std::string, Location>& text, const std::string& zone) {
     try {
       return parse_iso8601(text.first, zone);
     } catch (const GeoError& error) {
-      throw GeoError(GeoErrorKind::invalid_data, text.second, error.what());
+      throw GeoError(ErrorCode::invalid_data, text.second, error.what());
     }
   }
 
@@ -615,7 +615,7 @@ FieldMapping parse_field_mapping(std::string_view text) {
     if (pair.empty()) continue;
     const auto equals = pair.find('=');
     if (equals == std::string::npos || equals == 0 || equals + 1 == pair.size())
-      throw GeoError(GeoErrorKind::invalid_option, {}, "mapping \"" + pair + "\" is not KEY=VALUE");
+      throw GeoError(ErrorCode::invalid_argument, {}, "mapping \"" + pair + "\" is not KEY=VALUE");
     const std::string key = pair.substr(0, equals), value = pair.substr(equals + 1);
     if (key.rfind("layer:", 0) == 0) {
       static const std::map<std::string, LayerRole> roles{{"places", LayerRole::places},
@@ -624,7 +624,7 @@ FieldMapping parse_field_mapping(std::string_view text) {
                                                           {"ignore", LayerRole::ignore}};
       const auto role = roles.find(value);
       if (role == roles.end())
-        throw GeoError(GeoErrorKind::invalid_option, {},
+        throw GeoError(ErrorCode::invalid_argument, {},
                        "mapping \"" + pair + "\": a layer holds places, stores, regions or ignore");
       mapping.layers[key.substr(6)] = role->second;
     } else if (default_names().count(key)) {
@@ -633,7 +633,7 @@ FieldMapping parse_field_mapping(std::string_view text) {
       std::string known;
       for (const auto& [name, unused] : default_names())
         known += (known.empty() ? "" : ", ") + name;
-      throw GeoError(GeoErrorKind::invalid_option, {},
+      throw GeoError(ErrorCode::invalid_argument, {},
                      "mapping \"" + pair + "\": unknown key \"" + key + "\" (keys: " + known +
                          ", layer:NAME)");
     }
@@ -644,7 +644,7 @@ FieldMapping parse_field_mapping(std::string_view text) {
 ImportResult import_map(const std::vector<std::string>& paths, const ImportOptions& options,
                         const std::vector<std::string>& names) {
   detail::ensure_gdal();
-  if (paths.empty()) throw GeoError(GeoErrorKind::invalid_option, {}, "no files to import");
+  if (paths.empty()) throw GeoError(ErrorCode::invalid_argument, {}, "no files to import");
   Importer importer{options, {}, 0, {}, {}, {}, {}};
   for (std::size_t i = 0; i < paths.size(); ++i)
     importer.read_file(paths[i], i < names.size() ? names[i] : paths[i]);

@@ -46,20 +46,20 @@ double kind_factor(const std::string& name) {
 
 std::vector<MissionSpec> generate_missions(const GeoMap& map, const MissionGenerator& spec) {
   if (map.places.empty() || map.stores.empty())
-    throw GeoError(GeoErrorKind::invalid_data, {},
+    throw GeoError(ErrorCode::invalid_data, {},
                    "missions need a map with landing places and stores");
   if (!(spec.open_hour >= 0 && spec.open_hour < spec.close_hour && spec.close_hour <= 24))
-    throw GeoError(GeoErrorKind::invalid_option, {}, "opening hours must lie within 0..24");
+    throw GeoError(ErrorCode::invalid_argument, {}, "opening hours must lie within 0..24");
   if (!(spec.point_share >= 0 && spec.point_share <= 1) ||
       !(spec.express_share >= 0 && spec.express_share <= 1))
-    throw GeoError(GeoErrorKind::invalid_option, {}, "shares are fractions in [0, 1]");
+    throw GeoError(ErrorCode::invalid_argument, {}, "shares are fractions in [0, 1]");
   // The date must be YYYY-MM-DD, a day the time zone has.
   const bool date_shape = spec.date.size() == 10 && spec.date[4] == '-' && spec.date[7] == '-';
   try {
-    if (!date_shape) throw GeoError(GeoErrorKind::invalid_option, {}, "");
+    if (!date_shape) throw GeoError(ErrorCode::invalid_argument, {}, "");
     parse_iso8601(spec.date + "T00:00:00", map.time_zone);
   } catch (const GeoError&) {
-    throw GeoError(GeoErrorKind::invalid_option, {},
+    throw GeoError(ErrorCode::invalid_argument, {},
                    "\"" + spec.date + "\" is not a date YYYY-MM-DD");
   }
 

@@ -22,10 +22,10 @@ namespace {
 const AlgorithmInfo& algorithm_for(const RouteRequest& request, bool dynamic) {
   const AlgorithmInfo* algorithm = find_algorithm(request.algorithm);
   if (!algorithm)
-    throw GeoError(GeoErrorKind::invalid_option, {},
+    throw GeoError(ErrorCode::invalid_argument, {},
                    "unknown algorithm \"" + request.algorithm + "\"");
   if (dynamic ? !algorithm->dynamic_charging : !algorithm->static_charging)
-    throw GeoError(GeoErrorKind::invalid_option, {},
+    throw GeoError(ErrorCode::invalid_argument, {},
                    "algorithm \"" + request.algorithm + "\" does not support " +
                        (dynamic ? "time-dependent" : "static") + " charging");
   return *algorithm;
@@ -106,11 +106,11 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
     const auto source = route.problem.index_of(request.from);
     const auto target = route.problem.index_of(request.to);
     if (!source)
-      throw GeoError(GeoErrorKind::not_found, {}, "no store or place \"" + request.from + "\"");
+      throw GeoError(ErrorCode::unknown_place, {}, "no store or place \"" + request.from + "\"");
     if (!target)
-      throw GeoError(GeoErrorKind::not_found, {}, "no landing place \"" + request.to + "\"");
+      throw GeoError(ErrorCode::unknown_place, {}, "no landing place \"" + request.to + "\"");
     if (*source == *target)
-      throw GeoError(GeoErrorKind::invalid_option, {}, "the route starts where it ends");
+      throw GeoError(ErrorCode::invalid_argument, {}, "the route starts where it ends");
     instance.source = *source;
     instance.target = *target;
     instance.start_min = route.clock.start_min;
@@ -125,7 +125,7 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
         SolarSite{centre.lat, centre.lon, route.clock.origin / 60.0, route.clock.utc_offset_min};
     auto charging = make_charging_model(instance);
     if (!charging)
-      throw GeoError(GeoErrorKind::invalid_option, {},
+      throw GeoError(ErrorCode::invalid_argument, {},
                      "unknown charging model \"" + request.charging_model + "\"");
     const AlgorithmInfo& algorithm = algorithm_for(request, !charging->is_static());
     const Graph graph(instance);

@@ -8,7 +8,6 @@ add_subdirectory(http)
 
 # JSON reading and writing of the core's model (the "io" edge).
 add_library(sunroute_io STATIC
-  io/errors.cpp
   io/instance_json.cpp
   io/route_export.cpp
   io/solve.cpp

@@ -25,8 +25,8 @@ json valid_instance() {
 std::pair<std::string, std::string> error_of(const json& document) {
   try {
     io::read_solve_request(document);
-  } catch (const io::InputError& error) {
-    return {std::string(io::info(error.code()).name), error.pointer()};
+  } catch (const Error& error) {
+    return {std::string(error.info().name), error.pointer()};
   }
   return {"no error", ""};
 }
@@ -34,13 +34,13 @@ std::pair<std::string, std::string> error_of(const json& document) {
 std::pair<std::string, std::string> error_of_text(const std::string& text) {
   try {
     io::read_solve_request(io::parse_json(text));
-  } catch (const io::InputError& error) {
-    return {std::string(io::info(error.code()).name), error.pointer()};
+  } catch (const Error& error) {
+    return {std::string(error.info().name), error.pointer()};
   }
   return {"no error", ""};
 }
 
-using Error = std::pair<std::string, std::string>;
+using Failure = std::pair<std::string, std::string>;
 
 }  // namespace
 
@@ -86,126 +86,126 @@ TEST_CASE("a path and params are read and checked", "[json]") {
   document["params"]["certify"] = false;
   CHECK_FALSE(io::read_solve_request(document).instance.budget.certify);
   document["params"]["certify"] = 1;
-  CHECK(error_of(document) == Error{"wrong_type", "/params/certify"});
+  CHECK(error_of(document) == Failure{"wrong_type", "/params/certify"});
   document["params"].erase("certify");
 
   document["path"] = {"L1", "D"};
-  CHECK(error_of(document) == Error{"invalid_value", "/path/0"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/path/0"});
   document["path"] = {"S", "X", "D"};
-  CHECK(error_of(document) == Error{"unknown_place", "/path/1"});
+  CHECK(error_of(document) == Failure{"unknown_place", "/path/1"});
   document["path"] = {"S", "L1"};
-  CHECK(error_of(document) == Error{"invalid_value", "/path/1"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/path/1"});
   document["path"] = {"S", "L1", "D"};
   document["params"]["max_expansions"] = 0;
-  CHECK(error_of(document) == Error{"invalid_value", "/params/max_expansions"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/params/max_expansions"});
   document["params"]["max_expansions"] = 2.5;
-  CHECK(error_of(document) == Error{"invalid_value", "/params/max_expansions"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/params/max_expansions"});
 }
 
 TEST_CASE("text that is not JSON is rejected as invalid_json", "[json][errors]") {
-  CHECK(error_of_text("{\"source\": ") == Error{"invalid_json", ""});
-  CHECK(error_of_text("not json") == Error{"invalid_json", ""});
-  CHECK(error_of_text("") == Error{"invalid_json", ""});
+  CHECK(error_of_text("{\"source\": ") == Failure{"invalid_json", ""});
+  CHECK(error_of_text("not json") == Failure{"invalid_json", ""});
+  CHECK(error_of_text("") == Failure{"invalid_json", ""});
   // JSON has no NaN or infinity; literals and overflowing numbers are syntax errors.
-  CHECK(error_of_text(R"({"start_min": NaN})") == Error{"invalid_json", ""});
-  CHECK(error_of_text(R"({"start_min": Infinity})") == Error{"invalid_json", ""});
+  CHECK(error_of_text(R"({"start_min": NaN})") == Failure{"invalid_json", ""});
+  CHECK(error_of_text(R"({"start_min": Infinity})") == Failure{"invalid_json", ""});
   std::string overflow = valid_instance().dump();
   overflow.replace(overflow.find("234.99"), 6, "1e400");
-  CHECK(error_of_text(overflow) == Error{"invalid_json", ""});
+  CHECK(error_of_text(overflow) == Failure{"invalid_json", ""});
 }
 
 TEST_CASE("each bad field gives its code and pointer", "[json][errors]") {
   json document = valid_instance();
   SECTION("missing fields") {
     document.erase("source");
-    CHECK(error_of(document) == Error{"missing_field", "/source"});
+    CHECK(error_of(document) == Failure{"missing_field", "/source"});
   }
   SECTION("missing node field") {
     document["nodes"][1].erase("rho");
-    CHECK(error_of(document) == Error{"missing_field", "/nodes/1/rho"});
+    CHECK(error_of(document) == Failure{"missing_field", "/nodes/1/rho"});
   }
   SECTION("wrong types") {
     document["nodes"][2]["x_km"] = "2.0";
-    CHECK(error_of(document) == Error{"wrong_type", "/nodes/2/x_km"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/nodes/2/x_km"});
   }
   SECTION("the document is not an object") {
-    CHECK(error_of(json::array()) == Error{"wrong_type", ""});
+    CHECK(error_of(json::array()) == Failure{"wrong_type", ""});
   }
   SECTION("nodes is not an array") {
     document["nodes"] = json::object();
-    CHECK(error_of(document) == Error{"wrong_type", "/nodes"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/nodes"});
   }
   SECTION("monotone is not a boolean") {
     document["monotone"] = 1;
-    CHECK(error_of(document) == Error{"wrong_type", "/monotone"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/monotone"});
   }
   SECTION("unknown fields are caught, not ignored") {
     document["nodes"][0]["rh0"] = 0.5;
-    CHECK(error_of(document) == Error{"unknown_field", "/nodes/0/rh0"});
+    CHECK(error_of(document) == Failure{"unknown_field", "/nodes/0/rh0"});
     document["nodes"][0].erase("rh0");
     document["uav"]["speed"] = 1;
-    CHECK(error_of(document) == Error{"unknown_field", "/uav/speed"});
+    CHECK(error_of(document) == Failure{"unknown_field", "/uav/speed"});
   }
   SECTION("unknown source or target") {
     document["source"] = "nowhere";
-    CHECK(error_of(document) == Error{"unknown_place", "/source"});
+    CHECK(error_of(document) == Failure{"unknown_place", "/source"});
     document["source"] = "S";
     document["target"] = "nowhere";
-    CHECK(error_of(document) == Error{"unknown_place", "/target"});
+    CHECK(error_of(document) == Failure{"unknown_place", "/target"});
   }
   SECTION("source equals target") {
     document["target"] = "S";
-    CHECK(error_of(document) == Error{"invalid_value", "/target"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/target"});
   }
   SECTION("duplicate ids point at the second one") {
     document["nodes"][2]["id"] = "L1";
-    CHECK(error_of(document) == Error{"duplicate_id", "/nodes/2/id"});
+    CHECK(error_of(document) == Failure{"duplicate_id", "/nodes/2/id"});
   }
   SECTION("rho <= 0 or > 1") {
     document["nodes"][1]["rho"] = 0;
-    CHECK(error_of(document) == Error{"invalid_value", "/nodes/1/rho"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/nodes/1/rho"});
     document["nodes"][1]["rho"] = -0.2;
-    CHECK(error_of(document) == Error{"invalid_value", "/nodes/1/rho"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/nodes/1/rho"});
     document["nodes"][1]["rho"] = 1.01;
-    CHECK(error_of(document) == Error{"invalid_value", "/nodes/1/rho"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/nodes/1/rho"});
     document["nodes"][1]["rho"] = 1.0;
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
   }
   SECTION("non-positive range, flight time or charge time") {
     document["uav"]["max_range_km"] = 0;
-    CHECK(error_of(document) == Error{"invalid_value", "/uav/max_range_km"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/uav/max_range_km"});
     document["uav"]["max_range_km"] = -1.5;
-    CHECK(error_of(document) == Error{"invalid_value", "/uav/max_range_km"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/uav/max_range_km"});
     document["uav"]["max_range_km"] = 1.5;
     document["uav"]["max_flight_min"] = 0;
-    CHECK(error_of(document) == Error{"invalid_value", "/uav/max_flight_min"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/uav/max_flight_min"});
     document["uav"]["max_flight_min"] = 25;
     document["uav"]["full_charge_min"] = -3;
-    CHECK(error_of(document) == Error{"invalid_value", "/uav/full_charge_min"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/uav/full_charge_min"});
   }
   SECTION("reserve outside [0, 1)") {
     document["uav"]["reserve"] = 1;
-    CHECK(error_of(document) == Error{"invalid_value", "/uav/reserve"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/uav/reserve"});
     document["uav"]["reserve"] = -0.1;
-    CHECK(error_of(document) == Error{"invalid_value", "/uav/reserve"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/uav/reserve"});
   }
   SECTION("unknown algorithm and charging mode") {
     document["algorithm"] = "astar";
-    CHECK(error_of(document) == Error{"unknown_algorithm", "/algorithm"});
+    CHECK(error_of(document) == Failure{"unknown_algorithm", "/algorithm"});
     document["algorithm"] = "exact";
     document["charging"] = "nuclear";
-    CHECK(error_of(document) == Error{"invalid_value", "/charging"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/charging"});
   }
   SECTION("empty nodes and empty ids") {
     document["nodes"][0]["id"] = "";
-    CHECK(error_of(document) == Error{"invalid_value", "/nodes/0/id"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/nodes/0/id"});
     document["nodes"] = json::array();
-    CHECK(error_of(document) == Error{"invalid_value", "/nodes"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/nodes"});
   }
 }
 
 TEST_CASE("the error object has code, message and pointer", "[json][errors]") {
-  const io::InputError error(io::ErrorCode::duplicate_id, "/nodes/2/id", "duplicate id \"L1\"");
+  const Error error(ErrorCode::duplicate_id, "duplicate id \"L1\"", "/nodes/2/id");
   const auto object = io::write_error(error);
   CHECK(object.at("code") == "duplicate_id");
   CHECK(object.at("message") == "duplicate id \"L1\"");
@@ -226,33 +226,33 @@ TEST_CASE("dynamic charging fields are read and checked", "[json][dynamic]") {
   CHECK(instance.heuristic.nop_max == 5);
 
   document["charging_model"] = "kaplanis";
-  CHECK(error_of(document) == Error{"no error", ""});
+  CHECK(error_of(document) == Failure{"no error", ""});
   document["charging_model"] = "sunny";
-  CHECK(error_of(document) == Error{"invalid_value", "/charging_model"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/charging_model"});
   document["charging_model"] = "static";  // a static model under dynamic charging
-  CHECK(error_of(document) == Error{"invalid_value", "/charging_model"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/charging_model"});
   document.erase("charging_model");
   document["charging"] = "solar";
-  CHECK(error_of(document) == Error{"invalid_value", "/charging"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/charging"});
   document["charging"] = "dynamic";
   document["algorithm"] = "goa";  // a static-only algorithm
-  CHECK(error_of(document) == Error{"invalid_value", "/algorithm"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/algorithm"});
   document["algorithm"] = "heuristic";
-  CHECK(error_of(document) == Error{"no error", ""});
+  CHECK(error_of(document) == Failure{"no error", ""});
   document["charging"] = "static";  // and a dynamic-only one under static charging
-  CHECK(error_of(document) == Error{"invalid_value", "/algorithm"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/algorithm"});
   document["charging"] = "dynamic";
   document["time_step_min"] = 0;
-  CHECK(error_of(document) == Error{"invalid_value", "/time_step_min"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/time_step_min"});
   document["time_step_min"] = 0.1;
   document["params"]["gamma1"] = 1.5;
-  CHECK(error_of(document) == Error{"invalid_value", "/params/gamma1"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/params/gamma1"});
   document["params"]["gamma1"] = 0.5;
   document["params"]["nop_max"] = 0;
-  CHECK(error_of(document) == Error{"invalid_value", "/params/nop_max"});
+  CHECK(error_of(document) == Failure{"invalid_value", "/params/nop_max"});
   document["params"]["nop_max"] = 3;
   document["night_flight"] = "yes";
-  CHECK(error_of(document) == Error{"wrong_type", "/night_flight"});
+  CHECK(error_of(document) == Failure{"wrong_type", "/night_flight"});
 }
 
 TEST_CASE("a dynamic exact result carries its lower bound and gap", "[json][dynamic]") {
@@ -291,65 +291,65 @@ TEST_CASE("a site is read and checked for the solar-position model", "[json][sol
 
   SECTION("the model needs a site") {
     document.erase("site");
-    CHECK(error_of(document) == Error{"missing_field", "/site"});
+    CHECK(error_of(document) == Failure{"missing_field", "/site"});
   }
   SECTION("other models accept a site and ignore it") {
     document["charging_model"] = "kaplanis";
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
   }
   SECTION("every field is required, a number, and known") {
     document["site"].erase("utc_offset_min");
-    CHECK(error_of(document) == Error{"missing_field", "/site/utc_offset_min"});
+    CHECK(error_of(document) == Failure{"missing_field", "/site/utc_offset_min"});
     document["site"]["utc_offset_min"] = "-07:00";
-    CHECK(error_of(document) == Error{"wrong_type", "/site/utc_offset_min"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/site/utc_offset_min"});
     document["site"]["utc_offset_min"] = -420;
     document["site"]["elevation_m"] = 331;
-    CHECK(error_of(document) == Error{"unknown_field", "/site/elevation_m"});
+    CHECK(error_of(document) == Failure{"unknown_field", "/site/elevation_m"});
     document["site"] = json::array({33.4484, -112.074});
-    CHECK(error_of(document) == Error{"wrong_type", "/site"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/site"});
   }
   SECTION("latitude in [-90, 90] and longitude in [-180, 180], ends included") {
     document["site"]["latitude_deg"] = 90.01;
-    CHECK(error_of(document) == Error{"invalid_value", "/site/latitude_deg"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/latitude_deg"});
     document["site"]["latitude_deg"] = -90.5;
-    CHECK(error_of(document) == Error{"invalid_value", "/site/latitude_deg"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/latitude_deg"});
     document["site"]["latitude_deg"] = -90;
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
     document["site"]["longitude_deg"] = 180.5;
-    CHECK(error_of(document) == Error{"invalid_value", "/site/longitude_deg"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/longitude_deg"});
     document["site"]["longitude_deg"] = -181;
-    CHECK(error_of(document) == Error{"invalid_value", "/site/longitude_deg"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/longitude_deg"});
     document["site"]["longitude_deg"] = 180;
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
   }
   SECTION("the UTC offset within 18 hours") {
     document["site"]["utc_offset_min"] = 1081;
     document["site"]["origin_utc_min"] = 29700780 - 1081 - 420;  // still 06:00 local
-    CHECK(error_of(document) == Error{"invalid_value", "/site/utc_offset_min"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/utc_offset_min"});
     document["site"]["utc_offset_min"] = 1080;  // +18:00 (no zone uses it, but it is in range)
     document["site"]["origin_utc_min"] = 29700780 - 1080 - 420;
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
   }
   SECTION("the origin is 06:00 local time, in 1900-2099") {
     document["site"]["origin_utc_min"] = 29700780 + 60;  // 07:00 MST
-    CHECK(error_of(document) == Error{"invalid_value", "/site/origin_utc_min"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/origin_utc_min"});
     document["site"]["origin_utc_min"] = 29700780 - 420;  // 06:00 UTC, with the MST offset
-    CHECK(error_of(document) == Error{"invalid_value", "/site/origin_utc_min"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/origin_utc_min"});
     document["site"]["origin_utc_min"] = 68374080 + 780;  // 2100-01-01 06:00 MST
-    CHECK(error_of(document) == Error{"invalid_value", "/site/origin_utc_min"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/origin_utc_min"});
     document["site"]["origin_utc_min"] = -36816480 + 780;  // 1900-01-01 06:00 MST
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
   }
   SECTION("a bad site is rejected under any model") {
     document["charging"] = "static";
     document.erase("charging_model");
     document["site"]["latitude_deg"] = 123;
-    CHECK(error_of(document) == Error{"invalid_value", "/site/latitude_deg"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/site/latitude_deg"});
   }
   SECTION("JSON's numbers are finite, so NaN cannot get in") {
     std::string text = document.dump();
     text.replace(text.find("33.4484"), 7, "NaN");
-    CHECK(error_of_text(text) == Error{"invalid_json", ""});
+    CHECK(error_of_text(text) == Failure{"invalid_json", ""});
   }
 }
 
@@ -413,66 +413,66 @@ TEST_CASE("each bad fleet-dispatch field gives its code and pointer",
   document["charge_factors"] =
       json::parse(R"([{"place": "D", "from_min": 10, "to_min": 20, "factor": 0.5}])");
   document["algorithm"] = "cta";
-  REQUIRE(error_of(document) == Error{"no error", ""});
+  REQUIRE(error_of(document) == Failure{"no error", ""});
   SECTION("start_energy in [reserve, 1]") {
     document["start_energy"] = -0.01;
-    CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/start_energy"});
     document["start_energy"] = 1.2;
-    CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/start_energy"});
     document["start_energy"] = "full";
-    CHECK(error_of(document) == Error{"wrong_type", "/start_energy"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/start_energy"});
     document["start_energy"] = 0.09;
     document["uav"]["reserve"] = 0.1;  // must not be below the reserve
-    CHECK(error_of(document) == Error{"invalid_value", "/start_energy"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/start_energy"});
     document["start_energy"] = 0.1;  // on the reserve: it charges at the source first
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
   }
   SECTION("blocks") {
     document["blocks"][0]["place"] = "Nowhere";
-    CHECK(error_of(document) == Error{"unknown_place", "/blocks/0/place"});
+    CHECK(error_of(document) == Failure{"unknown_place", "/blocks/0/place"});
     document["blocks"][0]["place"] = "L1";
     document["blocks"][0]["to_min"] = 30;
-    CHECK(error_of(document) == Error{"invalid_value", "/blocks/0/to_min"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/blocks/0/to_min"});
     document["blocks"][0].erase("from_min");
-    CHECK(error_of(document) == Error{"missing_field", "/blocks/0/from_min"});
+    CHECK(error_of(document) == Failure{"missing_field", "/blocks/0/from_min"});
     document["blocks"][0] = {{"place", "L1"}, {"from_min", 1}, {"to_min", 2}, {"capacity", 3}};
-    CHECK(error_of(document) == Error{"unknown_field", "/blocks/0/capacity"});
+    CHECK(error_of(document) == Failure{"unknown_field", "/blocks/0/capacity"});
     document["blocks"] = json::object();
-    CHECK(error_of(document) == Error{"wrong_type", "/blocks"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/blocks"});
   }
   SECTION("no-fly zones") {
     document["no_fly"][0]["ring"][1] = json::array({1});
-    CHECK(error_of(document) == Error{"wrong_type", "/no_fly/0/ring/1"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/no_fly/0/ring/1"});
     document["no_fly"][0]["ring"][1] = json::array({1, "0"});
-    CHECK(error_of(document) == Error{"wrong_type", "/no_fly/0/ring/1/1"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/no_fly/0/ring/1/1"});
     document["no_fly"][0]["ring"] = json::parse("[[0, 0], [1, 0]]");
-    CHECK(error_of(document) == Error{"invalid_value", "/no_fly/0/ring"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/no_fly/0/ring"});
     document["no_fly"][0]["ring"] = json::parse("[[0, 0], [1, 1], [1, 0], [0, 1]]");
-    CHECK(error_of(document) == Error{"invalid_value", "/no_fly/0/ring"});  // not simple
+    CHECK(error_of(document) == Failure{"invalid_value", "/no_fly/0/ring"});  // not simple
     document["no_fly"][0]["ring"] = json::parse("[[0, 0], [1, 0], [0, 1]]");
     document["no_fly"][0]["from_min"] = 100;
-    CHECK(error_of(document) == Error{"invalid_value", "/no_fly/0/to_min"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/no_fly/0/to_min"});
     document["no_fly"][0] = 5;
-    CHECK(error_of(document) == Error{"wrong_type", "/no_fly/0"});
+    CHECK(error_of(document) == Failure{"wrong_type", "/no_fly/0"});
   }
   SECTION("charge factors") {
     document["charge_factors"][0]["factor"] = 1.5;
-    CHECK(error_of(document) == Error{"invalid_value", "/charge_factors/0/factor"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/charge_factors/0/factor"});
     document["charge_factors"][0]["factor"] = -0.1;
-    CHECK(error_of(document) == Error{"invalid_value", "/charge_factors/0/factor"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/charge_factors/0/factor"});
     document["charge_factors"][0]["factor"] = 0.5;
     document["charge_factors"][0]["place"] = "X";
-    CHECK(error_of(document) == Error{"unknown_place", "/charge_factors/0/place"});
+    CHECK(error_of(document) == Failure{"unknown_place", "/charge_factors/0/place"});
   }
   SECTION("factors make static charging time-dependent: goa no, heuristic yes") {
     document["algorithm"] = "goa";
-    CHECK(error_of(document) == Error{"invalid_value", "/algorithm"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/algorithm"});
     document["algorithm"] = "heuristic";
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
     document["charge_factors"][0]["factor"] = 1;  // a factor that changes nothing
-    CHECK(error_of(document) == Error{"invalid_value", "/algorithm"});
+    CHECK(error_of(document) == Failure{"invalid_value", "/algorithm"});
     document["algorithm"] = "goa";
-    CHECK(error_of(document) == Error{"no error", ""});
+    CHECK(error_of(document) == Failure{"no error", ""});
   }
 }
 

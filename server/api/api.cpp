@@ -34,28 +34,6 @@ using nlohmann::ordered_json;
 
 constexpr std::string_view kGeoJson = "application/geo+json";
 
-// The store's and the GIS layer's errors, as the API answers them.
-[[noreturn]] void rethrow_as_problem(const std::exception_ptr& caught) {
-  try {
-    std::rethrow_exception(caught);
-  } catch (const db::DbError& error) {
-    switch (error.kind()) {
-      case db::DbErrorKind::unavailable:
-        fail(ProblemCode::Unavailable, 503, "the database is unavailable; nothing was changed");
-      case db::DbErrorKind::not_found:
-        fail(ProblemCode::NotFound, 404, error.what());
-      case db::DbErrorKind::conflict:
-        fail(ProblemCode::InvalidInput, 409, error.what());
-      case db::DbErrorKind::invalid:
-        fail(ProblemCode::InvalidInput, 422, error.what());
-      default:
-        throw;
-    }
-  } catch (const geo::GeoError& error) {
-    throw io::to_input_error(error);
-  }
-}
-
 // An upload's format, from ?format= or its Content-Type: the file name extension GDAL needs.
 std::string upload_extension(const Call& call) {
   static const std::map<std::string, std::string> by_format{
@@ -72,16 +50,14 @@ std::string upload_extension(const Call& call) {
   if (const std::string format = call.param("format"); !format.empty()) {
     const auto found = by_format.find(format);
     if (found == by_format.end())
-      fail(ProblemCode::Unsupported, 415,
-           "unknown format \"" + format + "\" (geojson, shp, gpkg, csv or kml)");
+      fail(ErrorCode::unsupported_media_type, "unknown format \"" + format + "\" (geojson, shp, gpkg, csv or kml)");
     return found->second;
   }
   std::string type(call.request[http::field::content_type]);
   type = type.substr(0, type.find(';'));
   const auto found = by_type.find(type);
   if (found == by_type.end())
-    fail(ProblemCode::Unsupported, 415,
-         "say the upload's format with ?format=geojson|shp|gpkg|csv|kml or its Content-Type "
+    fail(ErrorCode::unsupported_media_type, "say the upload's format with ?format=geojson|shp|gpkg|csv|kml or its Content-Type "
          "(got \"" +
              type + "\")");
   return found->second;
@@ -106,7 +82,7 @@ class UploadDirectory {
     const auto file = path_ / name;
     std::ofstream out(file, std::ios::binary);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out.flush()) fail(ProblemCode::Unavailable, 503, "cannot store the upload for reading");
+    if (!out.flush()) fail(ErrorCode::unavailable, "cannot store the upload for reading");
     return file.string();
   }
 
@@ -192,12 +168,11 @@ void Api::add(http::verb method, const std::string& pattern, RouteHandler handle
   router_.add(method, pattern, [handler = std::move(handler)](const Call& call) {
     try {
       return handler(call);
-    } catch (const ProblemError&) {
+    } catch (const db::DbError& error) {
+      // The database's own words for it name files and SQL: those go to no client.
+      if (error.code() == ErrorCode::unavailable)
+        fail(ErrorCode::unavailable, "the database is unavailable; nothing was changed");
       throw;
-    } catch (const io::InputError&) {
-      throw;
-    } catch (const std::exception&) {
-      rethrow_as_problem(std::current_exception());
     }
   });
 }
@@ -215,14 +190,9 @@ std::uint64_t Api::body_limit(const http::request_header<>& header) const {
                                                                        : config_.json_body_limit;
 }
 
-Response Api::transport_error(unsigned status, std::string_view detail, unsigned version,
+Response Api::transport_error(ErrorCode code, std::string_view detail, unsigned version,
                               bool keep_alive) const {
-  const ProblemCode code = status == 413   ? ProblemCode::TooBig
-                           : status == 503 ? ProblemCode::Unavailable
-                           : status >= 500 ? ProblemCode::Internal
-                                           : ProblemCode::InvalidInput;
-  Response response =
-      problem_response({code, status, std::string(detail), std::nullopt}, version, keep_alive);
+  Response response = problem_response(Error(code, std::string(detail)), version, keep_alive);
   response.set(http::field::access_control_allow_origin, "*");
   response.set(http::field::access_control_expose_headers, "Location, Content-Disposition");
   return response;
@@ -255,14 +225,14 @@ std::shared_ptr<const geo::GeoMap> Api::map(std::int64_t id) const {
 
 std::shared_ptr<const geo::RoutingMap> Api::routing_map(std::int64_t id) const {
   const auto version = database_.map_version(id);
-  if (!version) fail(ProblemCode::NotFound, 404, "no map " + std::to_string(id));
+  if (!version) fail(ErrorCode::not_found, "no map " + std::to_string(id));
   {
     std::lock_guard lock(cache_mutex_);
     const auto cached = cache_.find(id);
     if (cached != cache_.end() && cached->second.version == *version) return cached->second.map;
   }
   auto stored = database_.load_map(id);
-  if (!stored) fail(ProblemCode::NotFound, 404, "no map " + std::to_string(id));
+  if (!stored) fail(ErrorCode::not_found, "no map " + std::to_string(id));
   auto loaded =
       std::make_shared<const geo::RoutingMap>(geo::prepare_routing_map(std::move(stored->map)));
   std::lock_guard lock(cache_mutex_);
@@ -271,7 +241,7 @@ std::shared_ptr<const geo::RoutingMap> Api::routing_map(std::int64_t id) const {
 }
 
 Response Api::health(const Call& call) const {
-  if (!database_.healthy()) fail(ProblemCode::Unavailable, 503, "the database does not answer");
+  if (!database_.healthy()) fail(ErrorCode::unavailable, "the database does not answer");
   return json_response(call.request, ordered_json{{"status", "ok"}, {"database", "ok"}}.dump());
 }
 
@@ -312,20 +282,17 @@ Response Api::info(const Call& call) const {
 Response Api::solve(const Call& call) const {
   io::SolveRequest request = io::read_solve_request(json_body(call));
   if (request.instance.places.size() > config_.max_places)
-    fail(ProblemCode::TooBig, 413,
-         "the instance has " + std::to_string(request.instance.places.size()) +
-             " nodes; this server routes at most " + std::to_string(config_.max_places),
-         "/nodes");
+    fail(ErrorCode::too_big, "the instance has " + std::to_string(request.instance.places.size()) +
+             " nodes; this server routes at most " + std::to_string(config_.max_places), "/nodes");
   request.instance.budget.time_limit_ms =
       std::min(request.instance.budget.time_limit_ms, config_.max_time_limit_ms);
   if (request.instance.time_step_min < 0.05)  // the same bound on routing work as for routes
-    fail(ProblemCode::InvalidInput, 422, "time_step_min must be at least 0.05 on this server",
-         "/time_step_min");
+    fail(ErrorCode::invalid_value, "time_step_min must be at least 0.05 on this server", "/time_step_min");
   return json_response(call.request, io::run_solve(request).dump());
 }
 
 Response Api::upload_map(const Call& call) const {
-  if (call.request.body().empty()) fail(ProblemCode::InvalidInput, 400, "the upload is empty");
+  if (call.request.body().empty()) fail(ErrorCode::bad_request, "the upload is empty");
   const std::string extension = upload_extension(call);
   const std::string name = safe_name(call.param("name", "upload"));
   geo::ImportOptions options;
@@ -335,8 +302,7 @@ Response Api::upload_map(const Call& call) const {
     char* end = nullptr;
     const double value = std::strtod(rho.c_str(), &end);
     if (*end != '\0' || !(value > 0 && value <= 1))
-      throw io::InputError(io::ErrorCode::invalid_argument, "default_rho",
-                           "default_rho must be a number in (0, 1]");
+      fail(ErrorCode::invalid_argument, "default_rho must be a number in (0, 1]", "default_rho");
     options.default_rho = value;
   }
   options.time_zone = call.param("time_zone");
@@ -363,7 +329,7 @@ Response Api::list_maps(const Call& call) const {
 
 Response Api::get_map(const Call& call) const {
   const auto info = database_.map_info(call.id("map"));
-  if (!info) fail(ProblemCode::NotFound, 404, "no map " + call.path.at("map"));
+  if (!info) fail(ErrorCode::not_found, "no map " + call.path.at("map"));
   ordered_json body = map_json(*info);
   body["summary"] = json::parse(info->summary_json);
   return json_response(call.request, body.dump());
@@ -371,7 +337,7 @@ Response Api::get_map(const Call& call) const {
 
 Response Api::delete_map(const Call& call) const {
   if (!database_.delete_map(call.id("map")))
-    fail(ProblemCode::NotFound, 404, "no map " + call.path.at("map"));
+    fail(ErrorCode::not_found, "no map " + call.path.at("map"));
   fleet_->service().forget(call.id("map"));  // its dispatcher, held in memory
   Response response{http::status::no_content, call.request.version()};
   response.keep_alive(call.request.keep_alive());
@@ -395,58 +361,53 @@ Response Api::patch_place(const Call& call) const {
   const auto loaded = map(map_id);
   const json body = json_body(call);
   if (!body.is_object())
-    throw io::InputError(io::ErrorCode::wrong_type, "", "a patch is a JSON object");
+    fail(ErrorCode::wrong_type, "a patch is a JSON object");
   db::PlacePatch patch;
   for (const auto& [key, value] : body.items()) {
     const std::string pointer = "/" + key;
     if (key == "rho") {
       if (!value.is_number())
-        throw io::InputError(io::ErrorCode::wrong_type, pointer, "rho is a number");
+        fail(ErrorCode::wrong_type, "rho is a number", pointer);
       patch.rho = value.get<double>();
       if (!(*patch.rho > 0 && *patch.rho <= 1))
-        throw io::InputError(io::ErrorCode::invalid_value, pointer, "rho must be in (0, 1]");
+        fail(ErrorCode::invalid_value, "rho must be in (0, 1]", pointer);
     } else if (key == "capacity") {
       if (!value.is_number_integer())
-        throw io::InputError(io::ErrorCode::wrong_type, pointer, "capacity is a whole number");
+        fail(ErrorCode::wrong_type, "capacity is a whole number", pointer);
       const auto capacity = value.get<std::int64_t>();
       if (capacity < 1 || capacity > 1000)
-        throw io::InputError(io::ErrorCode::invalid_value, pointer, "capacity is 1..1000");
+        fail(ErrorCode::invalid_value, "capacity is 1..1000", pointer);
       patch.capacity = static_cast<int>(capacity);
     } else if (key == "closed") {
       if (!value.is_array())
-        throw io::InputError(io::ErrorCode::wrong_type, pointer,
-                             "closed is a list of {\"from\": ISO8601, \"to\": ISO8601}");
+        fail(ErrorCode::wrong_type, "closed is a list of {\"from\": ISO8601, \"to\": ISO8601}", pointer);
       std::vector<geo::ClosedInterval> closed;
       for (std::size_t i = 0; i < value.size(); ++i) {
         const std::string at = pointer + "/" + std::to_string(i);
         const json& interval = value[i];
         if (!interval.is_object() || !interval.contains("from") || !interval.contains("to") ||
             !interval["from"].is_string() || !interval["to"].is_string() || interval.size() != 2)
-          throw io::InputError(io::ErrorCode::wrong_type, at,
-                               "a closure is {\"from\": ISO8601, \"to\": ISO8601}");
+          fail(ErrorCode::wrong_type, "a closure is {\"from\": ISO8601, \"to\": ISO8601}", at);
         geo::ClosedInterval span;
         try {
           span.from_utc_s =
               geo::parse_iso8601(interval["from"].get<std::string>(), loaded->time_zone);
           span.to_utc_s = geo::parse_iso8601(interval["to"].get<std::string>(), loaded->time_zone);
         } catch (const geo::GeoError& error) {
-          throw io::InputError(io::ErrorCode::invalid_value, at, error.what());
+          fail(ErrorCode::invalid_value, error.what(), at);
         }
         if (!(span.to_utc_s > span.from_utc_s))
-          throw io::InputError(io::ErrorCode::invalid_value, at + "/to",
-                               "a closure must end after it starts");
+          fail(ErrorCode::invalid_value, "a closure must end after it starts", at + "/to");
         closed.push_back(span);
       }
       patch.closed = std::move(closed);
     } else {
-      throw io::InputError(io::ErrorCode::unknown_field, pointer,
-                           "a place patch has rho, capacity and closed only");
+      fail(ErrorCode::unknown_field, "a place patch has rho, capacity and closed only", pointer);
     }
   }
   const std::string& place = call.path.at("place");
   if (!database_.update_place(map_id, place, patch))
-    fail(ProblemCode::NotFound, 404,
-         "no landing place \"" + place + "\" on map " + std::to_string(map_id));
+    fail(ErrorCode::not_found, "no landing place \"" + place + "\" on map " + std::to_string(map_id));
   const auto updated = map(map_id);
   for (const auto& candidate : updated->places) {
     if (candidate.id != place) continue;
@@ -460,7 +421,7 @@ Response Api::patch_place(const Call& call) const {
                                                     {"closed", closed}}
                                            .dump());
   }
-  fail(ProblemCode::NotFound, 404, "no landing place \"" + place + "\"");
+  fail(ErrorCode::not_found, "no landing place \"" + place + "\"");
 }
 
 Response Api::plan_route(const Call& call) const {
@@ -477,12 +438,12 @@ Response Api::plan_route(const Call& call) const {
   const geo::RoutingMap& routed = extended ? *extended : *loaded;
   const geo::GeoMap& routed_map = routed.map;
   if (routed_map.places.size() + routed_map.stores.size() > config_.max_places)
-    fail(ProblemCode::TooBig, 413, "the map is larger than this server routes");
+    fail(ErrorCode::too_big, "the map is larger than this server routes");
   const geo::PlannedRoute route = geo::plan_route(routed, route_body.request);
   metrics_.observe("sunroute_routing_seconds", {{"algorithm", route_body.request.algorithm}},
                    route.runtime_ms / 1000.0);
   if (route.plan.status == Status::no_route)
-    fail(ProblemCode::NoRoute, 422, "no route: " + route.plan.reason);
+    fail(ErrorCode::no_route, "no route: " + route.plan.reason);
   const std::string geojson = io::route_geojson(route, route_body.request, routed_map);
   const std::string totals = io::route_totals_json(route, route_body.request).dump();
   const std::int64_t id = database_.insert_route(map_id, body.dump(), geojson, totals);
@@ -540,14 +501,14 @@ Response Api::list_routes(const Call& call) const {
 Response Api::get_route(const Call& call) const {
   const std::int64_t id = call.id("route");
   const auto stored = database_.load_route(id);
-  if (!stored) fail(ProblemCode::NotFound, 404, "no route " + std::to_string(id));
+  if (!stored) fail(ErrorCode::not_found, "no route " + std::to_string(id));
   const io::RouteFormat format = io::route_format(call.param("f", "geojson"), "f");
   double altitude = 60;
   if (const std::string text = call.param("altitude"); !text.empty()) {
     char* end = nullptr;
     altitude = std::strtod(text.c_str(), &end);
     if (*end != '\0' || !(altitude > 0 && altitude <= 500))
-      throw io::InputError(io::ErrorCode::invalid_argument, "altitude", "altitude is 0..500 m");
+      fail(ErrorCode::invalid_argument, "altitude is 0..500 m", "altitude");
   }
   Response response =
       json_response(call.request, io::export_route(stored->geojson, format, altitude),

@@ -42,7 +42,7 @@ class Api {
   // For the transport: the body limit of a request (from its header), problem+json for the
   // transport's own errors, and the access log and metrics of every answer.
   std::uint64_t body_limit(const http::request_header<>& header) const;
-  Response transport_error(unsigned status, std::string_view detail, unsigned version,
+  Response transport_error(ErrorCode code, std::string_view detail, unsigned version,
                            bool keep_alive) const;
   void observe(const Request& request, const Response& response,
                std::chrono::microseconds duration) const;

@@ -30,8 +30,7 @@ std::optional<double> time_param(const Call& call, const std::string& name,
   try {
     return geo::parse_iso8601(text, zone);
   } catch (const geo::GeoError& error) {
-    throw io::InputError(io::ErrorCode::invalid_argument, name,
-                         std::string(error.what()) + " (in a query, write + as %2B or use Z)");
+    fail(ErrorCode::invalid_argument, std::string(error.what()) + " (in a query, write + as %2B or use Z)", name);
   }
 }
 
@@ -42,8 +41,7 @@ std::int64_t count_param(const Call& call, const std::string& name, std::int64_t
   std::int64_t value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size() || value < 0 || value > most)
-    throw io::InputError(io::ErrorCode::invalid_argument, name,
-                         name + " is a whole number from 0 to " + std::to_string(most));
+    fail(ErrorCode::invalid_argument, name + " is a whole number from 0 to " + std::to_string(most), name);
   return value;
 }
 
@@ -149,25 +147,21 @@ std::vector<Span> spans_of(const json& plan) {
 // service against the fleet's map.
 ClosureSpec read_closure(const json& value, const std::string& where, const std::string& zone) {
   if (!value.is_object())
-    throw io::InputError(io::ErrorCode::wrong_type, where,
-                         "a closure is {\"place\", \"from\", \"to\"[, \"arrival\"][, \"id\"]}");
+    fail(ErrorCode::wrong_type, "a closure is {\"place\", \"from\", \"to\"[, \"arrival\"][, \"id\"]}", where);
   for (const auto& [key, field] : value.items()) {
     if (key != "place" && key != "from" && key != "to" && key != "arrival" && key != "id")
-      throw io::InputError(io::ErrorCode::unknown_field, where + "/" + key,
-                           "unknown field \"" + key + "\" (place, from, to, arrival, id)");
+      fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (place, from, to, arrival, id)", where + "/" + key);
     if (!field.is_string())
-      throw io::InputError(io::ErrorCode::wrong_type, where + "/" + key,
-                           "\"" + key + "\" is a string");
+      fail(ErrorCode::wrong_type, "\"" + key + "\" is a string", where + "/" + key);
   }
   for (const char* required : {"place", "from", "to"})
     if (!value.contains(required))
-      throw io::InputError(io::ErrorCode::missing_field, where + "/" + required,
-                           std::string("a closure needs \"") + required + "\"");
+      fail(ErrorCode::missing_field, std::string("a closure needs \"") + required + "\"", where + "/" + required);
   auto time = [&](const char* key) {
     try {
       return geo::parse_iso8601(value[key].get<std::string>(), zone);
     } catch (const geo::GeoError& error) {
-      throw io::InputError(io::ErrorCode::invalid_value, where + "/" + key, error.what());
+      fail(ErrorCode::invalid_value, error.what(), where + "/" + key);
     }
   };
   ClosureSpec c;
@@ -177,8 +171,7 @@ ClosureSpec read_closure(const json& value, const std::string& where, const std:
   c.from_utc_s = time("from");
   c.to_utc_s = time("to");
   if (!(c.to_utc_s > c.from_utc_s))
-    throw io::InputError(io::ErrorCode::invalid_value, where + "/to",
-                         "a closure must end after it starts");
+    fail(ErrorCode::invalid_value, "a closure must end after it starts", where + "/to");
   if (value.contains("arrival")) c.arrival_utc_s = time("arrival");
   return c;
 }
@@ -227,18 +220,16 @@ Response FleetApi::post_missions(const Call& call) {
   // Step one, syntax: one mission object, or {"missions": [...], "now": ISO 8601}.
   MissionsRequest request;
   if (!body.is_object())
-    throw io::InputError(io::ErrorCode::wrong_type, "",
-                         "the body is a mission object or {\"missions\": [...]}");
+    fail(ErrorCode::wrong_type, "the body is a mission object or {\"missions\": [...]}");
   const bool batch = body.contains("missions");
   if (batch) {
     for (const auto& [key, value] : body.items())
       if (key != "missions" && key != "now")
-        throw io::InputError(io::ErrorCode::unknown_field, "/" + key,
-                             "unknown field \"" + key + "\" (missions, now)");
+        fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (missions, now)", "/" + key);
     if (!body["missions"].is_array())
-      throw io::InputError(io::ErrorCode::wrong_type, "/missions", "\"missions\" is an array");
+      fail(ErrorCode::wrong_type, "\"missions\" is an array", "/missions");
     if (body.contains("now") && !body["now"].is_string())
-      throw io::InputError(io::ErrorCode::wrong_type, "/now", "\"now\" is an ISO 8601 string");
+      fail(ErrorCode::wrong_type, "\"now\" is an ISO 8601 string", "/now");
     for (std::size_t i = 0; i < body["missions"].size(); ++i)
       io::check_mission_syntax(body["missions"][i], {"", "/missions/" + std::to_string(i)}, false);
     request.pointer_prefix = "/missions";
@@ -254,7 +245,7 @@ Response FleetApi::post_missions(const Call& call) {
       try {
         request.now = geo::parse_iso8601(body["now"].get<std::string>(), zone);
       } catch (const geo::GeoError& error) {
-        throw io::InputError(io::ErrorCode::invalid_value, "/now", error.what());
+        fail(ErrorCode::invalid_value, error.what(), "/now");
       }
     }
   } else {
@@ -291,7 +282,7 @@ Response FleetApi::list_missions(const Call& call) const {
 Response FleetApi::get_mission(const Call& call) const {
   const std::int64_t id = call.id("mission");
   const auto stored = database_.load_mission(id);
-  if (!stored) fail(ProblemCode::NotFound, 404, "no mission " + std::to_string(id));
+  if (!stored) fail(ErrorCode::not_found, "no mission " + std::to_string(id));
   const auto clock = service_.clock(stored->map_id);
   ordered_json answer = mission_summary(stored->mission, clock);
   answer["map"] = stored->map_id;
@@ -387,7 +378,7 @@ Response FleetApi::get_reservations(const Call& call) const {
   const double from = time_param(call, "from", zone).value_or(-kInf);
   const double to = time_param(call, "to", zone).value_or(kInf);
   if (to < from)
-    throw io::InputError(io::ErrorCode::invalid_argument, "to", "\"to\" is before \"from\"");
+    fail(ErrorCode::invalid_argument, "\"to\" is before \"from\"", "to");
   const std::string place = call.param("place");
   ordered_json list = ordered_json::array();
   for (const db::ReservationRecord& r : database_.reservations(map_id, from, to)) {
@@ -466,10 +457,9 @@ Response FleetApi::post_closures(const Call& call) {
     if (body.size() != 1)
       for (const auto& [key, value] : body.items())
         if (key != "closures")
-          throw io::InputError(io::ErrorCode::unknown_field, "/" + key,
-                               "unknown field \"" + key + "\" (closures)");
+          fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (closures)", "/" + key);
     if (!body["closures"].is_array())
-      throw io::InputError(io::ErrorCode::wrong_type, "/closures", "\"closures\" is an array");
+      fail(ErrorCode::wrong_type, "\"closures\" is an array", "/closures");
     for (std::size_t i = 0; i < body["closures"].size(); ++i)
       closures.push_back(read_closure(body["closures"][i], "/closures/" + std::to_string(i), zone));
   } else {
@@ -516,14 +506,13 @@ Response FleetApi::get_simulation(const Call& call) const {
   const std::int64_t id = call.id("simulation");
   const std::string format = call.param("f", "json");
   if (format != "json" && format != "geojson" && format != "csv")
-    throw io::InputError(io::ErrorCode::invalid_argument, "f", "f is json, geojson or csv");
+    fail(ErrorCode::invalid_argument, "f is json, geojson or csv", "f");
   const auto record = database_.load_simulation(id, true);
-  if (!record) fail(ProblemCode::NotFound, 404, "no simulation " + std::to_string(id));
+  if (!record) fail(ErrorCode::not_found, "no simulation " + std::to_string(id));
   const std::string self = "/api/v1/simulations/" + std::to_string(id);
   if (format != "json") {
     if (record->state != "done")
-      fail(ProblemCode::NotFound, 404,
-           "simulation " + std::to_string(id) + " is " + record->state + ": no " + format +
+      fail(ErrorCode::not_found, "simulation " + std::to_string(id) + " is " + record->state + ": no " + format +
                " yet (GET " + self + " says how far it is)");
     Response response =
         json_response(call.request, format == "geojson" ? record->geojson : record->csv,

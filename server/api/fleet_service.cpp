@@ -279,11 +279,6 @@ void collect_changes(const geo::FleetGeoMap& map, const dispatch::Dispatcher& di
   }
 }
 
-// An input error at `pointer` (a JSON pointer into the request).
-[[noreturn]] void bad(io::ErrorCode code, const std::string& pointer, const std::string& message) {
-  throw io::InputError(code, pointer, message);
-}
-
 std::string at(const std::string& where, const std::string& field) {
   return where + "/" + field;
 }
@@ -302,8 +297,7 @@ void FleetService::within_time_limit(Fleet& fleet, const std::string& doing,
     work();
   } catch (const TimeLimit&) {
     fleet.dispatcher->set_progress({});
-    fail(ProblemCode::TooBig, 413,
-         doing + " took longer than " +
+    fail(ErrorCode::too_big, doing + " took longer than " +
              std::to_string(static_cast<long>(config_.write_time_limit_ms / 1000)) +
              " s; nothing was changed" + advice);
   }
@@ -317,7 +311,7 @@ std::pair<geo::FleetGeoMap, dispatch::RoutingSettings> FleetService::new_fleet(
   if (settings.charging_model == "solar-position") settings.site = map.solar_site();
   const auto problems = dispatch::fleet_problems(map.fleet, settings);
   if (!problems.empty())
-    fail(ProblemCode::InvalidInput, 422, "this map cannot have a fleet: " + problems.front());
+    fail(ErrorCode::invalid_value, "this map cannot have a fleet: " + problems.front());
   return {std::move(map), std::move(settings)};
 }
 
@@ -337,19 +331,16 @@ db::FleetWrite FleetService::write_for(const Fleet& fleet, bool creating) const 
 FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsRequest& request) {
   const auto routing = maps_(map_id);
   if (request.missions.empty())
-    bad(io::ErrorCode::invalid_value, request.pointer_prefix, "no missions");
+    fail(ErrorCode::invalid_value, "no missions", request.pointer_prefix);
   if (request.missions.size() > config_.max_missions_per_request)
-    fail(ProblemCode::TooBig, 413,
-         std::to_string(request.missions.size()) + " missions in one request; this server takes " +
-             std::to_string(config_.max_missions_per_request) + " at a time",
-         request.pointer_prefix);
+    fail(ErrorCode::too_big, std::to_string(request.missions.size()) + " missions in one request; this server takes " +
+             std::to_string(config_.max_missions_per_request) + " at a time", request.pointer_prefix);
   const auto fleet_ptr = fleet_of(map_id);
   Fleet& fleet = *fleet_ptr;
   std::lock_guard lock(fleet.mutex);
   if (!fleet.loaded) load(fleet);
   if (fleet.records.size() + request.missions.size() > config_.max_fleet_missions)
-    fail(ProblemCode::TooBig, 413,
-         "the fleet of map " + std::to_string(map_id) + " would hold more than " +
+    fail(ErrorCode::too_big, "the fleet of map " + std::to_string(map_id) + " would hold more than " +
              std::to_string(config_.max_fleet_missions) + " missions");
 
   // A new fleet: the map as it is now, on the clock of the first release's day.
@@ -380,24 +371,20 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     if (!spec.to.empty()) {
       const auto place = map.place(spec.to);
       if (!place || map.is_point[*place])
-        bad(io::ErrorCode::unknown_place, at(where, "to"),
-            "no landing place \"" + spec.to + "\" on map " + std::to_string(map_id));
+        fail(ErrorCode::unknown_place, "no landing place \"" + spec.to + "\" on map " + std::to_string(map_id), at(where, "to"));
       if (map.is_store[*place])
-        bad(io::ErrorCode::invalid_value, at(where, "to"),
-            "\"" + spec.to + "\" is a store, not a landing place to deliver to");
+        fail(ErrorCode::invalid_value, "\"" + spec.to + "\" is a store, not a landing place to deliver to", at(where, "to"));
     }
     if (!spec.store.empty() && !map.store(spec.store))
-      bad(io::ErrorCode::unknown_place, at(where, "store"), "no store \"" + spec.store + "\"");
+      fail(ErrorCode::unknown_place, "no store \"" + spec.store + "\"", at(where, "store"));
     if (map.to_core(spec.release) < 0)
-      bad(io::ErrorCode::invalid_value, at(where, "release"),
-          "the release is before the fleet's first day (" +
-              geo::format_iso8601_utc(map.clock.origin) + ", 06:00 local time)");
+      fail(ErrorCode::invalid_value, "the release is before the fleet's first day (" +
+              geo::format_iso8601_utc(map.clock.origin) + ", 06:00 local time)", at(where, "release"));
     const std::string ref = spec.id.empty() ? ref_for(first_index + i) : spec.id;
     if (fleet.refs.count(ref))
-      fail(ProblemCode::InvalidInput, 409, "the map's fleet has a mission \"" + ref + "\" already",
-           at(where, "id"));
+      fail(ErrorCode::conflict, "the map's fleet has a mission \"" + ref + "\" already", at(where, "id"));
     if (!batch_refs.insert(ref).second)
-      bad(io::ErrorCode::duplicate_id, at(where, "id"), "mission id \"" + ref + "\" twice");
+      fail(ErrorCode::duplicate_id, "mission id \"" + ref + "\" twice", at(where, "id"));
     geo::MissionSpec named = spec;
     named.id = ref;
     dispatch::Mission mission = geo::to_mission(map, named);  // a point becomes a place
@@ -418,11 +405,10 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   if (request.now) {
     now = map.to_core(*request.now);
     if (now < clock_min)
-      bad(io::ErrorCode::invalid_value, "/now",
-          "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
-              " already: \"now\" cannot go back");
+      fail(ErrorCode::invalid_value, "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
+              " already: \"now\" cannot go back", "/now");
     if (now < 0)
-      bad(io::ErrorCode::invalid_value, "/now", "\"now\" is before the fleet's first day");
+      fail(ErrorCode::invalid_value, "\"now\" is before the fleet's first day", "/now");
   }
 
   // Plan. The live state runs ahead of the store until the commit; any failure on the way
@@ -490,26 +476,22 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
     const std::string properties = where + "/properties";
     if (area.arrival) {
       if (map.to_core(*area.arrival) < clock_min)
-        bad(io::ErrorCode::invalid_value, properties + "/arrival",
-            "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
-                " already: a report cannot arrive before it");
+        fail(ErrorCode::invalid_value, "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
+                " already: a report cannot arrive before it", properties + "/arrival");
     } else {
       area.arrival = map.to_utc(clock_min);
     }
     if (map.to_core(area.to) <= clock_min)
-      bad(io::ErrorCode::invalid_value, properties + "/to",
-          "the window ends before the fleet's clock (" +
-              geo::format_iso8601_utc(map.to_utc(clock_min)) + ")");
+      fail(ErrorCode::invalid_value, "the window ends before the fleet's clock (" +
+              geo::format_iso8601_utc(map.to_utc(clock_min)) + ")", properties + "/to");
     if (map.to_core(area.from) < -dispatch::kDayMin)
-      bad(io::ErrorCode::invalid_value, properties + "/from",
-          "the window starts more than a day before the fleet's first day");
+      fail(ErrorCode::invalid_value, "the window starts more than a day before the fleet's first day", properties + "/from");
     try {
       reports.push_back(geo::to_weather_reports(map, area));
     } catch (const geo::GeoError& error) {
       const std::string message = error.what();
       const auto colon = message.find(": ");
-      bad(io::ErrorCode::invalid_value, where + "/" + error.where().field,
-          colon == std::string::npos ? message : message.substr(colon + 2));
+      fail(ErrorCode::invalid_value, colon == std::string::npos ? message : message.substr(colon + 2), where + "/" + error.where().field);
     }
     latest = std::max(latest, map.to_core(*area.arrival));
   }
@@ -561,14 +543,13 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
 FleetOutcome FleetService::report_closures(std::int64_t map_id,
                                            std::vector<ClosureSpec>& closures) {
   maps_(map_id);  // 404 first
-  if (closures.empty()) bad(io::ErrorCode::invalid_value, "/closures", "no closures");
+  if (closures.empty()) fail(ErrorCode::invalid_value, "no closures", "/closures");
   const auto fleet_ptr = fleet_of(map_id);
   Fleet& fleet = *fleet_ptr;
   std::lock_guard lock(fleet.mutex);
   if (!fleet.loaded) load(fleet);
   if (!fleet.exists)
-    fail(ProblemCode::InvalidInput, 409,
-         "map " + std::to_string(map_id) +
+    fail(ErrorCode::conflict, "map " + std::to_string(map_id) +
              " has no fleet yet: closures are reported to a running fleet (post missions first); "
              "the map's own closures are PATCH /api/v1/maps/" +
              std::to_string(map_id) + "/landing-places/{place}");
@@ -589,29 +570,23 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
     ClosureSpec& c = closures[i];
     const auto place = map.place(c.place);
     if (!place || map.is_point[*place])
-      bad(io::ErrorCode::unknown_place, at(c.where, "place"),
-          "no landing place \"" + c.place + "\" on map " + std::to_string(map_id));
+      fail(ErrorCode::unknown_place, "no landing place \"" + c.place + "\" on map " + std::to_string(map_id), at(c.where, "place"));
     if (map.is_store[*place])
-      bad(io::ErrorCode::invalid_value, at(c.where, "place"),
-          "\"" + c.place + "\" is a store; only landing places are closed");
+      fail(ErrorCode::invalid_value, "\"" + c.place + "\" is a store; only landing places are closed", at(c.where, "place"));
     const std::string clock = geo::format_iso8601_utc(fleet.to_utc(fleet.clock_min));
     if (!c.arrival_utc_s) c.arrival_utc_s = fleet.to_utc(fleet.clock_min);
     if (map.to_core(*c.arrival_utc_s) < fleet.clock_min)
-      bad(io::ErrorCode::invalid_value, at(c.where, "arrival"),
-          "the fleet's clock is at " + clock + " already: a closure cannot arrive before it");
+      fail(ErrorCode::invalid_value, "the fleet's clock is at " + clock + " already: a closure cannot arrive before it", at(c.where, "arrival"));
     if (map.to_core(c.to_utc_s) <= fleet.clock_min)
-      bad(io::ErrorCode::invalid_value, at(c.where, "to"),
-          "the closure ends before the fleet's clock (" + clock + ")");
+      fail(ErrorCode::invalid_value, "the closure ends before the fleet's clock (" + clock + ")", at(c.where, "to"));
     if (!(c.to_utc_s > *c.arrival_utc_s))
-      bad(io::ErrorCode::invalid_value, at(c.where, "to"),
-          "the closure ends before it arrives (" + geo::format_iso8601_utc(*c.arrival_utc_s) +
-              "): it would change nothing");
+      fail(ErrorCode::invalid_value, "the closure ends before it arrives (" + geo::format_iso8601_utc(*c.arrival_utc_s) +
+              "): it would change nothing", at(c.where, "to"));
     if (!c.id.empty()) {
       if (known_ids.count(c.id))
-        fail(ProblemCode::InvalidInput, 409,
-             "the map's fleet has a closure \"" + c.id + "\" already", at(c.where, "id"));
+        fail(ErrorCode::conflict, "the map's fleet has a closure \"" + c.id + "\" already", at(c.where, "id"));
       if (!batch_ids.insert(c.id).second)
-        bad(io::ErrorCode::duplicate_id, at(c.where, "id"), "closure id \"" + c.id + "\" twice");
+        fail(ErrorCode::duplicate_id, "closure id \"" + c.id + "\" twice", at(c.where, "id"));
     }
     dispatch::ClosureReport report;
     report.place = *place;

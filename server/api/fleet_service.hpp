@@ -73,7 +73,7 @@ class FleetService {
   FleetService(db::Database& database, MapLoader maps, FleetConfig config);
   ~FleetService();
 
-  // Adds and plans missions. Throws io::InputError (pointers into the request) for ids that name
+  // Adds and plans missions. Throws Error (pointers into the request) for ids that name
   // nothing, repeated ids, releases before the fleet's first day or a `now` before the fleet's
   // clock; api::ProblemError 413 over the bounds; store errors as they are. Nothing is changed
   // unless it returns.

@@ -40,7 +40,7 @@ std::string collection_name(std::int64_t map, const std::string& layer) {
 CollectionId parse_collection(const std::string& text) {
   CollectionId id;
   const auto fail_unknown = [&text] {
-    fail(ProblemCode::NotFound, 404, "no collection \"" + text + "\"");
+    fail(ErrorCode::not_found, "no collection \"" + text + "\"");
   };
   if (text.rfind("map-", 0) != 0) fail_unknown();
   const char* begin = text.data() + 4;
@@ -78,9 +78,9 @@ json link(const std::string& href, const std::string& rel, const std::string& ty
 void check_parameters(const Call& call, const std::set<std::string>& allowed) {
   for (const auto& [name, value] : call.query)
     if (!allowed.count(name))
-      fail(ProblemCode::InvalidInput, 400, "unknown query parameter \"" + name + "\"", name);
+      fail(ErrorCode::bad_request, "unknown query parameter \"" + name + "\"", name);
   if (const std::string f = call.param("f", "json"); f != "json" && f != "geojson")
-    fail(ProblemCode::InvalidInput, 400, "f is json (GeoJSON) only", "f");
+    fail(ErrorCode::bad_request, "f is json (GeoJSON) only", "f");
 }
 
 // The features of a collection as GeoJSON Feature objects, each with an "id".
@@ -104,7 +104,7 @@ json features_of(const db::Database& database, const CollectionId& id) {
     return features;
   }
   const auto stored = database.load_map(id.map);
-  if (!stored) fail(ProblemCode::NotFound, 404, "no map " + std::to_string(id.map));
+  if (!stored) fail(ErrorCode::not_found, "no map " + std::to_string(id.map));
   const std::string name = id.layer == "landing-places" ? "landing_places" : id.layer;
   for (const geo::FeatureLayer& layer : geo::map_layers(stored->map)) {
     if (layer.name != name) continue;
@@ -150,14 +150,14 @@ std::array<double, 4> parse_bbox(const std::string& text) {
     char* end = nullptr;
     out[count++] = std::strtod(part.c_str(), &end);
     if (part.empty() || *end != '\0' || !std::isfinite(out[count - 1]))
-      fail(ProblemCode::InvalidInput, 400, "bbox is west,south,east,north in degrees", "bbox");
+      fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
     start = comma + 1;
     if (comma == text.size()) break;
   }
   if (start <= text.size())  // a fifth part
-    fail(ProblemCode::InvalidInput, 400, "bbox is west,south,east,north in degrees", "bbox");
+    fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
   if (count != 4)
-    fail(ProblemCode::InvalidInput, 400, "bbox is west,south,east,north in degrees", "bbox");
+    fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
   return out;
 }
 
@@ -169,7 +169,7 @@ std::pair<double, double> parse_datetime(const std::string& text) {
     try {
       return geo::parse_iso8601(part, "UTC");
     } catch (const geo::GeoError&) {
-      fail(ProblemCode::InvalidInput, 400, "datetime is RFC 3339, or an interval a/b", "datetime");
+      fail(ErrorCode::bad_request, "datetime is RFC 3339, or an interval a/b", "datetime");
     }
   };
   const std::size_t slash = text.find('/');
@@ -199,7 +199,7 @@ std::size_t parse_count(const Call& call, const std::string& name, std::size_t f
   std::size_t value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size())
-    fail(ProblemCode::InvalidInput, 400, name + " is a whole number", name);
+    fail(ErrorCode::bad_request, name + " is a whole number", name);
   return std::min(value, highest);
 }
 
@@ -265,22 +265,22 @@ void add_ogcapi_routes(Router& router, const db::Database& database) {
     const auto info = database.map_info(id.map);
     const auto stored = info ? database.load_map(id.map) : std::nullopt;
     if (!stored)
-      fail(ProblemCode::NotFound, 404, "no collection \"" + call.path.at("collection") + "\"");
+      fail(ErrorCode::not_found, "no collection \"" + call.path.at("collection") + "\"");
     for (const auto& [layer, title] : kLayers)
       if (layer == id.layer)
         return json_response(
             call.request,
             collection_json(base_of(call), *info, layer, title, io::bbox_json(stored->map)).dump());
-    fail(ProblemCode::NotFound, 404, "no collection");
+    fail(ErrorCode::not_found, "no collection");
   });
   router.add(
       http::verb::get, path + "/collections/{collection}/items", [&database](const Call& call) {
         const std::string root = base_of(call);
         check_parameters(call, {"f", "limit", "offset", "bbox", "datetime"});
         const CollectionId id = parse_collection(call.path.at("collection"));
-        if (!database.map_info(id.map)) fail(ProblemCode::NotFound, 404, "no collection");
+        if (!database.map_info(id.map)) fail(ErrorCode::not_found, "no collection");
         const std::size_t limit = parse_count(call, "limit", kDefaultLimit, kMaxLimit);
-        if (limit == 0) fail(ProblemCode::InvalidInput, 400, "limit is 1 to 10000", "limit");
+        if (limit == 0) fail(ErrorCode::bad_request, "limit is 1 to 10000", "limit");
         const std::size_t offset =
             parse_count(call, "offset", 0, std::numeric_limits<std::size_t>::max());
         const std::string bbox_text = call.param("bbox"), datetime_text = call.param("datetime");
@@ -325,7 +325,7 @@ void add_ogcapi_routes(Router& router, const db::Database& database) {
                const std::string root = base_of(call);
                check_parameters(call, {"f"});
                const CollectionId id = parse_collection(call.path.at("collection"));
-               if (!database.map_info(id.map)) fail(ProblemCode::NotFound, 404, "no collection");
+               if (!database.map_info(id.map)) fail(ErrorCode::not_found, "no collection");
                for (json& feature : features_of(database, id)) {
                  if (feature["id"] != call.path.at("feature")) continue;
                  const std::string collection = root + "/collections/" + call.path.at("collection");
@@ -334,7 +334,7 @@ void add_ogcapi_routes(Router& router, const db::Database& database) {
                                      link(collection, "collection", "application/json")};
                  return geojson_response(call, feature);
                }
-               fail(ProblemCode::NotFound, 404, "no feature \"" + call.path.at("feature") + "\"");
+               fail(ErrorCode::not_found, "no feature \"" + call.path.at("feature") + "\"");
              });
 }
 

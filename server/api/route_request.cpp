@@ -8,13 +8,11 @@
 #include "core/charging.hpp"
 #include "geo/clock.hpp"
 #include "geo/geo_error.hpp"
-#include "server/io/errors.hpp"
+#include "core/error.hpp"
 
 namespace sunroute::api {
 namespace {
 
-using io::ErrorCode;
-using io::InputError;
 using nlohmann::json;
 
 const std::set<std::string> kFields{"from",           "to",           "depart",     "charging",
@@ -24,29 +22,26 @@ const std::set<std::string> kFields{"from",           "to",           "depart", 
 // Step one: JSON types only.
 void check_syntax(const json& body, bool compare) {
   if (!body.is_object())
-    throw InputError(ErrorCode::wrong_type, "", "the route request must be a JSON object");
+    fail(ErrorCode::wrong_type, "the route request must be a JSON object");
   for (const auto& [key, value] : body.items()) {
     if (!kFields.count(key) || (compare ? key == "algorithm" : key == "algorithms"))
-      throw InputError(ErrorCode::unknown_field, "/" + key, "unknown field \"" + key + "\"");
+      fail(ErrorCode::unknown_field, "unknown field \"" + key + "\"", "/" + key);
   }
   for (const char* required : {"from", "to", "depart"})
     if (!body.contains(required))
-      throw InputError(ErrorCode::missing_field, std::string("/") + required,
-                       std::string("\"") + required + "\" is required");
+      fail(ErrorCode::missing_field, std::string("\"") + required + "\" is required", std::string("/") + required);
   if (compare && !body.contains("algorithms"))
-    throw InputError(ErrorCode::missing_field, "/algorithms", "\"algorithms\" is required");
+    fail(ErrorCode::missing_field, "\"algorithms\" is required", "/algorithms");
   for (const char* end : {"from", "to"}) {
     const json& value = body.at(end);
     const bool point =
         value.is_array() && value.size() == 2 && value[0].is_number() && value[1].is_number();
     if (!value.is_string() && !point)
-      throw InputError(ErrorCode::wrong_type, std::string("/") + end,
-                       std::string("\"") + end + "\" is an id or [lon, lat]");
+      fail(ErrorCode::wrong_type, std::string("\"") + end + "\" is an id or [lon, lat]", std::string("/") + end);
   }
   auto expect = [&body](const char* key, bool (json::*is)() const, const char* what) {
     if (body.contains(key) && !(body.at(key).*is)())
-      throw InputError(ErrorCode::wrong_type, std::string("/") + key,
-                       std::string("\"") + key + "\" must be " + what);
+      fail(ErrorCode::wrong_type, std::string("\"") + key + "\" must be " + what, std::string("/") + key);
   };
   expect("depart", &json::is_string, "an ISO 8601 string");
   expect("charging", &json::is_string, "\"static\" or \"dynamic\"");
@@ -59,8 +54,7 @@ void check_syntax(const json& body, bool compare) {
   if (body.contains("algorithms"))
     for (std::size_t i = 0; i < body.at("algorithms").size(); ++i)
       if (!body.at("algorithms")[i].is_string())
-        throw InputError(ErrorCode::wrong_type, "/algorithms/" + std::to_string(i),
-                         "an algorithm name is a string");
+        fail(ErrorCode::wrong_type, "an algorithm name is a string", "/algorithms/" + std::to_string(i));
 }
 
 std::optional<geo::LonLat> point_of(const json& value, const std::string& pointer) {
@@ -68,18 +62,17 @@ std::optional<geo::LonLat> point_of(const json& value, const std::string& pointe
   const geo::LonLat at{value[0].get<double>(), value[1].get<double>()};
   if (!std::isfinite(at.lon) || !std::isfinite(at.lat) || std::abs(at.lon) > 180 ||
       std::abs(at.lat) > 90)
-    throw InputError(ErrorCode::invalid_value, pointer, "[lon, lat] must be a position on Earth");
+    fail(ErrorCode::invalid_value, "[lon, lat] must be a position on Earth", pointer);
   return at;
 }
 
 void check_algorithm(const std::string& name, bool dynamic, const std::string& pointer) {
   const AlgorithmInfo* algorithm = find_algorithm(name);
   if (!algorithm)
-    throw InputError(ErrorCode::unknown_algorithm, pointer, "unknown algorithm \"" + name + "\"");
+    fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + name + "\"", pointer);
   if (dynamic ? !algorithm->dynamic_charging : !algorithm->static_charging)
-    throw InputError(ErrorCode::invalid_value, pointer,
-                     "algorithm \"" + name + "\" does not work with " +
-                         (dynamic ? "time-dependent" : "static") + " charging");
+    fail(ErrorCode::invalid_value, "algorithm \"" + name + "\" does not work with " +
+                         (dynamic ? "time-dependent" : "static") + " charging", pointer);
 }
 
 }  // namespace
@@ -99,39 +92,37 @@ RouteBody read_route_body(const json& body, const geo::GeoMap& map, bool compare
            std::any_of(map.places.begin(), map.places.end(), same);
   };
   if (!out.from_point && !has_id(request.from))
-    throw InputError(ErrorCode::unknown_place, "/from",
-                     "no store or place \"" + request.from + "\"");
+    fail(ErrorCode::unknown_place, "no store or place \"" + request.from + "\"", "/from");
   if (!out.to_point && !has_id(request.to))
-    throw InputError(ErrorCode::unknown_place, "/to", "no landing place \"" + request.to + "\"");
+    fail(ErrorCode::unknown_place, "no landing place \"" + request.to + "\"", "/to");
   if (request.from == request.to)
-    throw InputError(ErrorCode::invalid_value, "/to", "the route starts where it ends");
+    fail(ErrorCode::invalid_value, "the route starts where it ends", "/to");
   try {
     request.depart = geo::parse_iso8601(body.at("depart").get<std::string>(), map.time_zone);
   } catch (const geo::GeoError& error) {
-    throw InputError(ErrorCode::invalid_value, "/depart", error.what());
+    fail(ErrorCode::invalid_value, error.what(), "/depart");
   }
   // 1970 to 2099: the sun model's formulas hold there, and every export can write the times.
   constexpr double kEarliest = 0, kLatest = 4102444800;  // 2100-01-01T00:00:00Z
   if (!(request.depart >= kEarliest && request.depart < kLatest))
-    throw InputError(ErrorCode::invalid_value, "/depart", "depart must be from 1970 to 2099");
+    fail(ErrorCode::invalid_value, "depart must be from 1970 to 2099", "/depart");
   const std::string charging = body.value("charging", "static");
   if (charging != "static" && charging != "dynamic")
-    throw InputError(ErrorCode::invalid_value, "/charging", "\"charging\" is static or dynamic");
+    fail(ErrorCode::invalid_value, "\"charging\" is static or dynamic", "/charging");
   const bool dynamic = charging == "dynamic";
   request.charging_model = body.value("charging_model", dynamic ? "kaplanis" : "static");
   bool known = false;
   for (std::string_view name : charging_model_names())
     known = known || name == request.charging_model;
   if (!known || (request.charging_model == "static") == dynamic)
-    throw InputError(ErrorCode::invalid_value, "/charging_model",
-                     "charging model \"" + request.charging_model + "\" does not go with \"" +
+    fail(ErrorCode::invalid_value, "charging model \"" + request.charging_model + "\" does not go with \"" +
                          charging +
                          "\" charging (static: static; dynamic: kaplanis, "
-                         "solar-position)");
+                         "solar-position)", "/charging_model");
   if (compare) {
     const json& names = body.at("algorithms");
     if (names.empty() || names.size() > 8)
-      throw InputError(ErrorCode::invalid_value, "/algorithms", "compare 1 to 8 algorithms");
+      fail(ErrorCode::invalid_value, "compare 1 to 8 algorithms", "/algorithms");
     for (std::size_t i = 0; i < names.size(); ++i) {
       out.algorithms.push_back(names[i].get<std::string>());
       check_algorithm(out.algorithms.back(), dynamic, "/algorithms/" + std::to_string(i));
@@ -142,12 +133,11 @@ RouteBody read_route_body(const json& body, const geo::GeoMap& map, bool compare
   }
   request.uav.reserve = body.value("reserve", 0.0);
   if (!(request.uav.reserve >= 0 && request.uav.reserve < 1))
-    throw InputError(ErrorCode::invalid_value, "/reserve", "\"reserve\" is in [0, 1)");
+    fail(ErrorCode::invalid_value, "\"reserve\" is in [0, 1)", "/reserve");
   request.night_flight = body.value("night_flight", false);
   request.time_step_min = body.value("time_step_min", 0.1);
   if (!(request.time_step_min >= 0.05 && request.time_step_min <= 10))
-    throw InputError(ErrorCode::invalid_value, "/time_step_min",
-                     "\"time_step_min\" is from 0.05 to 10 minutes");
+    fail(ErrorCode::invalid_value, "\"time_step_min\" is from 0.05 to 10 minutes", "/time_step_min");
   return out;
 }
 

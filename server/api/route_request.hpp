@@ -1,7 +1,7 @@
 #pragma once
 // The body of POST /api/v1/maps/{id}/routes (and .../routes/compare), read in two steps as every
 // request is: syntax (JSON, fields, types), then meaning (ids, times, ranges). Errors are
-// io::InputErrors with a JSON pointer.
+// Errors with a JSON pointer.
 #include <optional>
 #include <string>
 #include <vector>

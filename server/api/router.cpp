@@ -72,7 +72,7 @@ std::int64_t Call::id(const std::string& name) const {
   std::int64_t value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size() || value <= 0)
-    fail(ProblemCode::NotFound, 404, "no " + name + " \"" + text + "\"");
+    fail(ErrorCode::not_found, "no " + name + " \"" + text + "\"");
   return value;
 }
 
@@ -135,7 +135,7 @@ Response Router::operator()(const Request& request) const {
         return response;
       }
     }
-    if (allowed.empty()) fail(ProblemCode::NotFound, 404, "no resource at " + path);
+    if (allowed.empty()) fail(ErrorCode::not_found, "no resource at " + path);
     std::string allow;
     for (const std::string& method : allowed)
       allow += (allow.empty() ? "" : ", ") + method;
@@ -150,21 +150,23 @@ Response Router::operator()(const Request& request) const {
       add_cors(response);
       return response;
     }
-    response =
-        problem_response(Problem{ProblemCode::MethodNotAllowed, 405,
-                                 std::string(request.method_string()) + " is not allowed on " +
-                                     path + " (allowed: " + allow + ")",
-                                 std::nullopt},
-                         version, keep_alive);
+    response = problem_response(Error(ErrorCode::method_not_allowed,
+                                      std::string(request.method_string()) +
+                                          " is not allowed on " + path + " (allowed: " + allow +
+                                          ")"),
+                                version, keep_alive);
     response.set(http::field::allow, allow);
-  } catch (const ProblemError& error) {
-    response = problem_response(error.problem(), version, keep_alive);
-  } catch (const io::InputError& error) {
-    response = problem_response(problem_of(error), version, keep_alive);
+  } catch (const Error& error) {
+    // A 5xx of the table (a corrupt database, a bug) shows no detail: it goes to the log.
+    if (error.info().http_status >= 500 && error.code() != ErrorCode::unavailable) {
+      if (internal_errors) internal_errors(error.what());
+      response = problem_response(Error(error.code(), "internal error"), version, keep_alive);
+    } else {
+      response = problem_response(error, version, keep_alive);
+    }
   } catch (const std::exception& error) {
     if (internal_errors) internal_errors(error.what());
-    response = problem_response(Problem{ProblemCode::Internal, 500, "internal error", std::nullopt},
-                                version, keep_alive);
+    response = problem_response(Error(ErrorCode::internal, "internal error"), version, keep_alive);
   }
   add_cors(response);
   return response;

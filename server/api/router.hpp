@@ -29,8 +29,8 @@ using RouteHandler = std::function<Response(const Call&)>;
 class Router {
  public:
   void add(http::verb method, std::string pattern, RouteHandler handler);
-  // Never throws: handlers' ProblemErrors and InputErrors become problem responses; anything
-  // else a 500 (the message is not shown to the client, it goes to `internal_errors`).
+  // Never throws: a handler's Error becomes its problem response; anything else, and an Error
+  // whose row is a 500, is answered "internal error" (the message goes to `internal_errors`).
   Response operator()(const Request& request) const;
   // The pattern that `target` matches ("" for none), for metrics labels.
   std::string route_of(std::string_view target) const;

@@ -18,8 +18,6 @@
 namespace sunroute::api {
 namespace {
 
-using io::ErrorCode;
-using io::InputError;
 using nlohmann::json;
 using nlohmann::ordered_json;
 
@@ -31,25 +29,20 @@ const std::set<std::string> kFields{
 const std::set<std::string> kGenerateFields{"count", "seed",        "date",         "open",
                                             "close", "point_share", "express_share"};
 
-[[noreturn]] void bad(ErrorCode code, const std::string& pointer, const std::string& message) {
-  throw InputError(code, pointer, message);
-}
-
 // Step one: the body's fields and their JSON types.
 void check_syntax(const json& body) {
-  if (!body.is_object()) bad(ErrorCode::wrong_type, "", "a simulation request is a JSON object");
+  if (!body.is_object()) fail(ErrorCode::wrong_type, "a simulation request is a JSON object");
   for (const auto& [key, value] : body.items())
     if (!kFields.count(key))
-      bad(ErrorCode::unknown_field, "/" + key, "unknown field \"" + key + "\"");
+      fail(ErrorCode::unknown_field, "unknown field \"" + key + "\"", "/" + key);
   if (body.contains("missions") == body.contains("generate"))
-    bad(ErrorCode::missing_field, "/missions",
-        "give the day's missions in \"missions\" or ask for them with \"generate\" (one of the "
-        "two)");
+    fail(ErrorCode::missing_field, "give the day's missions in \"missions\" or ask for them with \"generate\" (one of the "
+        "two)", "/missions");
   auto expect = [&body](const json& object, const std::string& at, const char* key,
                         bool (json::*is)() const, const char* what) {
     (void)body;
     if (object.contains(key) && !(object[key].*is)())
-      bad(ErrorCode::wrong_type, at + "/" + key, std::string("\"") + key + "\" must be " + what);
+      fail(ErrorCode::wrong_type, std::string("\"") + key + "\" must be " + what, at + "/" + key);
   };
   expect(body, "", "missions", &json::is_array, "an array of missions");
   expect(body, "", "generate", &json::is_object, "an object");
@@ -70,9 +63,9 @@ void check_syntax(const json& body) {
     const json& generate = body["generate"];
     for (const auto& [key, value] : generate.items())
       if (!kGenerateFields.count(key))
-        bad(ErrorCode::unknown_field, "/generate/" + key, "unknown field \"" + key + "\"");
+        fail(ErrorCode::unknown_field, "unknown field \"" + key + "\"", "/generate/" + key);
     if (!generate.contains("count"))
-      bad(ErrorCode::missing_field, "/generate/count", "\"count\" is required");
+      fail(ErrorCode::missing_field, "\"count\" is required", "/generate/count");
     expect(generate, "/generate", "count", &json::is_number_integer, "a whole number");
     expect(generate, "/generate", "seed", &json::is_number_unsigned, "a whole number >= 0");
     expect(generate, "/generate", "date", &json::is_string, "a date YYYY-MM-DD");
@@ -85,8 +78,7 @@ std::int64_t whole(const json& body, const char* key, std::int64_t fallback, std
                    std::int64_t hi, const std::string& at = "") {
   const std::int64_t value = body.value(key, fallback);
   if (value < lo || value > hi)
-    bad(ErrorCode::invalid_value, at + "/" + key,
-        std::string("\"") + key + "\" is " + std::to_string(lo) + ".." + std::to_string(hi));
+    fail(ErrorCode::invalid_value, std::string("\"") + key + "\" is " + std::to_string(lo) + ".." + std::to_string(hi), at + "/" + key);
   return value;
 }
 
@@ -96,40 +88,36 @@ double noon_of(const std::string& date, const std::string& zone, const std::stri
     if (date.size() != 10 || date[4] != '-' || date[7] != '-') throw std::invalid_argument("");
     return geo::parse_iso8601(date + "T12:00:00", zone);
   } catch (const std::exception&) {
-    bad(ErrorCode::invalid_value, pointer, "a date is YYYY-MM-DD, not \"" + date + "\"");
+    fail(ErrorCode::invalid_value, "a date is YYYY-MM-DD, not \"" + date + "\"", pointer);
   }
 }
 
 ordered_json read_settings(const json& body, dispatch::RoutingSettings& s,
                            dispatch::Lookahead& lookahead) {
   const auto planner = dispatch::planner_from_string(body.value("planner", "prioritized"));
-  if (!planner) bad(ErrorCode::invalid_value, "/planner", "\"planner\" is rank or prioritized");
+  if (!planner) fail(ErrorCode::invalid_value, "\"planner\" is rank or prioritized", "/planner");
   s.planner = *planner;
   const std::string charging = body.value("charging", "dynamic");
   if (charging != "static" && charging != "dynamic")
-    bad(ErrorCode::invalid_value, "/charging", "\"charging\" is static or dynamic");
+    fail(ErrorCode::invalid_value, "\"charging\" is static or dynamic", "/charging");
   const bool dynamic = charging == "dynamic";
   s.charging_model = body.value("charging_model", dynamic ? "kaplanis" : "static");
   bool known = false;
   for (std::string_view model : charging_model_names())
     known = known || model == s.charging_model;
   if (!known || (s.charging_model == "static") == dynamic)
-    bad(ErrorCode::invalid_value, "/charging_model",
-        "charging model \"" + s.charging_model + "\" does not go with " + charging + " charging");
+    fail(ErrorCode::invalid_value, "charging model \"" + s.charging_model + "\" does not go with " + charging + " charging", "/charging_model");
   s.algorithm = body.value("algorithm", "exact");
   const AlgorithmInfo* algorithm = find_algorithm(s.algorithm);
   if (!algorithm)
-    bad(ErrorCode::unknown_algorithm, "/algorithm", "unknown algorithm \"" + s.algorithm + "\"");
+    fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + s.algorithm + "\"", "/algorithm");
   if (dynamic ? !algorithm->dynamic_charging : !algorithm->static_charging)
-    bad(ErrorCode::invalid_value, "/algorithm",
-        "algorithm \"" + s.algorithm + "\" does not work with " + charging + " charging");
+    fail(ErrorCode::invalid_value, "algorithm \"" + s.algorithm + "\" does not work with " + charging + " charging", "/algorithm");
   s.emergency_algorithm = body.value("emergency_algorithm", dynamic ? "heuristic" : "exact");
   if (s.emergency_algorithm != "heuristic" && s.emergency_algorithm != "exact")
-    bad(ErrorCode::invalid_value, "/emergency_algorithm",
-        "\"emergency_algorithm\" is heuristic or exact");
+    fail(ErrorCode::invalid_value, "\"emergency_algorithm\" is heuristic or exact", "/emergency_algorithm");
   if (!dynamic && s.emergency_algorithm == "heuristic")
-    bad(ErrorCode::invalid_value, "/emergency_algorithm",
-        "the heuristic works with dynamic charging only");
+    fail(ErrorCode::invalid_value, "the heuristic works with dynamic charging only", "/emergency_algorithm");
   s.emergency_nop_max = static_cast<std::uint32_t>(whole(body, "emergency_nop_max", 5, 1, 1000));
   const std::string ahead = body.value("lookahead", "day");
   if (ahead == "day")
@@ -137,20 +125,20 @@ ordered_json read_settings(const json& body, dispatch::RoutingSettings& s,
   else if (ahead == "release")
     lookahead = dispatch::Lookahead::release;
   else
-    bad(ErrorCode::invalid_value, "/lookahead", "\"lookahead\" is day or release");
+    fail(ErrorCode::invalid_value, "\"lookahead\" is day or release", "/lookahead");
   s.time_step_min = body.value("time_step_min", 0.5);
   if (!(s.time_step_min >= 0.05 && s.time_step_min <= 10))
-    bad(ErrorCode::invalid_value, "/time_step_min", "\"time_step_min\" is 0.05 to 10 minutes");
+    fail(ErrorCode::invalid_value, "\"time_step_min\" is 0.05 to 10 minutes", "/time_step_min");
   s.horizon_km = body.value("horizon_km", 1.5);
   if (!(s.horizon_km >= 0 && s.horizon_km <= 100))
-    bad(ErrorCode::invalid_value, "/horizon_km", "\"horizon_km\" is 0 to 100");
+    fail(ErrorCode::invalid_value, "\"horizon_km\" is 0 to 100", "/horizon_km");
   s.uav.reserve = body.value("reserve", 0.0);
   if (!(s.uav.reserve >= 0 && s.uav.reserve < 1))
-    bad(ErrorCode::invalid_value, "/reserve", "\"reserve\" is in [0, 1)");
+    fail(ErrorCode::invalid_value, "\"reserve\" is in [0, 1)", "/reserve");
   s.night_flight = body.value("night_flight", false);
   s.tau1 = body.value("tau1", 0.5);
   if (!(s.tau1 >= 0 && s.tau1 <= 1))
-    bad(ErrorCode::invalid_value, "/tau1", "\"tau1\" is in [0, 1]");
+    fail(ErrorCode::invalid_value, "\"tau1\" is in [0, 1]", "/tau1");
   s.max_delay_days = static_cast<std::uint32_t>(whole(body, "max_delay_days", 3, 0, 30));
   s.threads = static_cast<unsigned>(whole(body, "threads", 1, 1, 4));
   return io::settings_summary_json(s, lookahead);
@@ -172,12 +160,10 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
   std::vector<geo::MissionSpec> specs;
   if (body.contains("missions")) {
     const json& list = body["missions"];
-    if (list.empty()) bad(ErrorCode::invalid_value, "/missions", "no missions");
+    if (list.empty()) fail(ErrorCode::invalid_value, "no missions", "/missions");
     if (list.size() > config.max_simulation_missions)
-      fail(ProblemCode::TooBig, 413,
-           std::to_string(list.size()) + " missions; this server simulates at most " +
-               std::to_string(config.max_simulation_missions),
-           "/missions");
+      fail(ErrorCode::too_big, std::to_string(list.size()) + " missions; this server simulates at most " +
+               std::to_string(config.max_simulation_missions), "/missions");
     for (std::size_t i = 0; i < list.size(); ++i) {
       geo::MissionSpec spec =
           io::read_mission(list[i], {"", "/missions/" + std::to_string(i)}, zone);
@@ -188,10 +174,8 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
     const json& generate = body["generate"];
     const std::int64_t count = generate["count"].get<std::int64_t>();
     if (count > static_cast<std::int64_t>(config.max_simulation_missions))
-      fail(ProblemCode::TooBig, 413,
-           std::to_string(count) + " missions; this server simulates at most " +
-               std::to_string(config.max_simulation_missions),
-           "/generate/count");
+      fail(ErrorCode::too_big, std::to_string(count) + " missions; this server simulates at most " +
+               std::to_string(config.max_simulation_missions), "/generate/count");
     geo::MissionGenerator spec;
     spec.count = static_cast<std::uint32_t>(whole(generate, "count", 1, 1, 1'000'000, "/generate"));
     spec.seed = generate.value("seed", std::uint64_t{1});
@@ -203,14 +187,13 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
     try {
       specs = geo::generate_missions(routing.map, spec);
     } catch (const geo::GeoError& error) {
-      bad(ErrorCode::invalid_value, "/generate", error.what());
+      fail(ErrorCode::invalid_value, error.what(), "/generate");
     }
   }
   std::set<std::string> ids;
   for (std::size_t i = 0; i < specs.size(); ++i)
     if (!ids.insert(specs[i].id).second)
-      bad(ErrorCode::duplicate_id, "/missions/" + std::to_string(i) + "/id",
-          "mission id \"" + specs[i].id + "\" twice");
+      fail(ErrorCode::duplicate_id, "mission id \"" + specs[i].id + "\" twice", "/missions/" + std::to_string(i) + "/id");
 
   geo::UtcSeconds day = std::numeric_limits<double>::infinity();
   for (const geo::MissionSpec& spec : specs)
@@ -229,14 +212,14 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
     if (!spec.to.empty()) {
       const auto place = out.map.place(spec.to);
       if (!place)
-        bad(ErrorCode::unknown_place, where + "/to", "no landing place \"" + spec.to + "\"");
+        fail(ErrorCode::unknown_place, "no landing place \"" + spec.to + "\"", where + "/to");
       if (out.map.is_store[*place])
-        bad(ErrorCode::invalid_value, where + "/to", "\"" + spec.to + "\" is a store");
+        fail(ErrorCode::invalid_value, "\"" + spec.to + "\" is a store", where + "/to");
     }
     if (!spec.store.empty() && !out.map.store(spec.store))
-      bad(ErrorCode::unknown_place, where + "/store", "no store \"" + spec.store + "\"");
+      fail(ErrorCode::unknown_place, "no store \"" + spec.store + "\"", where + "/store");
     if (out.map.to_core(spec.release) < 0)
-      bad(ErrorCode::invalid_value, where + "/release", "the release is before \"date\"'s 06:00");
+      fail(ErrorCode::invalid_value, "the release is before \"date\"'s 06:00", where + "/release");
     input.missions.push_back(geo::to_mission(out.map, spec));
   }
   if (body.contains("weather")) {
@@ -247,9 +230,7 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
       } catch (const geo::GeoError& error) {
         const std::string message = error.what();
         const auto colon = message.find(": ");
-        bad(ErrorCode::invalid_value,
-            (area.where == "the report" ? "/weather" : area.where) + "/" + error.where().field,
-            colon == std::string::npos ? message : message.substr(colon + 2));
+        fail(ErrorCode::invalid_value, colon == std::string::npos ? message : message.substr(colon + 2), (area.where == "the report" ? "/weather" : area.where) + "/" + error.where().field);
       }
     }
   }
@@ -258,7 +239,7 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
   input.update_regions = body.value("update_regions", false);
   input.map = out.map.fleet;
   const auto problems = dispatch::fleet_problems(input.map, input.settings);
-  if (!problems.empty()) fail(ProblemCode::InvalidInput, 422, problems.front());
+  if (!problems.empty()) fail(ErrorCode::invalid_value, problems.front());
   return out;
 }
 
@@ -284,8 +265,7 @@ std::int64_t SimulationRunner::submit(std::int64_t map_id, const json& body) {
   {
     std::lock_guard lock(mutex_);
     if (queue_.size() >= config_.max_queued_simulations)
-      fail(ProblemCode::Unavailable, 503,
-           std::to_string(queue_.size()) + " simulations are waiting already; try again later");
+      fail(ErrorCode::unavailable, std::to_string(queue_.size()) + " simulations are waiting already; try again later");
   }
   const std::int64_t id = database_.insert_simulation(map_id, body.dump());
   {

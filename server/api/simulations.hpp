@@ -28,7 +28,7 @@ struct PreparedSimulation {
   nlohmann::ordered_json settings;  // as understood, for the result
 };
 
-// Reads a request body (docs/API.md, "Simulations") against `routing`. Throws io::InputError
+// Reads a request body (docs/API.md, "Simulations") against `routing`. Throws Error
 // with JSON pointers, ProblemError 413 over config's bounds.
 PreparedSimulation prepare_simulation(const nlohmann::json& body, const geo::RoutingMap& routing,
                                       const FleetConfig& config);

@@ -97,9 +97,8 @@ bool matches_tag(std::string_view header, std::string_view tag) {
 }
 
 Response not_found(const Request& request, std::string_view path) {
-  return problem_response(
-      {ProblemCode::NotFound, 404, "no resource at " + std::string(path), std::nullopt},
-      request.version(), request.keep_alive());
+  return problem_response(Error(ErrorCode::not_found, "no resource at " + std::string(path)),
+                          request.version(), request.keep_alive());
 }
 
 }  // namespace
@@ -199,10 +198,9 @@ Response StaticFiles::operator()(const Request& request) const {
   try {
     if (request.method() != http::verb::get && request.method() != http::verb::head) {
       Response response =
-          problem_response({ProblemCode::MethodNotAllowed, 405,
-                            std::string(request.method_string()) + " is not allowed on " + path +
-                                " (allowed: GET, HEAD)",
-                            std::nullopt},
+          problem_response(Error(ErrorCode::method_not_allowed,
+                                 std::string(request.method_string()) + " is not allowed on " +
+                                     path + " (allowed: GET, HEAD)"),
                            request.version(), request.keep_alive());
       response.set(http::field::allow, "GET, HEAD");
       return response;

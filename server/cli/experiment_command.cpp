@@ -455,8 +455,7 @@ int experiment_command(const std::vector<std::string>& args, std::ostream& out, 
     }
     const std::string figure = values["figure"].as<std::string>();
     if (figure != "10" && figure != "11" && figure != "12" && figure != "all")
-      throw io::InputError(io::ErrorCode::invalid_argument, "--figure",
-                           "--figure must be 10, 11, 12 or all");
+      fail(ErrorCode::invalid_argument, "--figure must be 10, 11, 12 or all", "--figure");
     const bool quick = values.count("quick") > 0;
     Settings settings{
         quick ? 20u : values["maps"].as<std::uint32_t>(),
@@ -467,21 +466,20 @@ int experiment_command(const std::vector<std::string>& args, std::ostream& out, 
         values["out"].as<std::string>(),
         values["threads"].as<unsigned>()};
     if (settings.maps == 0)
-      throw io::InputError(io::ErrorCode::invalid_argument, "--maps", "--maps must be >= 1");
+      fail(ErrorCode::invalid_argument, "--maps must be >= 1", "--maps");
     std::error_code error;
     std::filesystem::create_directories(settings.out, error);
     if (error)
-      throw io::InputError(io::ErrorCode::io_error, "--out",
-                           "cannot create " + settings.out.string() + ": " + error.message());
+      fail(ErrorCode::io_error, "cannot create " + settings.out.string() + ": " + error.message(), "--out");
     if (figure == "10" || figure == "all") figure_10(settings, err);
     if (figure == "11" || figure == "all") figure_11(settings, err);
     if (figure == "12" || figure == "all") figure_12(settings, err);
     plot(settings, err);
     out << "wrote " << (settings.out / "figure*.csv").string() << " and .png\n";
     return 0;
-  } catch (const io::InputError& error) {
+  } catch (const Error& error) {
     err << error.what() << "\n";
-    return 2;
+    return error.info().exit_status;
   }
 }
 

@@ -25,7 +25,7 @@ namespace po = boost::program_options;
 using nlohmann::ordered_json;
 
 [[noreturn]] void bad_option(const std::string& option, const std::string& message) {
-  throw io::InputError(io::ErrorCode::invalid_argument, option, message);
+  fail(ErrorCode::invalid_argument, message, option);
 }
 
 // The map of --map, partitioned (regions or the shortest mission), ready for routing.
@@ -237,8 +237,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out, st
       std::error_code error;
       std::filesystem::create_directories(dir, error);
       if (error)
-        throw io::InputError(io::ErrorCode::io_error, "--out",
-                             "cannot create \"" + dir.string() + "\": " + error.message());
+        fail(ErrorCode::io_error, "cannot create \"" + dir.string() + "\": " + error.message(), "--out");
       ordered_json rows = ordered_json::array();
       for (const dispatch::MissionResult& row : result.missions)
         rows.push_back(io::mission_row_json(map, row, uav_ids));

@@ -2,7 +2,7 @@
 
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
-#include "server/io/errors.hpp"
+#include "core/error.hpp"
 #include "server/io/fleet_json.hpp"
 
 namespace sunroute::cli {
@@ -11,7 +11,7 @@ namespace {
 namespace po = boost::program_options;
 
 [[noreturn]] void bad(const std::string& option, const std::string& message) {
-  throw io::InputError(io::ErrorCode::invalid_argument, "--" + option, message);
+  fail(ErrorCode::invalid_argument, message, "--" + option);
 }
 
 }  // namespace

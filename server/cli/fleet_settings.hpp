@@ -21,7 +21,7 @@ struct FleetSettings {
 // --lookahead day|release, --time-step, --horizon, --reserve, --night-flight, --tau1,
 // --max-delay-days; each name after `prefix`.
 boost::program_options::options_description fleet_settings_options(const std::string& prefix = "");
-// Throws InputError(invalid_argument) naming the option for a value out of range.
+// Throws Error(invalid_argument) naming the option for a value out of range.
 FleetSettings read_fleet_settings(const boost::program_options::variables_map& values,
                                   const std::string& prefix = "");
 // What the settings were, for totals.json.

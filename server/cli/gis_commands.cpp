@@ -37,7 +37,7 @@ int import_command(const std::vector<std::string>& args, std::ostream& out, std:
                 values);
       po::notify(values);
     } catch (const po::error& error) {
-      throw io::InputError(io::ErrorCode::invalid_argument, "", error.what());
+      fail(ErrorCode::invalid_argument, error.what());
     }
     if (values.count("help")) {
       out << options;
@@ -81,8 +81,7 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
     }
     for (const char* required : {"from", "to", "depart"})
       if (!values.count(required))
-        throw io::InputError(io::ErrorCode::invalid_argument, std::string("--") + required,
-                             std::string("--") + required + " is required");
+        fail(ErrorCode::invalid_argument, std::string("--") + required + " is required", std::string("--") + required);
     const io::RouteFormat format = io::route_format(values["format"].as<std::string>(), "--format");
     geo::ImportResult imported =
         geo::import_map(files_of(values, "map"), read_import_options(values));
@@ -93,34 +92,29 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
       request.depart =
           geo::parse_iso8601(values["depart"].as<std::string>(), imported.map.time_zone);
     } catch (const geo::GeoError& error) {
-      throw io::InputError(io::ErrorCode::invalid_argument, "--depart", error.what());
+      fail(ErrorCode::invalid_argument, error.what(), "--depart");
     }
     const std::string charging = values["charging"].as<std::string>();
     if (charging != "static" && charging != "dynamic")
-      throw io::InputError(io::ErrorCode::invalid_argument, "--charging",
-                           "--charging is static or dynamic");
+      fail(ErrorCode::invalid_argument, "--charging is static or dynamic", "--charging");
     request.charging_model = values.count("charging-model")
                                  ? values["charging-model"].as<std::string>()
                                  : (charging == "dynamic" ? "kaplanis" : "static");
     if ((charging == "static") != (request.charging_model == "static") &&
         values.count("charging-model"))
-      throw io::InputError(
-          io::ErrorCode::invalid_argument, "--charging-model",
-          "--charging " + charging + " does not go with model " + request.charging_model);
+      fail(ErrorCode::invalid_argument, "--charging " + charging + " does not go with model " + request.charging_model, "--charging-model");
     request.algorithm = values["algorithm"].as<std::string>();
     request.night_flight = values.count("night-flight") > 0;
     request.uav.reserve = values["reserve"].as<double>();
     if (!(request.uav.reserve >= 0 && request.uav.reserve < 1))
-      throw io::InputError(io::ErrorCode::invalid_argument, "--reserve", "--reserve is in [0, 1)");
+      fail(ErrorCode::invalid_argument, "--reserve is in [0, 1)", "--reserve");
     request.time_step_min = values["time-step"].as<double>();
     if (!(request.time_step_min >= 0.01 && request.time_step_min <= 60))
-      throw io::InputError(io::ErrorCode::invalid_argument, "--time-step",
-                           "--time-step is from 0.01 to 60 minutes");
+      fail(ErrorCode::invalid_argument, "--time-step is from 0.01 to 60 minutes", "--time-step");
     request.epsg = values["epsg"].as<int>();
     const double altitude = values["altitude"].as<double>();
     if (!(altitude > 0 && altitude <= 500))
-      throw io::InputError(io::ErrorCode::invalid_argument, "--altitude",
-                           "--altitude is from 0 to 500 m");
+      fail(ErrorCode::invalid_argument, "--altitude is from 0 to 500 m", "--altitude");
     const geo::PlannedRoute route = geo::plan_route(imported.map, request);
     write_output(values["output"].as<std::string>(),
                  io::export_route(route, request, imported.map, format, altitude), out);
@@ -151,8 +145,7 @@ int export_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
     const auto format = geo::export_format(values["format"].as<std::string>());
     if (!format)
-      throw io::InputError(io::ErrorCode::invalid_argument, "--format",
-                           "unknown format (geojson, gpkg, kml, gpx or shp)");
+      fail(ErrorCode::invalid_argument, "unknown format (geojson, gpkg, kml, gpx or shp)", "--format");
     geo::ImportResult imported =
         geo::import_map(files_of(values, "map"), read_import_options(values));
     const geo::LocalFrame frame = geo::LocalFrame::for_map(imported.map, values["epsg"].as<int>());
@@ -165,15 +158,13 @@ int export_command(const std::vector<std::string>& args, std::ostream& out, std:
         auto found = std::find_if(layers.begin(), layers.end(),
                                   [&name](const auto& layer) { return layer.name == name; });
         if (found == layers.end())
-          throw io::InputError(io::ErrorCode::invalid_argument, "--layer",
-                               "no layer \"" + name + "\" (landing_places, stores, regions)");
+          fail(ErrorCode::invalid_argument, "no layer \"" + name + "\" (landing_places, stores, regions)", "--layer");
         chosen.push_back(*found);
       }
       layers = std::move(chosen);
     }
     if (*format == geo::ExportFormat::geojson && layers.size() != 1)
-      throw io::InputError(io::ErrorCode::invalid_argument, "--layer",
-                           "a GeoJSON file holds one layer: choose it with --layer");
+      fail(ErrorCode::invalid_argument, "a GeoJSON file holds one layer: choose it with --layer", "--layer");
     if (*format == geo::ExportFormat::gpx) {
       // GPX has one waypoints layer and no polygons: places and stores become waypoints.
       std::vector<geo::FeatureLayer> points;
@@ -181,9 +172,7 @@ int export_command(const std::vector<std::string>& args, std::ostream& out, std:
         if (layer.kind == geo::GeometryKind::point) {
           points.push_back(layer);
         } else if (values.count("layer")) {
-          throw io::InputError(
-              io::ErrorCode::invalid_argument, "--layer",
-              "GPX holds no polygons: export " + layer.name + " as geojson, gpkg, kml or shp");
+          fail(ErrorCode::invalid_argument, "GPX holds no polygons: export " + layer.name + " as geojson, gpkg, kml or shp", "--layer");
         }
       }
       layers = {geo::merge_layers(points, "waypoints")};

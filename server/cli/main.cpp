@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.hpp"
 #include "server/cli/commands.hpp"
 
 int main(int argc, char** argv) {
@@ -11,8 +12,8 @@ int main(int argc, char** argv) {
     std::ios::sync_with_stdio(false);
     return sunroute::cli::main_command({argv + 1, argv + argc}, std::cin, std::cout, std::cerr);
   } catch (const std::exception& error) {
-    std::cerr << nlohmann::json{{"code", "internal_error"}, {"message", error.what()}}.dump()
-              << "\n";
-    return 1;
+    const sunroute::ErrorInfo& internal = sunroute::error_info(sunroute::ErrorCode::internal);
+    std::cerr << nlohmann::json{{"code", internal.name}, {"message", error.what()}}.dump() << "\n";
+    return internal.exit_status;
   }
 }

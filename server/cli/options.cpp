@@ -18,7 +18,7 @@ po::variables_map parse_options(const std::vector<std::string>& args,
     po::store(po::command_line_parser(args).options(options).run(), values);
     po::notify(values);
   } catch (const po::error& error) {
-    throw io::InputError(io::ErrorCode::invalid_argument, "", error.what());
+    fail(ErrorCode::invalid_argument, error.what());
   }
   return values;
 }
@@ -46,8 +46,7 @@ geo::ImportOptions read_import_options(const po::variables_map& values) {
   if (values.count("default-rho")) {
     const double rho = values["default-rho"].as<double>();
     if (!(rho > 0 && rho <= 1))
-      throw io::InputError(io::ErrorCode::invalid_argument, "--default-rho",
-                           "--default-rho must be in (0, 1]");
+      fail(ErrorCode::invalid_argument, "--default-rho must be in (0, 1]", "--default-rho");
     options.default_rho = rho;
   }
   if (values.count("time-zone")) options.time_zone = values["time-zone"].as<std::string>();
@@ -70,28 +69,27 @@ void write_output(const std::string& path, const std::string& bytes, std::ostrea
       (target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path()) /
       ("." + target.filename().string() + ".XXXXXX");
   const int fd = ::mkstemp(temporary.data());
-  auto fail = [&](bool created) {
+  auto give_up = [&](bool created) {
     if (created) ::unlink(temporary.c_str());
-    throw io::InputError(io::ErrorCode::io_error, "--output", "cannot write \"" + path + "\"");
+    sunroute::fail(ErrorCode::io_error, "cannot write \"" + path + "\"", "--output");
   };
-  if (fd < 0) fail(false);
+  if (fd < 0) give_up(false);
   std::size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
     if (n <= 0) {
       ::close(fd);
-      fail(true);
+      give_up(true);
     }
     written += static_cast<std::size_t>(n);
   }
-  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0 || ::close(fd) != 0) fail(true);
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) fail(true);
+  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0 || ::close(fd) != 0) give_up(true);
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) give_up(true);
 }
 
 std::vector<std::string> files_of(const po::variables_map& values, const char* key) {
   if (!values.count(key))
-    throw io::InputError(io::ErrorCode::invalid_argument, std::string("--") + key,
-                         std::string("give at least one file with --") + key);
+    fail(ErrorCode::invalid_argument, std::string("give at least one file with --") + key, std::string("--") + key);
   return values[key].as<std::vector<std::string>>();
 }
 

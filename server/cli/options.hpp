@@ -8,14 +8,14 @@
 
 #include "geo/geo_error.hpp"
 #include "geo/import.hpp"
-#include "server/io/errors.hpp"
+#include "core/error.hpp"
 #include "server/io/instance_json.hpp"
 #include "server/io/route_export.hpp"
 
 namespace sunroute::cli {
 
 // Parses `args` (without the subcommand name) against `options`; a bad option becomes an
-// InputError(invalid_argument) naming it.
+// Error(invalid_argument) naming it.
 boost::program_options::variables_map parse_options(
     const std::vector<std::string>& args,
     const boost::program_options::options_description& options);
@@ -33,18 +33,15 @@ void write_output(const std::string& path, const std::string& bytes, std::ostrea
 std::vector<std::string> files_of(const boost::program_options::variables_map& values,
                                   const char* key);
 
-// Runs a command body, turning the errors of the input and GIS layers into one JSON line on
-// `err` and exit status 2 (the command line's edge: nothing deeper catches them).
+// Runs a command body, turning an Error of any layer into one JSON line on `err` and its row's
+// exit status (2 for the caller's mistakes): the command line's edge, nothing deeper catches.
 template <class Body>
 int guarded(std::ostream& err, Body body) {
   try {
     return body();
-  } catch (const io::InputError& error) {
+  } catch (const Error& error) {
     err << io::write_error(error).dump() << "\n";
-    return 2;
-  } catch (const geo::GeoError& error) {
-    err << io::write_error(io::to_input_error(error)).dump() << "\n";
-    return 2;
+    return error.info().exit_status;
   }
 }
 

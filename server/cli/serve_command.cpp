@@ -130,22 +130,19 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
         if (!dir.empty() && !std::filesystem::exists(std::filesystem::path(dir) / file))
           err << "warning: no " << file << " in " << dir << ": the map page will not work\n";
       if (!(api_config.max_time_limit_ms > 0))
-        throw io::InputError(io::ErrorCode::invalid_argument, "--time-limit",
-                             "--time-limit must be positive");
+        fail(ErrorCode::invalid_argument, "--time-limit must be positive", "--time-limit");
       api::FleetConfig& fleet_config = api_config.fleet;
       const FleetSettings fleet_settings = read_fleet_settings(values, "fleet-");
       fleet_config.settings = fleet_settings.routing;
       if (values.count("fleet-uavs-per-store")) {
         fleet_config.uavs_per_store = values["fleet-uavs-per-store"].as<std::uint32_t>();
         if (*fleet_config.uavs_per_store < 1 || *fleet_config.uavs_per_store > 1000)
-          throw io::InputError(io::ErrorCode::invalid_argument, "--fleet-uavs-per-store",
-                               "--fleet-uavs-per-store is 1..1000");
+          fail(ErrorCode::invalid_argument, "--fleet-uavs-per-store is 1..1000", "--fleet-uavs-per-store");
       }
       fleet_config.write_time_limit_ms = values["fleet-time-limit"].as<double>() * 1000.0;
       fleet_config.simulation_time_limit_s = values["simulation-time-limit"].as<double>();
       if (!(fleet_config.write_time_limit_ms > 0) || !(fleet_config.simulation_time_limit_s > 0))
-        throw io::InputError(io::ErrorCode::invalid_argument, "--fleet-time-limit",
-                             "time limits must be positive");
+        fail(ErrorCode::invalid_argument, "time limits must be positive", "--fleet-time-limit");
       fleet_config.max_missions_per_request = values["max-request-missions"].as<std::size_t>();
       fleet_config.max_fleet_missions = values["max-fleet-missions"].as<std::size_t>();
       fleet_config.max_simulation_missions = values["max-simulation-missions"].as<std::size_t>();
@@ -165,9 +162,9 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       config.handle_signals = true;
       http::Hooks hooks;
       hooks.body_limit = [&api](const auto& header) { return api.body_limit(header); };
-      hooks.error_responder = [&api](unsigned status, std::string_view detail, unsigned version,
+      hooks.error_responder = [&api](ErrorCode code, std::string_view detail, unsigned version,
                                      bool keep_alive) {
-        return api.transport_error(status, detail, version, keep_alive);
+        return api.transport_error(code, detail, version, keep_alive);
       };
       hooks.observer = [&api](const auto& request, const auto& response, auto duration) {
         api.observe(request, response, duration);

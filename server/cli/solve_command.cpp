@@ -62,15 +62,12 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
       return 0;
     }
     if (!values.count("instance"))
-      throw io::InputError(io::ErrorCode::invalid_argument, "--instance",
-                           "--instance FILE (or - for standard input) is required");
+      fail(ErrorCode::invalid_argument, "--instance FILE (or - for standard input) is required", "--instance");
     Overrides overrides;
     if (values.count("algorithm")) {
       overrides.algorithm = values["algorithm"].as<std::string>();
       if (!find_algorithm(overrides.algorithm))
-        throw io::InputError(
-            io::ErrorCode::unknown_algorithm, "--algorithm",
-            "unknown algorithm \"" + overrides.algorithm + "\" (sunroute solve --help lists them)");
+        fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + overrides.algorithm + "\" (sunroute solve --help lists them)", "--algorithm");
     }
     if (values.count("path")) overrides.path = values["path"].as<std::string>();
     const std::string file = values["instance"].as<std::string>();
@@ -78,8 +75,7 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
     if (file != "-") {
       opened.open(file, std::ios::binary);
       if (!opened)
-        throw io::InputError(io::ErrorCode::io_error, "--instance",
-                             "cannot open instance file \"" + file + "\"");
+        fail(ErrorCode::io_error, "cannot open instance file \"" + file + "\"", "--instance");
     }
     std::istream& input = file == "-" ? in : opened;
     const int pretty = values.count("pretty") ? 2 : indent;
@@ -95,7 +91,7 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
       ++number;
       try {
         out << solve_text(line, overrides).dump() << "\n";
-      } catch (const io::InputError& error) {
+      } catch (const Error& error) {
         status = 2;
         out << nlohmann::ordered_json{{"status", "error"},
                                       {"line", number},
@@ -105,9 +101,9 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
       }
     }
     return status;
-  } catch (const io::InputError& error) {
+  } catch (const Error& error) {
     err << io::write_error(error).dump() << "\n";
-    return 2;
+    return error.info().exit_status;
   }
 }
 

@@ -3,7 +3,6 @@
 find_package(SQLite3 3.37 REQUIRED)
 
 add_library(sunroute_db STATIC
-  db_error.cpp
   sqlite.cpp
   wkb.cpp
   schema.cpp

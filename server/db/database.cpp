@@ -207,7 +207,7 @@ std::optional<StoredMap> Database::load_map(std::int64_t id) const {
     while (closures.step()) {
       const auto at = place_index.find(closures.text(0));
       if (at == place_index.end())  // the foreign key makes this impossible in a sound file
-        throw DbError(DbErrorKind::corrupt, "a closure of an unknown place");
+        throw DbError(ErrorCode::database_corrupt, "a closure of an unknown place");
       map.places[at->second].closed.push_back({closures.real(1), closures.real(2)});
     }
 
@@ -268,7 +268,7 @@ std::int64_t Database::insert_route(std::int64_t map_id, const std::string& requ
     {
       Statement row = c.prepare("SELECT version FROM maps WHERE id = ?1");
       if (!row.bind(1, map_id).step())
-        throw DbError(DbErrorKind::not_found, "no map " + std::to_string(map_id));
+        throw DbError(ErrorCode::not_found, "no map " + std::to_string(map_id));
       version = row.int64(0);
     }
     c.prepare(

@@ -31,7 +31,7 @@ inline std::string checked_path(const std::string& path) {
   // Every connection must open the same file: ":memory:" and "" give each connection a private
   // database, and a file: URI can turn off locking or journaling.
   if (path.empty() || path == ":memory:" || path.starts_with("file:"))
-    throw DbError(DbErrorKind::invalid,
+    throw DbError(ErrorCode::invalid_value,
                      "database path \"" + path +
                          "\": give a file name (not empty, \":memory:\" or a file: URI)");
   return path;
@@ -43,7 +43,7 @@ auto naming(const std::string& path, F&& open) {
   try {
     return open();
   } catch (const DbError& error) {
-    throw DbError(error.kind(), path + ": " + error.what(), error.sqlite_code());
+    throw DbError(error.code(), path + ": " + error.what(), error.sqlite_code());
   }
 }
 
@@ -88,7 +88,7 @@ struct Database::Impl {
       problems += line;
     }
     if (!problems.empty())
-      throw DbError(DbErrorKind::corrupt, "PRAGMA quick_check failed: " + problems);
+      throw DbError(ErrorCode::database_corrupt, "PRAGMA quick_check failed: " + problems);
   }
 
   // Runs `body(writer)` in a BEGIN IMMEDIATE transaction and returns once that transaction has

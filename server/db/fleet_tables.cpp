@@ -77,7 +77,7 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
     {
       Statement exists = c.prepare("SELECT 1 FROM maps WHERE id = ?1");
       if (!exists.bind(1, map).step())
-        throw DbError(DbErrorKind::not_found, "no map " + std::to_string(map));
+        throw DbError(ErrorCode::not_found, "no map " + std::to_string(map));
     }
     if (write.create_from_version) {
       c.prepare(
@@ -98,13 +98,13 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
           .bind_all(map, null_if_empty(write.snapshot_json), write.clock_utc_s, now)
           .run();
       if (c.changes() == 0)
-        throw DbError(DbErrorKind::not_found, "map " + std::to_string(map) + " has no fleet");
+        throw DbError(ErrorCode::not_found, "map " + std::to_string(map) + " has no fleet");
     }
     {
       Statement count = c.prepare("SELECT count(*) FROM fleet_inputs WHERE map_id = ?1");
       count.bind(1, map).step();
       if (count.int64(0) != write.expected_inputs)
-        throw DbError(DbErrorKind::conflict,
+        throw DbError(ErrorCode::conflict,
                          "the fleet of map " + std::to_string(map) +
                              " changed meanwhile (another writer on this database?)");
     }
@@ -132,11 +132,11 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
             .run();
         if (c.changes() == 0)
           throw DbError(
-              DbErrorKind::not_found,
+              ErrorCode::not_found,
               "no mission " + std::to_string(id) + " at that index in map " + std::to_string(map));
       } else {
         if (m.client_ref.empty())
-          throw DbError(DbErrorKind::invalid, "a mission needs a client_ref");
+          throw DbError(ErrorCode::invalid_value, "a mission needs a client_ref");
         c.prepare(
              "INSERT INTO missions (map_id, mission_index, client_ref, dest_place_id, dest_lon,"
              " dest_lat, release_utc_s, weight, fixed_store_id, status, store_id, uav_id,"
@@ -160,7 +160,7 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
       Statement find =
           c.prepare("SELECT id FROM missions WHERE map_id = ?1 AND mission_index = ?2");
       if (!find.bind_all(map, index).step())
-        throw DbError(DbErrorKind::invalid,
+        throw DbError(ErrorCode::invalid_value,
                          "no mission with index " + std::to_string(index) + " in the fleet");
       return id_of_index[index] = find.int64(0);
     };
@@ -380,7 +380,7 @@ void Database::update_simulation(const SimulationRecord& s) {
                   null_if_empty(s.error), s.started_utc_s, s.finished_utc_s)
         .run();
     if (c.changes() == 0)
-      throw DbError(DbErrorKind::not_found, "no simulation " + std::to_string(s.id));
+      throw DbError(ErrorCode::not_found, "no simulation " + std::to_string(s.id));
   });
 }
 

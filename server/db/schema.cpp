@@ -341,12 +341,12 @@ int checked_version(Connection& db, int latest) {
     // A new database (no tables at all) becomes ours; anything else belongs to someone else.
     const bool empty = db.query_int("SELECT count(*) FROM sqlite_schema") == 0;
     if (application != 0 || version != 0 || !empty)
-      throw DbError(DbErrorKind::incompatible,
+      throw DbError(ErrorCode::database_incompatible,
                        "not a sunroute database (application_id " + std::to_string(application) +
                            ", user_version " + std::to_string(version) + ")");
   }
   if (version > latest)
-    throw DbError(DbErrorKind::incompatible,
+    throw DbError(ErrorCode::database_incompatible,
                      "the database has schema version " + std::to_string(version) +
                          ", newer than this build of sunroute (which knows versions up to " +
                          std::to_string(latest) + "): use a newer sunroute or another file");
@@ -373,7 +373,7 @@ void migrate(Connection& db, std::span<const Migration> steps) {
       const int current = checked_version(db, latest);
       if (current < step.version) {
         if (current != step.version - 1)
-          throw DbError(DbErrorKind::internal, "migration steps are not numbered 1, 2, ...");
+          throw DbError(ErrorCode::internal, "migration steps are not numbered 1, 2, ...");
         db.exec(step.sql);
         // PRAGMA takes no bound parameters; the number is this library's constant.
         db.exec(("PRAGMA user_version = " + std::to_string(step.version)).c_str());
@@ -381,7 +381,7 @@ void migrate(Connection& db, std::span<const Migration> steps) {
       db.exec("COMMIT");
     } catch (const DbError& error) {
       db.rollback_quietly();
-      throw DbError(error.kind(),
+      throw DbError(error.code(),
                        "migrating to schema version " + std::to_string(step.version) + " (" +
                            std::string(step.what) + "): " + error.what(),
                        error.sqlite_code());

@@ -2,19 +2,19 @@
 
 namespace sunroute::db {
 
-DbErrorKind kind_of(int sqlite_code) {
+ErrorCode kind_of(int sqlite_code) {
   switch (sqlite_code & 0xff) {  // the primary code; the extended one refines constraints
     case SQLITE_CONSTRAINT:
       return sqlite_code == SQLITE_CONSTRAINT_PRIMARYKEY || sqlite_code == SQLITE_CONSTRAINT_UNIQUE
-                 ? DbErrorKind::conflict
-                 : DbErrorKind::invalid;
+                 ? ErrorCode::conflict
+                 : ErrorCode::invalid_value;
     case SQLITE_TOOBIG:
     case SQLITE_MISMATCH:
     case SQLITE_RANGE:
-      return DbErrorKind::invalid;
+      return ErrorCode::invalid_value;
     case SQLITE_CORRUPT:
     case SQLITE_NOTADB:
-      return DbErrorKind::corrupt;
+      return ErrorCode::database_corrupt;
     case SQLITE_BUSY:
     case SQLITE_LOCKED:
     case SQLITE_NOMEM:
@@ -26,9 +26,9 @@ DbErrorKind kind_of(int sqlite_code) {
     case SQLITE_PROTOCOL:
     case SQLITE_PERM:
     case SQLITE_NOLFS:
-      return DbErrorKind::unavailable;
+      return ErrorCode::unavailable;
     default:
-      return DbErrorKind::internal;
+      return ErrorCode::internal;
   }
 }
 
@@ -101,7 +101,7 @@ bool Statement::step() {
 void Statement::run() {
   if (step())
     throw DbError(
-        DbErrorKind::internal,
+        ErrorCode::internal,
         std::string("a statement returned a row where none was expected: ") + sqlite3_sql(stmt_));
 }
 
@@ -152,7 +152,7 @@ Connection::Connection(const std::string& path, Role role, int busy_timeout_ms) 
     // WAL is a property of the file; it persists. Readers then never wait for the writer.
     const std::string mode = query_text("PRAGMA journal_mode = WAL");
     if (mode != "wal")
-      throw DbError(DbErrorKind::unavailable,
+      throw DbError(ErrorCode::unavailable,
                        path + ": cannot use write-ahead logging (journal mode \"" + mode +
                            "\"); the file system must support shared memory");
   } else {
@@ -179,14 +179,14 @@ Statement Connection::prepare(const std::string& sql) {
     if (rc != SQLITE_OK || !raw) {
       cache_.erase(it);
       if (rc != SQLITE_OK) throw_sqlite(rc, db_.get(), "preparing SQL");
-      throw DbError(DbErrorKind::internal, "empty SQL statement");
+      throw DbError(ErrorCode::internal, "empty SQL statement");
     }
     if (tail && std::string_view(tail).find_first_not_of(" \t\n;") != std::string_view::npos) {
       cache_.erase(it);
-      throw DbError(DbErrorKind::internal, "more than one SQL statement: " + sql);
+      throw DbError(ErrorCode::internal, "more than one SQL statement: " + sql);
     }
   }
-  if (cached.in_use) throw DbError(DbErrorKind::internal, "statement already in use: " + sql);
+  if (cached.in_use) throw DbError(ErrorCode::internal, "statement already in use: " + sql);
   cached.in_use = true;
   return Statement(cached.stmt.get(), &cached.in_use);
 }

@@ -31,7 +31,7 @@ using SqlitePtr = std::unique_ptr<sqlite3, SqliteCloser>;
 using StatementPtr = std::unique_ptr<sqlite3_stmt, StatementFinalizer>;
 
 // The kind of DbError for an (extended) SQLite result code.
-DbErrorKind kind_of(int sqlite_code);
+ErrorCode kind_of(int sqlite_code);
 
 // Throws the DbError for a failed call on `db` (its message is sqlite3_errmsg's).
 [[noreturn]] void throw_sqlite(int sqlite_code, sqlite3* db, std::string_view doing);

@@ -65,7 +65,7 @@ class Reader {
     if (bytes_.size() - at_ < n) fail("truncated");
   }
   [[noreturn]] void fail(const std::string& why) const {
-    throw DbError(DbErrorKind::corrupt,
+    throw DbError(ErrorCode::database_corrupt,
                      "region geometry: invalid WKB at byte " + std::to_string(at_) + ": " + why);
   }
 

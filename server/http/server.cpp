@@ -42,8 +42,9 @@ using tcp = net::ip::tcp;
 using beast::error_code;
 using Clock = std::chrono::steady_clock;
 
-Response plain_error_response(unsigned status, std::string_view detail, unsigned version,
+Response plain_error_response(ErrorCode code, std::string_view detail, unsigned version,
                               bool keep_alive) {
+  const unsigned status = error_info(code).http_status;
   Response response{static_cast<bhttp::status>(status), version};
   response.set(bhttp::field::content_type, "text/plain; charset=utf-8");
   const beast::string_view reason = bhttp::obsolete_reason(static_cast<bhttp::status>(status));
@@ -215,18 +216,18 @@ struct Shared {
     }
   }
 
-  Response error_response(unsigned status, std::string_view detail, unsigned version,
+  Response error_response(ErrorCode code, std::string_view detail, unsigned version,
                           bool keep_alive) const {
     if (hooks.error_responder) {
       try {
-        return hooks.error_responder(status, detail, version, keep_alive);
+        return hooks.error_responder(code, detail, version, keep_alive);
       } catch (const std::exception& error) {
         log(std::string("the error responder failed: ") + error.what());
       } catch (...) {
         log("the error responder failed");
       }
     }
-    return plain_error_response(status, detail, version, keep_alive);
+    return plain_error_response(code, detail, version, keep_alive);
   }
 
   void observe(const Request& request, const Response& response,
@@ -258,7 +259,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void start() {
     request_start_ = Clock::now();
-    if (rejecting_) return answer_error(503, "too many connections", false);
+    if (rejecting_) return answer_error(ErrorCode::unavailable, "too many connections", false);
     // A connection's first request is due within request_timeout of the accept: connecting and
     // then saying nothing is the slowest drip of all.
     stream_.expires_after(shared_.config.request_timeout);
@@ -312,17 +313,17 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_header(error_code ec) {
     if (ec) return on_read_error(ec);
     const bhttp::request_header<>& header = parser_->get();
-    if (auto problem = framing_problem(header)) return answer_error(400, *problem, false);
+    if (auto problem = framing_problem(header)) return answer_error(ErrorCode::bad_request, *problem, false);
     body_limit_ = kDefaultBodyLimit;
     if (shared_.hooks.body_limit) {
       try {
         body_limit_ = shared_.hooks.body_limit(header);
       } catch (const std::exception& error) {
         shared_.log(std::string("the body limit hook failed: ") + error.what());
-        return answer_error(500, "internal error", false);
+        return answer_error(ErrorCode::internal, "internal error", false);
       } catch (...) {
         shared_.log("the body limit hook failed");
-        return answer_error(500, "internal error", false);
+        return answer_error(ErrorCode::internal, "internal error", false);
       }
     }
     const auto content_length = parser_->content_length();
@@ -349,7 +350,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_read_error(error_code ec) {
     if (ec == bhttp::error::header_limit) {
       return answer_error(
-          431,
+          ErrorCode::headers_too_large,
           "the request header exceeds " + std::to_string(shared_.config.header_limit) + " bytes",
           false);
     }
@@ -358,14 +359,14 @@ class Session : public std::enable_shared_from_this<Session> {
         ec == bhttp::error::end_of_stream || ec == bhttp::error::partial_message;
     if (ec.category() == bhttp::make_error_code(bhttp::error::bad_method).category() &&
         !client_left) {
-      return answer_error(400, "malformed request: " + ec.message(), false);
+      return answer_error(ErrorCode::bad_request, "malformed request: " + ec.message(), false);
     }
     // The deadline passed (the stream has closed the socket), the client left, or a socket error.
     close_now();
   }
 
   void answer_body_too_large() {
-    answer_error(413, "the request body exceeds " + std::to_string(body_limit_) + " bytes", false);
+    answer_error(ErrorCode::too_big, "the request body exceeds " + std::to_string(body_limit_) + " bytes", false);
   }
 
   void handle_request() {
@@ -394,15 +395,15 @@ class Session : public std::enable_shared_from_this<Session> {
     } catch (...) {
       shared_.log("the handler failed on " + std::string(request.target()));
     }
-    return shared_.error_response(500, "internal error", request.version(), request.keep_alive());
+    return shared_.error_response(ErrorCode::internal, "internal error", request.version(), request.keep_alive());
   }
 
   // Transport errors leave the connection unsynchronised (the rest of the request is unread), so
   // they close it.
-  void answer_error(unsigned status, std::string_view detail, bool keep_alive) {
+  void answer_error(ErrorCode code, std::string_view detail, bool keep_alive) {
     request_ = std::make_shared<Request>(parser_ ? parser_->release() : Request{});
     parser_.reset();
-    send(shared_.error_response(status, detail, request_->version(), keep_alive), keep_alive);
+    send(shared_.error_response(code, detail, request_->version(), keep_alive), keep_alive);
   }
 
   void send(Response response, bool may_keep_alive) {

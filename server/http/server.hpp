@@ -13,6 +13,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/error.hpp"
+
 namespace sunroute::http {
 
 using Request = boost::beast::http::request<boost::beast::http::string_body>;
@@ -25,10 +27,11 @@ using Handler = std::function<Response(const Request&)>;
 // the body is read (so an upload endpoint may allow more than a JSON one).
 using BodyLimit = std::function<std::uint64_t(const boost::beast::http::request_header<>&)>;
 
-// Builds the answers the transport gives by itself (400, 413, 431, 500, 503), so that the API
-// layer can make them application/problem+json. `version` is the request's HTTP version (11 when
+// Builds the answers the transport gives by itself (bad_request, too_big, headers_too_large,
+// internal, unavailable: codes of the one table, core/error.hpp), so that the API layer can make
+// them application/problem+json. `version` is the request's HTTP version (11 when
 // it is unknown); the transport frames the response (Content-Length, Connection) afterwards.
-using ErrorResponder = std::function<Response(unsigned status, std::string_view detail,
+using ErrorResponder = std::function<Response(ErrorCode code, std::string_view detail,
                                               unsigned version, bool keep_alive)>;
 
 // Called once per response written (or attempted), on an I/O thread, so it must be quick: the
@@ -82,7 +85,7 @@ struct Hooks {
 };
 
 // The default ErrorResponder: text/plain, "413 Payload Too Large: <detail>".
-Response plain_error_response(unsigned status, std::string_view detail, unsigned version,
+Response plain_error_response(ErrorCode code, std::string_view detail, unsigned version,
                               bool keep_alive);
 
 // Lifecycle: construct (binds and listens, or throws boost::system::system_error), run() on one

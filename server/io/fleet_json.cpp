@@ -22,10 +22,6 @@ using nlohmann::ordered_json;
 
 constexpr std::uintmax_t kMaxFileBytes = 100 * 1024 * 1024;  // as for GIS files
 
-[[noreturn]] void bad(ErrorCode code, const std::string& pointer, const std::string& message) {
-  throw InputError(code, pointer, message);
-}
-
 // Errors in a file are invalid_data (as GIS files'), in a request body by the two steps' codes.
 ErrorCode syntax_code(const Where& where, ErrorCode code) {
   return where.file.empty() ? code : ErrorCode::invalid_data;
@@ -123,8 +119,7 @@ std::vector<Record> csv_records(const std::string& text, const std::string& name
     }
   }
   if (quoted)
-    bad(ErrorCode::invalid_data, name + ", line " + std::to_string(record.line),
-        "a quoted field is not closed");
+    fail(ErrorCode::invalid_data, "a quoted field is not closed", name + ", line " + std::to_string(record.line));
   if (any) end_record();
   return records;
 }
@@ -132,13 +127,13 @@ std::vector<Record> csv_records(const std::string& text, const std::string& name
 std::string read_text(const std::string& path) {
   std::error_code error;
   const auto size = std::filesystem::file_size(path, error);
-  if (error) bad(ErrorCode::io_error, path, "cannot read \"" + path + "\": " + error.message());
+  if (error) fail(ErrorCode::io_error, "cannot read \"" + path + "\": " + error.message(), path);
   if (size > kMaxFileBytes)
-    bad(ErrorCode::too_big, path, "\"" + path + "\" is larger than 100 MiB");
+    fail(ErrorCode::too_big, "\"" + path + "\" is larger than 100 MiB", path);
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
-  if (!in && !in.eof()) bad(ErrorCode::io_error, path, "cannot read \"" + path + "\"");
+  if (!in && !in.eof()) fail(ErrorCode::io_error, "cannot read \"" + path + "\"", path);
   return text.str();
 }
 
@@ -148,16 +143,16 @@ geo::UtcSeconds parse_time(const std::string& text, const std::string& time_zone
     const geo::UtcSeconds time = geo::parse_iso8601(text, time_zone);
     constexpr double kLatest = 4102444800;  // 2100-01-01T00:00:00Z, as for routes
     if (!(time >= 0 && time < kLatest))
-      bad(meaning_code(where), where.at(field), "\"" + field + "\" must be from 1970 to 2099");
+      fail(meaning_code(where), "\"" + field + "\" must be from 1970 to 2099", where.at(field));
     return time;
   } catch (const geo::GeoError& error) {
-    bad(meaning_code(where), where.at(field), error.what());
+    fail(meaning_code(where), error.what(), where.at(field));
   }
 }
 
 geo::LonLat position(double lon, double lat, const Where& where, const std::string& field) {
   if (!std::isfinite(lon) || !std::isfinite(lat) || std::abs(lon) > 180 || std::abs(lat) > 90)
-    bad(meaning_code(where), where.at(field), "[lon, lat] must be a position on Earth");
+    fail(meaning_code(where), "[lon, lat] must be a position on Earth", where.at(field));
   return {lon, lat};
 }
 
@@ -167,7 +162,7 @@ const std::set<std::string> kMissionFields{"id", "to", "release", "weight", "sto
 std::vector<geo::MissionSpec> csv_missions(const std::string& text, const std::string& name,
                                            const std::string& time_zone) {
   const std::vector<Record> records = csv_records(text, name);
-  if (records.empty()) bad(ErrorCode::invalid_data, name, name + " is empty (expected a header)");
+  if (records.empty()) fail(ErrorCode::invalid_data, name + " is empty (expected a header)", name);
   const std::map<std::string, std::string> aliases{
       {"id", "id"},         {"to", "to"},           {"destination", "to"}, {"place", "to"},
       {"place_id", "to"},   {"lon", "lon"},         {"longitude", "lon"},  {"lat", "lat"},
@@ -180,29 +175,25 @@ std::vector<geo::MissionSpec> csv_missions(const std::string& text, const std::s
     const auto alias = aliases.find(key);
     const std::string at = name + ", line " + std::to_string(header.line);
     if (alias == aliases.end())
-      bad(ErrorCode::invalid_data, at + ", field " + key,
-          "unknown column \"" + key + "\" (id, to, lon, lat, release, weight, store)");
+      fail(ErrorCode::invalid_data, "unknown column \"" + key + "\" (id, to, lon, lat, release, weight, store)", at + ", field " + key);
     if (!column.emplace(alias->second, c).second)
-      bad(ErrorCode::invalid_data, at + ", field " + key, "column \"" + key + "\" twice");
+      fail(ErrorCode::invalid_data, "column \"" + key + "\" twice", at + ", field " + key);
   }
   for (const char* required : {"id", "release"})
     if (!column.count(required))
-      bad(ErrorCode::invalid_data, name + ", line 1",
-          std::string("the header needs a column \"") + required + "\"");
+      fail(ErrorCode::invalid_data, std::string("the header needs a column \"") + required + "\"", name + ", line 1");
   if (!column.count("to") && !(column.count("lon") && column.count("lat")))
-    bad(ErrorCode::invalid_data, name + ", line 1",
-        "the header needs a column \"to\" (a place id) or \"lon\" and \"lat\"");
+    fail(ErrorCode::invalid_data, "the header needs a column \"to\" (a place id) or \"lon\" and \"lat\"", name + ", line 1");
   if (column.count("lon") != column.count("lat"))
-    bad(ErrorCode::invalid_data, name + ", line 1", "\"lon\" and \"lat\" go together");
+    fail(ErrorCode::invalid_data, "\"lon\" and \"lat\" go together", name + ", line 1");
 
   std::vector<geo::MissionSpec> out;
   for (std::size_t r = 1; r < records.size(); ++r) {
     const Record& record = records[r];
     const Where where{name, "line " + std::to_string(record.line)};
     if (record.fields.size() != header.fields.size())
-      bad(ErrorCode::invalid_data, where.here(),
-          "the row has " + std::to_string(record.fields.size()) + " fields, the header " +
-              std::to_string(header.fields.size()));
+      fail(ErrorCode::invalid_data, "the row has " + std::to_string(record.fields.size()) + " fields, the header " +
+              std::to_string(header.fields.size()), where.here());
     auto value = [&](const char* key) -> std::string {
       const auto c = column.find(key);
       return c == column.end() ? std::string() : trim(record.fields[c->second]);
@@ -210,28 +201,26 @@ std::vector<geo::MissionSpec> csv_missions(const std::string& text, const std::s
     geo::MissionSpec mission;
     mission.where = where.here();
     mission.id = value("id");
-    if (mission.id.empty()) bad(ErrorCode::invalid_data, where.at("id"), "the id is empty");
+    if (mission.id.empty()) fail(ErrorCode::invalid_data, "the id is empty", where.at("id"));
     mission.to = value("to");
     const std::string lon = value("lon"), lat = value("lat");
     if (mission.to.empty()) {
       if (lon.empty() || lat.empty())
-        bad(ErrorCode::invalid_data, where.at("to"),
-            "give a destination: a place id in \"to\", or \"lon\" and \"lat\"");
+        fail(ErrorCode::invalid_data, "give a destination: a place id in \"to\", or \"lon\" and \"lat\"", where.at("to"));
       const auto x = number(lon), y = number(lat);
-      if (!x) bad(ErrorCode::invalid_data, where.at("lon"), "lon is not a number");
-      if (!y) bad(ErrorCode::invalid_data, where.at("lat"), "lat is not a number");
+      if (!x) fail(ErrorCode::invalid_data, "lon is not a number", where.at("lon"));
+      if (!y) fail(ErrorCode::invalid_data, "lat is not a number", where.at("lat"));
       mission.point = position(*x, *y, where, "lon");
     } else if (!lon.empty() || !lat.empty()) {
-      bad(ErrorCode::invalid_data, where.at("to"),
-          "give a place id in \"to\" or \"lon\" and \"lat\", not both");
+      fail(ErrorCode::invalid_data, "give a place id in \"to\" or \"lon\" and \"lat\", not both", where.at("to"));
     }
     const std::string release = value("release");
-    if (release.empty()) bad(ErrorCode::invalid_data, where.at("release"), "the release is empty");
+    if (release.empty()) fail(ErrorCode::invalid_data, "the release is empty", where.at("release"));
     mission.release = parse_time(release, time_zone, where, "release");
     if (const std::string weight = value("weight"); !weight.empty()) {
       const auto w = number(weight);
       if (!w || !(*w > 0))
-        bad(ErrorCode::invalid_data, where.at("weight"), "the weight is a number > 0");
+        fail(ErrorCode::invalid_data, "the weight is a number > 0", where.at("weight"));
       mission.weight = *w;
     }
     mission.store = value("store");
@@ -245,8 +234,7 @@ void check_unique(const std::vector<geo::MissionSpec>& missions) {
   for (const geo::MissionSpec& mission : missions) {
     const auto [at, fresh] = seen.emplace(mission.id, mission.where);
     if (!fresh)
-      bad(ErrorCode::duplicate_id, mission.where + ", field id",
-          "mission id \"" + mission.id + "\" is used twice (also " + at->second + ")");
+      fail(ErrorCode::duplicate_id, "mission id \"" + mission.id + "\" is used twice (also " + at->second + ")", mission.where + ", field id");
   }
 }
 
@@ -256,25 +244,23 @@ const std::set<std::string> kWeatherProperties{"id", "kind", "from", "to", "arri
 
 void check_ring_syntax(const json& ring, const std::string& pointer, const Where& where) {
   if (!ring.is_array())
-    bad(syntax_code(where, ErrorCode::wrong_type), pointer, "a ring is an array of positions");
+    fail(syntax_code(where, ErrorCode::wrong_type), "a ring is an array of positions", pointer);
   for (std::size_t i = 0; i < ring.size(); ++i) {
     const json& p = ring[i];
     if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
-      bad(syntax_code(where, ErrorCode::wrong_type), pointer + "/" + std::to_string(i),
-          "a position is [lon, lat]");
+      fail(syntax_code(where, ErrorCode::wrong_type), "a position is [lon, lat]", pointer + "/" + std::to_string(i));
   }
 }
 
 void check_geometry_syntax(const json& geometry, const std::string& pointer, const Where& where) {
   if (!geometry.is_object() || !geometry.contains("type") || !geometry["type"].is_string() ||
       !geometry.contains("coordinates"))
-    bad(syntax_code(where, ErrorCode::wrong_type), pointer,
-        "the geometry is a GeoJSON Polygon or MultiPolygon");
+    fail(syntax_code(where, ErrorCode::wrong_type), "the geometry is a GeoJSON Polygon or MultiPolygon", pointer);
   const std::string type = geometry["type"];
   const json& coordinates = geometry["coordinates"];
   auto polygon = [&](const json& rings, const std::string& at) {
     if (!rings.is_array() || rings.empty())
-      bad(syntax_code(where, ErrorCode::wrong_type), at, "a polygon is an array of rings");
+      fail(syntax_code(where, ErrorCode::wrong_type), "a polygon is an array of rings", at);
     for (std::size_t r = 0; r < rings.size(); ++r)
       check_ring_syntax(rings[r], at + "/" + std::to_string(r), where);
   };
@@ -282,13 +268,11 @@ void check_geometry_syntax(const json& geometry, const std::string& pointer, con
     polygon(coordinates, pointer + "/coordinates");
   } else if (type == "MultiPolygon") {
     if (!coordinates.is_array() || coordinates.empty())
-      bad(syntax_code(where, ErrorCode::wrong_type), pointer + "/coordinates",
-          "a MultiPolygon is an array of polygons");
+      fail(syntax_code(where, ErrorCode::wrong_type), "a MultiPolygon is an array of polygons", pointer + "/coordinates");
     for (std::size_t k = 0; k < coordinates.size(); ++k)
       polygon(coordinates[k], pointer + "/coordinates/" + std::to_string(k));
   } else {
-    bad(meaning_code(where), pointer + "/type",
-        "a weather area is a Polygon or MultiPolygon, not " + type);
+    fail(meaning_code(where), "a weather area is a Polygon or MultiPolygon, not " + type, pointer + "/type");
   }
 }
 
@@ -338,26 +322,22 @@ std::string Where::here() const {
 
 void check_mission_syntax(const json& mission, const Where& where, bool id_required) {
   if (!mission.is_object())
-    bad(syntax_code(where, ErrorCode::wrong_type), where.here(), "a mission is a JSON object");
+    fail(syntax_code(where, ErrorCode::wrong_type), "a mission is a JSON object", where.here());
   for (const auto& [key, value] : mission.items())
     if (!kMissionFields.count(key))
-      bad(syntax_code(where, ErrorCode::unknown_field), where.at(key),
-          "unknown field \"" + key + "\" (id, to, release, weight, store)");
+      fail(syntax_code(where, ErrorCode::unknown_field), "unknown field \"" + key + "\" (id, to, release, weight, store)", where.at(key));
   for (const char* required : {"to", "release"})
     if (!mission.contains(required))
-      bad(syntax_code(where, ErrorCode::missing_field), where.at(required),
-          std::string("\"") + required + "\" is required");
+      fail(syntax_code(where, ErrorCode::missing_field), std::string("\"") + required + "\" is required", where.at(required));
   if (id_required && !mission.contains("id"))
-    bad(syntax_code(where, ErrorCode::missing_field), where.at("id"), "\"id\" is required");
+    fail(syntax_code(where, ErrorCode::missing_field), "\"id\" is required", where.at("id"));
   const json& to = mission["to"];
   const bool point = to.is_array() && to.size() == 2 && to[0].is_number() && to[1].is_number();
   if (!to.is_string() && !point)
-    bad(syntax_code(where, ErrorCode::wrong_type), where.at("to"),
-        "\"to\" is a landing place id or [lon, lat]");
+    fail(syntax_code(where, ErrorCode::wrong_type), "\"to\" is a landing place id or [lon, lat]", where.at("to"));
   auto expect = [&](const char* key, bool (json::*is)() const, const char* what) {
     if (mission.contains(key) && !(mission[key].*is)())
-      bad(syntax_code(where, ErrorCode::wrong_type), where.at(key),
-          std::string("\"") + key + "\" must be " + what);
+      fail(syntax_code(where, ErrorCode::wrong_type), std::string("\"") + key + "\" must be " + what, where.at(key));
   };
   expect("id", &json::is_string, "a string");
   expect("release", &json::is_string, "an ISO 8601 string");
@@ -371,18 +351,18 @@ geo::MissionSpec read_mission(const json& mission, const Where& where,
   out.where = where.here();
   out.id = mission.value("id", "");
   if (mission.contains("id") && out.id.empty())
-    bad(meaning_code(where), where.at("id"), "the id is empty");
+    fail(meaning_code(where), "the id is empty", where.at("id"));
   const json& to = mission["to"];
   if (to.is_string()) {
     out.to = to.get<std::string>();
-    if (out.to.empty()) bad(meaning_code(where), where.at("to"), "\"to\" is empty");
+    if (out.to.empty()) fail(meaning_code(where), "\"to\" is empty", where.at("to"));
   } else {
     out.point = position(to[0].get<double>(), to[1].get<double>(), where, "to");
   }
   out.release = parse_time(mission["release"].get<std::string>(), time_zone, where, "release");
   out.weight = mission.value("weight", 1.0);
   if (!(out.weight > 0) || !std::isfinite(out.weight))
-    bad(meaning_code(where), where.at("weight"), "the weight is a number > 0");
+    fail(meaning_code(where), "the weight is a number > 0", where.at("weight"));
   out.store = mission.value("store", "");
   return out;
 }
@@ -402,8 +382,8 @@ std::vector<geo::MissionSpec> read_missions(const std::string& text, const std::
       json mission;
       try {
         mission = parse_json(line);
-      } catch (const InputError& error) {
-        bad(ErrorCode::invalid_data, where.here(), error.what());
+      } catch (const Error& error) {
+        fail(ErrorCode::invalid_data, error.what(), where.here());
       }
       check_mission_syntax(mission, where, true);
       out.push_back(read_mission(mission, where, time_zone));
@@ -412,8 +392,8 @@ std::vector<geo::MissionSpec> read_missions(const std::string& text, const std::
     json document;
     try {
       document = parse_json(text);
-    } catch (const InputError& error) {
-      bad(ErrorCode::invalid_data, name, error.what());
+    } catch (const Error& error) {
+      fail(ErrorCode::invalid_data, error.what(), name);
     }
     const json* list = &document;
     std::string prefix;
@@ -422,14 +402,13 @@ std::vector<geo::MissionSpec> read_missions(const std::string& text, const std::
       prefix = "/missions";
     }
     if (!list->is_array())
-      bad(ErrorCode::invalid_data, name, "a .json mission file is an array of missions");
+      fail(ErrorCode::invalid_data, "a .json mission file is an array of missions", name);
     for (std::size_t i = 0; i < list->size(); ++i)
       check_mission_syntax((*list)[i], {name, prefix + "/" + std::to_string(i)}, true);
     for (std::size_t i = 0; i < list->size(); ++i)
       out.push_back(read_mission((*list)[i], {name, prefix + "/" + std::to_string(i)}, time_zone));
   } else {
-    bad(ErrorCode::invalid_argument, name,
-        "a mission file is .csv, .jsonl (or .ndjson) or .json, not \"" + name + "\"");
+    fail(ErrorCode::invalid_argument, "a mission file is .csv, .jsonl (or .ndjson) or .json, not \"" + name + "\"", name);
   }
   check_unique(out);
   return out;
@@ -476,21 +455,18 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
                                            const std::string& time_zone) {
   // Syntax: a Feature or a FeatureCollection of Features, each with a geometry and properties.
   if (!document.is_object() || !document.contains("type") || !document["type"].is_string())
-    bad(syntax_code(where, ErrorCode::wrong_type), where.here(),
-        "a weather report is a GeoJSON Feature or FeatureCollection");
+    fail(syntax_code(where, ErrorCode::wrong_type), "a weather report is a GeoJSON Feature or FeatureCollection", where.here());
   const bool collection = document["type"] == "FeatureCollection";
   if (!collection && document["type"] != "Feature")
-    bad(syntax_code(where, ErrorCode::wrong_type), where.at("type"),
-        "a weather report is a GeoJSON Feature or FeatureCollection");
+    fail(syntax_code(where, ErrorCode::wrong_type), "a weather report is a GeoJSON Feature or FeatureCollection", where.at("type"));
   std::vector<std::pair<const json*, std::string>> features;  // (feature, its pointer)
   if (collection) {
     if (!document.contains("features") || !document["features"].is_array())
-      bad(syntax_code(where, ErrorCode::missing_field), where.at("features"),
-          "a FeatureCollection has \"features\"");
+      fail(syntax_code(where, ErrorCode::missing_field), "a FeatureCollection has \"features\"", where.at("features"));
     for (std::size_t i = 0; i < document["features"].size(); ++i)
       features.emplace_back(&document["features"][i], "/features/" + std::to_string(i));
     if (features.empty())
-      bad(meaning_code(where), where.at("features"), "the collection has no feature");
+      fail(meaning_code(where), "the collection has no feature", where.at("features"));
   } else {
     features.emplace_back(&document, "");
   }
@@ -498,32 +474,25 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
     const json& feature = *features[i].first;
     const Where at = feature_where(where, features[i].second, i, collection);
     if (!feature.is_object() || feature.value("type", "") != "Feature")
-      bad(syntax_code(where, ErrorCode::wrong_type), at.here(),
-          "each feature is a GeoJSON Feature");
+      fail(syntax_code(where, ErrorCode::wrong_type), "each feature is a GeoJSON Feature", at.here());
     if (!feature.contains("geometry"))
-      bad(syntax_code(where, ErrorCode::missing_field), at.at("geometry"),
-          "the feature has no geometry");
+      fail(syntax_code(where, ErrorCode::missing_field), "the feature has no geometry", at.at("geometry"));
     check_geometry_syntax(feature["geometry"], at.at("geometry"), where);
     if (!feature.contains("properties") || !feature["properties"].is_object())
-      bad(syntax_code(where, ErrorCode::missing_field), at.at("properties"),
-          "the feature needs properties: kind, from, to");
+      fail(syntax_code(where, ErrorCode::missing_field), "the feature needs properties: kind, from, to", at.at("properties"));
     const json& properties = feature["properties"];
     const Where property = where.file.empty() ? Where{"", at.pointer + "/properties"} : at;
     for (const auto& [key, value] : properties.items())
       if (!kWeatherProperties.count(key))
-        bad(syntax_code(where, ErrorCode::unknown_field), property.at(key),
-            "unknown property \"" + key + "\" (id, kind, from, to, arrival, factor)");
+        fail(syntax_code(where, ErrorCode::unknown_field), "unknown property \"" + key + "\" (id, kind, from, to, arrival, factor)", property.at(key));
     for (const char* required : {"kind", "from", "to"})
       if (!properties.contains(required))
-        bad(syntax_code(where, ErrorCode::missing_field), property.at(required),
-            std::string("\"") + required + "\" is required");
+        fail(syntax_code(where, ErrorCode::missing_field), std::string("\"") + required + "\" is required", property.at(required));
     for (const char* text : {"id", "kind", "from", "to", "arrival"})
       if (properties.contains(text) && !properties[text].is_string())
-        bad(syntax_code(where, ErrorCode::wrong_type), property.at(text),
-            std::string("\"") + text + "\" is a string");
+        fail(syntax_code(where, ErrorCode::wrong_type), std::string("\"") + text + "\" is a string", property.at(text));
     if (properties.contains("factor") && !properties["factor"].is_number())
-      bad(syntax_code(where, ErrorCode::wrong_type), property.at("factor"),
-          "\"factor\" is a number");
+      fail(syntax_code(where, ErrorCode::wrong_type), "\"factor\" is a number", property.at("factor"));
   }
   // Meaning.
   std::vector<geo::WeatherArea> out;
@@ -538,33 +507,29 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
     area.id_given = properties.contains("id");
     area.id = properties.value("id", "W" + std::to_string(i + 1));
     if (!ids.insert(area.id).second)
-      bad(meaning_code(where), property.at("id"), "report id \"" + area.id + "\" twice");
+      fail(meaning_code(where), "report id \"" + area.id + "\" twice", property.at("id"));
     const std::string kind = properties["kind"];
     const auto parsed = dispatch::weather_kind_from_string(kind);
     if (!parsed)
-      bad(meaning_code(where), property.at("kind"),
-          "\"kind\" is cloud, rain or wind, not \"" + kind + "\"");
+      fail(meaning_code(where), "\"kind\" is cloud, rain or wind, not \"" + kind + "\"", property.at("kind"));
     area.kind = *parsed;
     area.from = parse_time(properties["from"], time_zone, property, "from");
     area.to = parse_time(properties["to"], time_zone, property, "to");
     if (!(area.to > area.from))
-      bad(meaning_code(where), property.at("to"), "the window must end after it starts");
+      fail(meaning_code(where), "the window must end after it starts", property.at("to"));
     if (properties.contains("arrival")) {
       area.arrival = parse_time(properties["arrival"], time_zone, property, "arrival");
       if (*area.arrival > area.to)
-        bad(meaning_code(where), property.at("arrival"),
-            "a report cannot arrive after its window ends");
+        fail(meaning_code(where), "a report cannot arrive after its window ends", property.at("arrival"));
     }
     if (area.kind == dispatch::WeatherKind::cloud) {
       if (!properties.contains("factor"))
-        bad(meaning_code(where), property.at("factor"),
-            "a cloud report needs \"factor\": the charging rate's factor in [0, 1]");
+        fail(meaning_code(where), "a cloud report needs \"factor\": the charging rate's factor in [0, 1]", property.at("factor"));
       area.factor = properties["factor"].get<double>();
       if (!(area.factor >= 0 && area.factor <= 1))
-        bad(meaning_code(where), property.at("factor"), "\"factor\" is in [0, 1]");
+        fail(meaning_code(where), "\"factor\" is in [0, 1]", property.at("factor"));
     } else if (properties.contains("factor")) {
-      bad(meaning_code(where), property.at("factor"),
-          "\"factor\" is for cloud reports only (rain and wind forbid flying)");
+      fail(meaning_code(where), "\"factor\" is for cloud reports only (rain and wind forbid flying)", property.at("factor"));
     }
     area.polygons = polygons_of(feature["geometry"], at);
     out.push_back(std::move(area));
@@ -578,9 +543,9 @@ std::vector<geo::WeatherArea> read_weather_file(const std::string& path,
   json document;
   try {
     document = parse_json(read_text(path));
-  } catch (const InputError& error) {
+  } catch (const Error& error) {
     if (error.code() != ErrorCode::invalid_json) throw;
-    bad(ErrorCode::invalid_data, name, error.what());
+    fail(ErrorCode::invalid_data, error.what(), name);
   }
   return read_weather(document, {name, ""}, time_zone);
 }

@@ -11,7 +11,7 @@
 
 #include "core/dispatch/fleet.hpp"
 #include "geo/fleet.hpp"
-#include "server/io/errors.hpp"
+#include "core/error.hpp"
 
 namespace sunroute::io {
 
@@ -20,7 +20,7 @@ namespace sunroute::io {
 struct Where {
   std::string file;     // "" for a request body
   std::string pointer;  // "/missions/3", "line 4", "feature 2" or ""
-  // The location of `field` of that object, for InputError's pointer.
+  // The location of `field` of that object, for Error's pointer.
   std::string at(const std::string& field) const;
   // The object's own location (no field).
   std::string here() const;
@@ -31,13 +31,13 @@ struct Where {
 // "store": "S01"}; "to" and "release" are required, "id" when `id_required`.
 void check_mission_syntax(const nlohmann::json& mission, const Where& where, bool id_required);
 // Reads a mission whose syntax was checked; a release without an offset is local time in
-// `time_zone`. Throws InputError(invalid_value) for a bad time, weight or position.
+// `time_zone`. Throws Error(invalid_value) for a bad time, weight or position.
 geo::MissionSpec read_mission(const nlohmann::json& mission, const Where& where,
                               const std::string& time_zone);
 
 // A mission file by its extension: .csv (a header row; columns id, to, lon, lat, release,
 // weight, store), .jsonl or .ndjson (one mission object per line), .json (an array of mission
-// objects, or {"missions": [...]}). Ids are required and unique. Throws InputError(io_error)
+// objects, or {"missions": [...]}). Ids are required and unique. Throws Error(io_error)
 // when it cannot be read, invalid_data naming file, line and field otherwise.
 std::vector<geo::MissionSpec> read_mission_file(const std::string& path,
                                                 const std::string& time_zone);

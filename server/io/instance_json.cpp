@@ -34,8 +34,7 @@ class ObjectReader {
   ObjectReader(const json& value, std::string pointer, std::string_view what)
       : value_(value), pointer_(std::move(pointer)) {
     if (!value.is_object())
-      throw InputError(ErrorCode::wrong_type, pointer_,
-                       std::string(what) + " must be an object, not " + type_name(value));
+      fail(ErrorCode::wrong_type, std::string(what) + " must be an object, not " + type_name(value), pointer_);
   }
 
   std::string pointer(std::string_view key) const { return pointer_ + "/" + std::string(key); }
@@ -45,8 +44,7 @@ class ObjectReader {
   }
   const json& get(std::string_view key) {
     if (!has(key))
-      throw InputError(ErrorCode::missing_field, pointer(key),
-                       "missing required field \"" + std::string(key) + "\"");
+      fail(ErrorCode::missing_field, "missing required field \"" + std::string(key) + "\"", pointer(key));
     return value_.at(std::string(key));
   }
 
@@ -60,9 +58,7 @@ class ObjectReader {
     if (!has(key)) return fallback;
     const json& value = get(key);
     if (!value.is_boolean())
-      throw InputError(
-          ErrorCode::wrong_type, pointer(key),
-          "\"" + std::string(key) + "\" must be true or false, not " + type_name(value));
+      fail(ErrorCode::wrong_type, "\"" + std::string(key) + "\" must be true or false, not " + type_name(value), pointer(key));
     return value.get<bool>();
   }
 
@@ -70,21 +66,20 @@ class ObjectReader {
   void finish() const {
     for (const auto& [key, value] : value_.items())
       if (!known_.contains(key))
-        throw InputError(ErrorCode::unknown_field, pointer(key),
-                         "unknown field \"" + key + "\" (see docs/CLI.md for the instance format)");
+        fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (see docs/CLI.md for the instance format)", pointer(key));
   }
 
   static double as_number(const json& value, const std::string& pointer) {
     if (!value.is_number())
-      throw InputError(ErrorCode::wrong_type, pointer, "must be a number, not " + type_name(value));
+      fail(ErrorCode::wrong_type, "must be a number, not " + type_name(value), pointer);
     const double number = value.get<double>();
     if (!std::isfinite(number))
-      throw InputError(ErrorCode::invalid_value, pointer, "must be a finite number");
+      fail(ErrorCode::invalid_value, "must be a finite number", pointer);
     return number;
   }
   static std::string as_string(const json& value, const std::string& pointer) {
     if (!value.is_string())
-      throw InputError(ErrorCode::wrong_type, pointer, "must be a string, not " + type_name(value));
+      fail(ErrorCode::wrong_type, "must be a string, not " + type_name(value), pointer);
     return value.get<std::string>();
   }
 
@@ -97,8 +92,7 @@ class ObjectReader {
 const json& array_at(ObjectReader& reader, std::string_view key) {
   const json& value = reader.get(key);
   if (!value.is_array())
-    throw InputError(ErrorCode::wrong_type, reader.pointer(key),
-                     "\"" + std::string(key) + "\" must be an array, not " + type_name(value));
+    fail(ErrorCode::wrong_type, "\"" + std::string(key) + "\" must be an array, not " + type_name(value), reader.pointer(key));
   return value;
 }
 
@@ -144,9 +138,7 @@ void read_constraints(ObjectReader& top, Syntax& syntax) {
       for (std::size_t j = 0; j < ring.size(); ++j) {
         const std::string vertex = at + "/ring/" + std::to_string(j);
         if (!ring[j].is_array() || ring[j].size() != 2)
-          throw InputError(
-              ErrorCode::wrong_type, vertex,
-              "a ring vertex must be an array [x_km, y_km], not " + type_name(ring[j]));
+          fail(ErrorCode::wrong_type, "a ring vertex must be an array [x_km, y_km], not " + type_name(ring[j]), vertex);
         value.ring.emplace_back(ObjectReader::as_number(ring[j][0], vertex + "/0"),
                                 ObjectReader::as_number(ring[j][1], vertex + "/1"));
       }
@@ -237,7 +229,7 @@ Syntax read_syntax(const json& document) {
 }
 
 void require(bool ok, const std::string& pointer, const std::string& message) {
-  if (!ok) throw InputError(ErrorCode::invalid_value, pointer, message);
+  if (!ok) fail(ErrorCode::invalid_value, message, pointer);
 }
 
 // Step 2: the meaning. Ranges, uniqueness and references.
@@ -265,12 +257,10 @@ SolveRequest check_meaning(Syntax syntax) {
   // one. The ranges are the core's (solar_site_problem), so the reader and the model agree.
   const auto site_problem = instance.site ? solar_site_problem(*instance.site) : std::nullopt;
   if (site_problem)
-    throw InputError(ErrorCode::invalid_value, "/site/" + site_problem->field,
-                     site_problem->message);
+    fail(ErrorCode::invalid_value, site_problem->message, "/site/" + site_problem->field);
   if (instance.charging_model == "solar-position" && !instance.site)
-    throw InputError(ErrorCode::missing_field, "/site",
-                     "charging model \"solar-position\" needs \"site\": {\"latitude_deg\", "
-                     "\"longitude_deg\", \"origin_utc_min\", \"utc_offset_min\"}");
+    fail(ErrorCode::missing_field, "charging model \"solar-position\" needs \"site\": {\"latitude_deg\", "
+                     "\"longitude_deg\", \"origin_utc_min\", \"utc_offset_min\"}", "/site");
   require(instance.time_step_min > 0 && instance.time_step_min <= 10, "/time_step_min",
           "time_step_min must be in (0, 10] minutes");
   const AlgorithmInfo* algorithm = find_algorithm(syntax.request.algorithm);
@@ -278,8 +268,7 @@ SolveRequest check_meaning(Syntax syntax) {
     std::string known;
     for (const AlgorithmInfo& info : algorithms())
       known += (known.empty() ? "" : ", ") + std::string(info.name);
-    throw InputError(ErrorCode::unknown_algorithm, "/algorithm",
-                     "unknown algorithm \"" + syntax.request.algorithm + "\"; known: " + known);
+    fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + syntax.request.algorithm + "\"; known: " + known, "/algorithm");
   }
   // Charge factors make a static rate depend on time: the algorithms of Section 4 (goa) cannot
   // use it, those of Section 5 can (make_charging_model wraps the same factors).
@@ -321,14 +310,13 @@ SolveRequest check_meaning(Syntax syntax) {
     require(place.rho > 0 && place.rho <= 1, at + "/rho",
             "rho of " + place.id + " must be in (0, 1], not " + std::to_string(place.rho));
     if (!index.emplace(place.id, static_cast<PlaceIndex>(i)).second)
-      throw InputError(ErrorCode::duplicate_id, at + "/id",
-                       "duplicate id \"" + place.id + "\" (also /nodes/" +
-                           std::to_string(index.at(place.id)) + ")");
+      fail(ErrorCode::duplicate_id, "duplicate id \"" + place.id + "\" (also /nodes/" +
+                           std::to_string(index.at(place.id)) + ")", at + "/id");
   }
   auto lookup = [&](const std::string& id, const std::string& pointer) {
     const auto found = index.find(id);
     if (found == index.end())
-      throw InputError(ErrorCode::unknown_place, pointer, "no node has the id \"" + id + "\"");
+      fail(ErrorCode::unknown_place, "no node has the id \"" + id + "\"", pointer);
     return found->second;
   };
   instance.source = lookup(syntax.source, "/source");
@@ -354,7 +342,7 @@ SolveRequest check_meaning(Syntax syntax) {
   // Ranges of the start battery and the constraints: the core's own check, so that reader and
   // solvers agree; its field is a JSON pointer into this format.
   if (const auto problem = constraint_problem(instance))
-    throw InputError(ErrorCode::invalid_value, problem->field, problem->message);
+    fail(ErrorCode::invalid_value, problem->message, problem->field);
   return std::move(syntax.request);
 }
 
@@ -367,7 +355,7 @@ json parse_json(std::string_view text) {
     // nlohmann's messages carry the byte offset ("at line 1, column 7").
     std::string message = error.what();
     if (const auto cut = message.find("] "); cut != std::string::npos) message.erase(0, cut + 2);
-    throw InputError(ErrorCode::invalid_json, "", "not valid JSON: " + message);
+    fail(ErrorCode::invalid_json, "not valid JSON: " + message);
   }
 }
 
@@ -479,9 +467,8 @@ nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
   return result;
 }
 
-nlohmann::ordered_json write_error(const InputError& error) {
-  return {
-      {"code", info(error.code()).name}, {"message", error.what()}, {"pointer", error.pointer()}};
+nlohmann::ordered_json write_error(const Error& error) {
+  return {{"code", error.info().name}, {"message", error.what()}, {"pointer", error.pointer()}};
 }
 
 }  // namespace sunroute::io

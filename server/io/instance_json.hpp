@@ -1,7 +1,7 @@
 #pragma once
 // The `sunroute solve` contract in JSON: instances in, plans out (docs/CLI.md has the schema).
 // Reading validates in two steps, as OSRM does: syntax (JSON, fields, types) then meaning
-// (ranges, ids, references). Either step throws InputError with a JSON pointer to the bad value.
+// (ranges, ids, references). Either step throws Error with a JSON pointer to the bad value.
 #include <string>
 #include <string_view>
 
@@ -9,7 +9,7 @@
 
 #include "core/model.hpp"
 #include "core/plan.hpp"
-#include "server/io/errors.hpp"
+#include "core/error.hpp"
 
 namespace sunroute::io {
 
@@ -18,7 +18,7 @@ struct SolveRequest {
   std::string algorithm = "exact";
 };
 
-// Parses JSON text; a syntax error becomes InputError(invalid_json) with the byte offset.
+// Parses JSON text; a syntax error becomes Error(invalid_json) with the byte offset.
 nlohmann::json parse_json(std::string_view text);
 
 // Reads and checks a solve request (both steps). The returned instance is valid for the core.
@@ -33,6 +33,6 @@ nlohmann::ordered_json write_plan(const Instance& instance, const Plan& plan,
                                   std::string_view algorithm, double runtime_ms);
 
 // {"code": ..., "message": ..., "pointer": ...}
-nlohmann::ordered_json write_error(const InputError& error);
+nlohmann::ordered_json write_error(const Error& error);
 
 }  // namespace sunroute::io

@@ -15,9 +15,7 @@ using nlohmann::ordered_json;
 RouteFormat route_format(std::string_view name, const std::string& option) {
   if (name == "plan") return {"plan", std::nullopt};
   if (auto gdal = geo::export_format(name)) return {std::string(name), gdal};
-  throw InputError(
-      ErrorCode::invalid_argument, option,
-      "unknown format \"" + std::string(name) + "\" (geojson, gpkg, kml, gpx, shp or plan)");
+  fail(ErrorCode::invalid_argument, "unknown format \"" + std::string(name) + "\" (geojson, gpkg, kml, gpx, shp or plan)", option);
 }
 
 std::string_view media_type(const RouteFormat& format) {
@@ -171,34 +169,6 @@ std::string export_route(const std::string& geojson, const RouteFormat& format, 
 std::string export_route(const geo::PlannedRoute& route, const geo::RouteRequest& request,
                          const geo::GeoMap& map, const RouteFormat& format, double altitude_m) {
   return export_route(route_geojson(route, request, map), format, altitude_m);
-}
-
-InputError to_input_error(const geo::GeoError& error) {
-  ErrorCode code = ErrorCode::invalid_value;
-  switch (error.kind()) {
-    case geo::GeoErrorKind::unreadable:
-      code = ErrorCode::io_error;
-      break;
-    case geo::GeoErrorKind::invalid_data:
-      code = ErrorCode::invalid_data;
-      break;
-    case geo::GeoErrorKind::duplicate_id:
-      code = ErrorCode::duplicate_id;
-      break;
-    case geo::GeoErrorKind::not_found:
-      code = ErrorCode::unknown_place;
-      break;
-    case geo::GeoErrorKind::invalid_option:
-      code = ErrorCode::invalid_argument;
-      break;
-    case geo::GeoErrorKind::write_failed:
-      code = ErrorCode::io_error;
-      break;
-    case geo::GeoErrorKind::too_big:
-      code = ErrorCode::too_big;
-      break;
-  }
-  return InputError(code, geo::describe(error.where()), error.what());
 }
 
 }  // namespace sunroute::io

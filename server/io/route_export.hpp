@@ -10,7 +10,7 @@
 #include "geo/geo_error.hpp"
 #include "geo/geo_map.hpp"
 #include "geo/route.hpp"
-#include "server/io/errors.hpp"
+#include "core/error.hpp"
 
 namespace sunroute::io {
 
@@ -19,7 +19,7 @@ struct RouteFormat {
   std::string name;                       // geojson, gpkg, kml, gpx, shp, plan
   std::optional<geo::ExportFormat> gdal;  // empty for plan
 };
-// Throws InputError(invalid_argument) naming `option` for an unknown name.
+// Throws Error(invalid_argument) naming `option` for an unknown name.
 RouteFormat route_format(std::string_view name, const std::string& option);
 std::string_view media_type(const RouteFormat& format);
 std::string_view file_extension(const RouteFormat& format);
@@ -49,8 +49,5 @@ std::string export_route(const std::string& geojson, const RouteFormat& format, 
 // route_geojson, then export_route.
 std::string export_route(const geo::PlannedRoute& route, const geo::RouteRequest& request,
                          const geo::GeoMap& map, const RouteFormat& format, double altitude_m);
-
-// The edge between the GIS layer's errors and the one table of error codes.
-InputError to_input_error(const geo::GeoError& error);
 
 }  // namespace sunroute::io

@@ -8,6 +8,7 @@ add_executable(api_tests
   test_openapi.cpp
   test_static_files.cpp
   test_fleet_api.cpp
+  test_errors.cpp
 )
 target_include_directories(api_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(api_tests PRIVATE sunroute_api sunroute_geo GDAL::GDAL PROJ::proj

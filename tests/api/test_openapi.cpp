@@ -173,10 +173,12 @@ TEST_CASE("GET /openapi.json is a valid OpenAPI 3.0 document") {
   }
   SECTION("the problem codes are the API's") {
     const json& code = doc["components"]["schemas"]["Problem"]["properties"]["code"];
-    std::vector<std::string> codes;
-    for (int i = 0; i <= static_cast<int>(api::ProblemCode::Internal); ++i)
-      codes.emplace_back(api::to_string(static_cast<api::ProblemCode>(i)));
-    CHECK(code["enum"] == json(codes));
+    std::set<std::string> codes;  // the table's problem codes, each once
+    for (const ErrorInfo& row : kErrorTable)
+      codes.emplace(row.problem);
+    const std::set<std::string> documented = code["enum"].get<std::set<std::string>>();
+    CHECK(documented == codes);
+    CHECK(code["enum"].size() == documented.size());
     const json& required = doc["components"]["schemas"]["Problem"]["required"];
     CHECK(required == json({"type", "title", "status", "detail", "code"}));
   }

@@ -18,7 +18,6 @@ using db::Database;
 using db::FleetWrite;
 using db::MissionRecord;
 using db::DbError;
-using db::DbErrorKind;
 using db::WeatherRecord;
 
 namespace {
@@ -219,7 +218,7 @@ TEST_CASE("update_place patches rho, capacity and closures, and bumps the map's 
         db.update_place(id, "P1", bad);
         FAIL("no DbError");
       } catch (const DbError& error) {
-        CHECK(error.kind() == DbErrorKind::invalid);
+        CHECK(error.code() == ErrorCode::invalid_value);
       }
     }
     const auto after = db.load_map(id);
@@ -268,7 +267,7 @@ TEST_CASE("routes round-trip with their map and map version, and list_routes lea
     db.insert_route(other + 1, "{}", "{}", "{}");
     FAIL("no DbError");
   } catch (const DbError& error) {
-    CHECK(error.kind() == DbErrorKind::not_found);
+    CHECK(error.code() == ErrorCode::not_found);
   }
 }
 
@@ -400,7 +399,7 @@ TEST_CASE("paths that would give each connection a database of its own are refus
       Database db(path);
       FAIL("no DbError");
     } catch (const DbError& error) {
-      CHECK(error.kind() == DbErrorKind::invalid);
+      CHECK(error.code() == ErrorCode::invalid_value);
     }
   }
 }
@@ -416,7 +415,7 @@ TEST_CASE("a Database can be moved, and a missing directory is unavailable") {
     Database db(dir.path("no/such/dir/store.db"));
     FAIL("no DbError");
   } catch (const DbError& error) {
-    CHECK(error.kind() == DbErrorKind::unavailable);
+    CHECK(error.code() == ErrorCode::unavailable);
     CHECK(std::string(error.what()).find("no/such/dir") != std::string::npos);
   }
 }
@@ -512,7 +511,7 @@ TEST_CASE("write_fleet commits a dispatcher call whole: log, missions, history, 
       db.write_fleet(stale);
       FAIL("no DbError");
     } catch (const DbError& error) {
-      CHECK(error.kind() == DbErrorKind::conflict);
+      CHECK(error.code() == ErrorCode::conflict);
     }
     CHECK(db.fleet_inputs(map).size() == 1);
     CHECK(db.count_missions(map) == 1);
@@ -528,7 +527,7 @@ TEST_CASE("write_fleet commits a dispatcher call whole: log, missions, history, 
       db.write_fleet(again);
       FAIL("no DbError");
     } catch (const DbError& error) {
-      CHECK(error.kind() == DbErrorKind::conflict);
+      CHECK(error.code() == ErrorCode::conflict);
     }
     CHECK(db.fleet_inputs(map).size() == 1);
   }

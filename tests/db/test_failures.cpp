@@ -18,7 +18,6 @@
 using namespace sunroute;
 using db::Database;
 using db::DbError;
-using db::DbErrorKind;
 
 namespace {
 
@@ -39,7 +38,7 @@ DbError error_of(F&& call) {
     return error;
   }
   FAIL("no DbError");
-  return DbError(DbErrorKind::internal, "");
+  return DbError(ErrorCode::internal, "");
 }
 
 }  // namespace
@@ -54,39 +53,39 @@ TEST_CASE("a map that breaks a constraint in its second place is not stored at a
   struct Case {
     const char* what;
     void (*spoil)(geo::GeoMap&);
-    DbErrorKind kind;
+    ErrorCode kind;
   };
   const Case cases[] = {
-      {"rho above 1", [](geo::GeoMap& m) { m.places[1].rho = 1.5; }, DbErrorKind::invalid},
+      {"rho above 1", [](geo::GeoMap& m) { m.places[1].rho = 1.5; }, ErrorCode::invalid_value},
       {"NaN longitude",
        [](geo::GeoMap& m) { m.places[1].position.lon = std::numeric_limits<double>::quiet_NaN(); },
-       DbErrorKind::invalid},
+       ErrorCode::invalid_value},
       {"latitude beyond the pole", [](geo::GeoMap& m) { m.places[1].position.lat = 90.5; },
-       DbErrorKind::invalid},
-      {"capacity 0", [](geo::GeoMap& m) { m.places[1].capacity = 0; }, DbErrorKind::invalid},
+       ErrorCode::invalid_value},
+      {"capacity 0", [](geo::GeoMap& m) { m.places[1].capacity = 0; }, ErrorCode::invalid_value},
       {"a closure that ends before it starts",
        [](geo::GeoMap& m) {
          m.places[1].closed = {{100, 50}};
        },
-       DbErrorKind::invalid},
+       ErrorCode::invalid_value},
       {"a store that does not exist", [](geo::GeoMap& m) { m.places[1].store_id = "S9"; },
-       DbErrorKind::invalid},
+       ErrorCode::invalid_value},
       {"a region of a store that does not exist",
        [](geo::GeoMap& m) {
          m.regions.push_back({"S9", {}, false});
        },
-       DbErrorKind::invalid},
+       ErrorCode::invalid_value},
       {"a repeated place id", [](geo::GeoMap& m) { m.places[1].id = m.places[0].id; },
-       DbErrorKind::conflict},
+       ErrorCode::conflict},
       {"a repeated store id", [](geo::GeoMap& m) { m.stores.push_back(m.stores[0]); },
-       DbErrorKind::conflict},
+       ErrorCode::conflict},
   };
   for (const auto& c : cases) {
     INFO(c.what);
     geo::GeoMap map = test::small_map();
     c.spoil(map);
     const DbError error = error_of([&] { db.insert_map(map, "{}"); });
-    CHECK(error.kind() == c.kind);
+    CHECK(error.code() == c.kind);
     CHECK(db.list_maps().size() == 1);
     CHECK(all_rows(path) == rows);
   }
@@ -108,7 +107,7 @@ TEST_CASE("a full disk fails the write with unavailable (SQLITE_FULL) and change
   for (auto& place : huge.places)
     place.name = std::string(200, 'n');  // ~1 MB in all
   const DbError error = error_of([&] { db.insert_map(huge, "{}"); });
-  CHECK(error.kind() == DbErrorKind::unavailable);
+  CHECK(error.code() == ErrorCode::unavailable);
   CHECK((error.sqlite_code() & 0xff) == SQLITE_FULL);
   CHECK(db.list_maps().size() == 1);
   CHECK(all_rows(path) == rows);
@@ -133,7 +132,7 @@ TEST_CASE("a write waits out another process's lock for the busy timeout, then i
   const auto start = std::chrono::steady_clock::now();
   const DbError error = error_of([&] { db.insert_map(test::small_map(), "{}"); });
   const auto waited = std::chrono::steady_clock::now() - start;
-  CHECK(error.kind() == DbErrorKind::unavailable);
+  CHECK(error.code() == ErrorCode::unavailable);
   CHECK((error.sqlite_code() & 0xff) == SQLITE_BUSY);
   CHECK(waited >= std::chrono::milliseconds(250));
   // WAL: readers go on while someone holds the write lock.
@@ -161,14 +160,14 @@ TEST_CASE("a damaged file is refused as corrupt when it is opened (quick_check)"
   SECTION("garbage over four pages in the middle of the tables") {
     test::scribble(copy, size / 2, 16 * 1024);
     const DbError error = error_of([&] { Database db(copy); });
-    CHECK(error.kind() == DbErrorKind::corrupt);
+    CHECK(error.code() == ErrorCode::database_corrupt);
     CHECK(std::string(error.what()).find(copy) != std::string::npos);
   }
   SECTION("the cell pointers of the last page: quick_check reports it") {
     const auto page = static_cast<std::uintmax_t>(test::RawDb(path).scalar("PRAGMA page_size"));
     test::scribble(copy, size - page + 12, 48);  // after the page header's first 12 bytes
     const DbError error = error_of([&] { Database db(copy); });
-    CHECK(error.kind() == DbErrorKind::corrupt);
+    CHECK(error.code() == ErrorCode::database_corrupt);
     CHECK(std::string(error.what()).find("quick_check failed") != std::string::npos);
     CHECK(std::string(error.what()).find('\n') == std::string::npos);
   }
@@ -182,7 +181,7 @@ TEST_CASE("a file that is not a database is refused as corrupt") {
   const std::string path = dir.path("garbage.db");
   { std::ofstream(path, std::ios::binary) << std::string(8192, 'G'); }
   const DbError error = error_of([&] { Database db(path); });
-  CHECK(error.kind() == DbErrorKind::corrupt);
+  CHECK(error.code() == ErrorCode::database_corrupt);
   CHECK((error.sqlite_code() & 0xff) == SQLITE_NOTADB);
 }
 
@@ -197,7 +196,7 @@ TEST_CASE("a region whose stored geometry is damaged reads as corrupt, and other
     raw.exec("UPDATE regions SET polygons_wkb = x'0106000000ffffff7f' WHERE map_id = " +
              std::to_string(bad));
   }
-  CHECK(error_of([&] { db.load_map(bad); }).kind() == DbErrorKind::corrupt);
+  CHECK(error_of([&] { db.load_map(bad); }).code() == ErrorCode::database_corrupt);
   CHECK(db.load_map(good));
   CHECK(db.list_maps().size() == 2);
 }

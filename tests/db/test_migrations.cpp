@@ -11,7 +11,6 @@
 using namespace sunroute;
 using db::Database;
 using db::DbError;
-using db::DbErrorKind;
 
 namespace {
 
@@ -20,15 +19,15 @@ std::int64_t tables(test::RawDb& raw, const std::string& name) {
                     "'");
 }
 
-DbErrorKind open_error(const std::string& path, std::string* message = nullptr) {
+ErrorCode open_error(const std::string& path, std::string* message = nullptr) {
   try {
     Database db(path);
   } catch (const DbError& error) {
     if (message) *message = error.what();
-    return error.kind();
+    return error.code();
   }
   FAIL("the database opened");
-  return DbErrorKind::internal;
+  return ErrorCode::internal;
 }
 
 }  // namespace
@@ -139,7 +138,7 @@ TEST_CASE("a database newer than this build is refused with a clear error, and l
     raw.exec("PRAGMA user_version = 99");
   }
   std::string message;
-  CHECK(open_error(path, &message) == DbErrorKind::incompatible);
+  CHECK(open_error(path, &message) == ErrorCode::database_incompatible);
   CHECK(message.find("99") != std::string::npos);
   CHECK(message.find("newer") != std::string::npos);
   CHECK(message.find(path) != std::string::npos);
@@ -156,7 +155,7 @@ TEST_CASE("another program's SQLite file is refused, not migrated") {
       raw.exec("CREATE TABLE maps (anything TEXT)");
     }
     std::string message;
-    CHECK(open_error(path, &message) == DbErrorKind::incompatible);
+    CHECK(open_error(path, &message) == ErrorCode::database_incompatible);
     CHECK(message.find("not a sunroute database") != std::string::npos);
   }
   SECTION("another application_id") {
@@ -165,7 +164,7 @@ TEST_CASE("another program's SQLite file is refused, not migrated") {
       test::RawDb raw(path);
       raw.exec("PRAGMA application_id = 1196444487");  // GeoPackage's "GPKG"
     }
-    CHECK(open_error(path) == DbErrorKind::incompatible);
+    CHECK(open_error(path) == ErrorCode::database_incompatible);
   }
 }
 
@@ -181,7 +180,7 @@ TEST_CASE("a failing migration step is rolled back whole, and the steps before i
     db::migrate(c, steps);
     FAIL("no DbError");
   } catch (const DbError& error) {
-    CHECK(error.kind() == DbErrorKind::internal);  // "no such table": a bug in the step
+    CHECK(error.code() == ErrorCode::internal);  // "no such table": a bug in the step
     CHECK(std::string(error.what()).find("schema version 2 (a broken step)") != std::string::npos);
   }
   CHECK(c.query_int("PRAGMA user_version") == 1);

@@ -78,7 +78,7 @@ TEST_CASE("WKB that is not exactly what encode_wkb writes is corrupt") {
       db::decode_wkb(bytes);
       FAIL("decoded");
     } catch (const db::DbError& error) {
-      CHECK(error.kind() == db::DbErrorKind::corrupt);
+      CHECK(error.code() == ErrorCode::database_corrupt);
     }
   };
   check_corrupt({});

@@ -17,7 +17,7 @@ const std::string kZone = "America/Phoenix";
 std::string error_of(const std::string& text, const std::string& name) {
   try {
     io::read_missions(text, name, kZone);
-  } catch (const io::InputError& error) {
+  } catch (const Error& error) {
     return error.pointer() + " | " + error.what();
   }
   return "no error";
@@ -26,7 +26,7 @@ std::string error_of(const std::string& text, const std::string& name) {
 std::string weather_error(const std::string& text, const std::string& file = "weather.geojson") {
   try {
     io::read_weather(nlohmann::json::parse(text), {file, ""}, kZone);
-  } catch (const io::InputError& error) {
+  } catch (const Error& error) {
     return error.pointer() + " | " + error.what();
   }
   return "no error";
@@ -110,8 +110,8 @@ TEST_CASE("bad mission files name the file, the line and the field") {
   try {
     io::read_mission_file("/nonexistent/missions.csv", kZone);
     FAIL("no error");
-  } catch (const io::InputError& error) {
-    CHECK(error.code() == io::ErrorCode::io_error);
+  } catch (const Error& error) {
+    CHECK(error.code() == ErrorCode::io_error);
   }
 }
 
@@ -172,9 +172,9 @@ TEST_CASE("weather reports from GeoJSON: kinds, windows, factors, and the errors
                          feature(R"("kind":"rain","from":"2025-03-20T09:00","to":"soon")") + "]}"),
                      {"", ""}, kZone);
     FAIL("no error");
-  } catch (const io::InputError& error) {
+  } catch (const Error& error) {
     CHECK(error.pointer() == "/features/0/properties/to");
-    CHECK(error.code() == io::ErrorCode::invalid_value);
+    CHECK(error.code() == ErrorCode::invalid_value);
   }
 }
 

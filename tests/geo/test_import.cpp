@@ -15,7 +15,6 @@ namespace sunroute::test {
 namespace {
 
 using geo::GeoError;
-using geo::GeoErrorKind;
 
 // The error an import of `paths` throws (fails the test when it succeeds).
 GeoError import_error(const std::vector<std::string>& paths,
@@ -153,7 +152,7 @@ TEST_CASE("a field mapping reads files that name their fields otherwise") {
   CHECK_THROWS_AS(geo::parse_field_mapping("layer:x=lakes"), GeoError);
   options.mapping = geo::parse_field_mapping("rho=efficiency");
   const GeoError error = import_error({csv}, options);
-  CHECK(error.kind() == GeoErrorKind::invalid_option);
+  CHECK(error.code() == ErrorCode::invalid_argument);
   CHECK_THAT(error.what(), Catch::Contains("efficiency"));
 }
 
@@ -200,12 +199,12 @@ TEST_CASE("bad features are refused with the file, layer, feature and field") {
     const auto places = dir.file(
         "places.geojson",
         point_collection({{"\"id\":\"P1\",\"rho\":0.5", a}, {"\"id\":\"P1\",\"rho\":0.7", b}}));
-    CHECK(import_error({places}).kind() == GeoErrorKind::duplicate_id);
+    CHECK(import_error({places}).code() == ErrorCode::duplicate_id);
     const auto one =
         dir.file("one_places.geojson", point_collection({{"\"id\":\"X\",\"rho\":0.5", a}}));
     const auto stores = dir.file("stores.geojson", point_collection({{"\"id\":\"X\"", b}}));
     const GeoError error = import_error({one, stores});
-    CHECK(error.kind() == GeoErrorKind::duplicate_id);
+    CHECK(error.code() == ErrorCode::duplicate_id);
     CHECK_THAT(error.what(), Catch::Contains("\"X\""));
   }
   SECTION("NaN and out-of-range coordinates") {
@@ -239,7 +238,7 @@ TEST_CASE("bad features are refused with the file, layer, feature and field") {
     const auto two = dir.file(
         "two_places.geojson",
         point_collection({{"\"id\":\"P1\",\"rho\":0.5", a}, {"\"id\":\"P2\",\"rho\":0.5", b}}));
-    CHECK(import_error({two}, bounded).kind() == GeoErrorKind::too_big);
+    CHECK(import_error({two}, bounded).code() == ErrorCode::too_big);
     geo::ImportOptions few_vertices;
     few_vertices.max_polygon_points = 4;  // a closed square has 5
     const auto stores = dir.file("stores.geojson", point_collection({{"\"id\":\"S1\"", a}}));
@@ -247,11 +246,11 @@ TEST_CASE("bad features are refused with the file, layer, feature and field") {
         "regions.geojson",
         R"({"type":"Feature","properties":{"store_id":"S1"},"geometry":{"type":"Polygon","coordinates":[[[-112.08,33.44],[-112.06,33.44],[-112.06,33.46],[-112.08,33.46],[-112.08,33.44]]]}})");
     const GeoError vertices = import_error({stores, square}, few_vertices);
-    CHECK(vertices.kind() == GeoErrorKind::too_big);
+    CHECK(vertices.code() == ErrorCode::too_big);
     CHECK_THAT(vertices.what(), Catch::Contains("5 vertices"));
     geo::ImportOptions small_files;
     small_files.max_file_bytes = 10;
-    CHECK(import_error({two}, small_files).kind() == GeoErrorKind::too_big);
+    CHECK(import_error({two}, small_files).code() == ErrorCode::too_big);
   }
   SECTION("a region of an unknown store") {
     const auto stores = dir.file("stores.geojson", point_collection({{"\"id\":\"S1\"", a}}));
@@ -285,10 +284,10 @@ TEST_CASE("bad features are refused with the file, layer, feature and field") {
 
 TEST_CASE("imports open local files only, with the listed drivers") {
   const TempDir dir;
-  CHECK(import_error({"/vsicurl/http://127.0.0.1:9/places.geojson"}).kind() ==
-        GeoErrorKind::unreadable);
-  CHECK(import_error({"http://127.0.0.1:9/places.geojson"}).kind() == GeoErrorKind::unreadable);
-  CHECK(import_error({dir.path("missing.geojson")}).kind() == GeoErrorKind::unreadable);
+  CHECK(import_error({"/vsicurl/http://127.0.0.1:9/places.geojson"}).code() ==
+        ErrorCode::io_error);
+  CHECK(import_error({"http://127.0.0.1:9/places.geojson"}).code() == ErrorCode::io_error);
+  CHECK(import_error({dir.path("missing.geojson")}).code() == ErrorCode::io_error);
   // A GML file renamed .txt is not tried with any driver; one named .geojson is not GeoJSON.
   const auto text = dir.file("places.txt", "id,lon,lat\n");
   CHECK_THAT(import_error({text}).what(), Catch::Contains("unsupported file type"));

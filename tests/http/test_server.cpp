@@ -148,8 +148,9 @@ TEST_CASE("a handler that throws is answered 500 and the server keeps serving") 
 
 TEST_CASE("the transport's own answers come from the error responder") {
   Hooks hooks;
-  hooks.error_responder = [](unsigned status, std::string_view detail, unsigned version,
+  hooks.error_responder = [](sunroute::ErrorCode code, std::string_view detail, unsigned version,
                              bool keep_alive) {
+    const unsigned status = sunroute::error_info(code).http_status;
     Response response{static_cast<bhttp::status>(status), version};
     response.set(bhttp::field::content_type, "application/problem+json");
     response.body() =
