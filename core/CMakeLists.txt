@@ -21,7 +21,7 @@ add_library(sunroute_core STATIC
   dispatch/fleet.cpp
   dispatch/geometry.cpp
   dispatch/ledger.cpp
-  dispatch/router.cpp
+  dispatch/leg_search.cpp
   dispatch/occupancy.cpp
   dispatch/dispatcher.cpp
   dispatch/simulation.cpp

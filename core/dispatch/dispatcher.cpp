@@ -14,7 +14,7 @@
 #include "core/charging.hpp"
 #include "core/dispatch/geometry.hpp"
 #include "core/dispatch/ledger.hpp"
-#include "core/dispatch/router.hpp"
+#include "core/dispatch/leg_search.hpp"
 #include "core/graph.hpp"
 
 namespace sunroute::dispatch {
@@ -89,12 +89,12 @@ Position position_at(const MissionResult& row, Minutes t) {
 
 // The stop at which a UAV was on the ground until `t`, continued by `next` (which starts at t at
 // the same place): one stop from the first landing to the new take-off.
-Stop merged(const Stop& before, const Stop& next, Minutes t, const Router& router) {
+Stop merged(const Stop& before, const Stop& next, Minutes t, const LegSearch& legs) {
   Stop stop = next;
   stop.arrive_min = before.arrive_min;
   stop.energy_in = before.energy_in;
   const Minutes charged_before =
-      std::min(before.charge_min, router.daylight_minutes(before.arrive_min, t));
+      std::min(before.charge_min, legs.daylight_minutes(before.arrive_min, t));
   stop.charge_min = charged_before + next.charge_min;
   stop.wait_min = std::max(0.0, stop.depart_min - stop.arrive_min - stop.charge_min);
   return stop;
@@ -161,7 +161,7 @@ struct Dispatcher::State {
   State(FleetMap m, RoutingSettings s)
       : map(std::move(m)),
         settings(std::move(s)),
-        router(map, settings),
+        legs(map, settings),
         world(map),
         ledger(map.places.size()) {
     for (StoreIndex s = 0; s < map.stores.size(); ++s)
@@ -177,7 +177,7 @@ struct Dispatcher::State {
 
   FleetMap map;
   RoutingSettings settings;
-  Router router;
+  LegSearch legs;
   World world;
   Ledger ledger;
   std::vector<Slot> slots;
@@ -200,13 +200,13 @@ struct Dispatcher::State {
   };
   std::vector<Cloud> clouds;
 
-  // Router::static_bound from store s to place p, cached (not thread-safe: filled before any
+  // LegSearch::static_bound from store s to place p, cached (not thread-safe: filled before any
   // parallel search).
   Minutes bound(StoreIndex s, PlaceIndex p) const {
     if (bound_cache.empty())
       bound_cache.assign(map.stores.size(), std::vector<Minutes>(map.places.size(), std::nan("")));
     Minutes& cached = bound_cache[s][p];
-    if (std::isnan(cached)) cached = router.static_bound(map.stores[s].place, p);
+    if (std::isnan(cached)) cached = legs.static_bound(map.stores[s].place, p);
     return cached;
   }
 
@@ -326,7 +326,7 @@ struct Dispatcher::State {
   Plan route(PlaceIndex from, PlaceIndex to, Minutes t, Energy energy, UavIndex uav,
              const Mode& mode, const std::vector<PlaceBlock>* blocks,
              bool free_source = false) const {
-    RouteRequest request;
+    LegRequest request;
     request.free_source = free_source;
     request.source = from;
     request.target = to;
@@ -338,7 +338,7 @@ struct Dispatcher::State {
     request.ledger = mode.honour_ledger ? &ledger : nullptr;
     request.uav = uav;
     request.home = home(uav);
-    return router.route(request, world);
+    return legs.route(request, world);
   }
 
   struct Trip {
@@ -402,7 +402,7 @@ struct Dispatcher::State {
       const Stop& last = out.stops.back();
       const Minutes arrive = last.arrive_min;
       if (std::isfinite(deadline) &&
-          router.after_working_minutes(arrive, return_bound(dest, store, last.energy_in)) >
+          legs.after_working_minutes(arrive, return_bound(dest, store, last.energy_in)) >
               deadline) {
         trip.late = true;
         trip.reason = "the UAV would not be back in time for its next mission";
@@ -495,7 +495,7 @@ struct Dispatcher::State {
   // flight, and charging what it needs beyond the battery at the best rate on the map.
   Minutes return_bound(PlaceIndex from, PlaceIndex store, Energy energy) const {
     const Uav& uav = settings.uav;
-    const Km km = router.distance(from, store);
+    const Km km = legs.distance(from, store);
     const Energy charge = std::max(0.0, uav.flight_energy(km) + uav.reserve - energy);
     return uav.flight_min(km) + charge * uav.full_charge_min / max_rho_at(from);
   }
@@ -505,7 +505,7 @@ struct Dispatcher::State {
   // rate on the map.
   Minutes round_trip_bound(StoreIndex s, PlaceIndex dest) const {
     const Uav& uav = settings.uav;
-    const Km km = router.distance(map.stores[s].place, dest);
+    const Km km = legs.distance(map.stores[s].place, dest);
     const Energy charge = std::max(0.0, 2 * uav.flight_energy(km) + uav.reserve - 1);
     const Minutes flight = uav.flight_min(km);
     return std::max(bound(s, dest) + flight,
@@ -526,17 +526,17 @@ struct Dispatcher::State {
     const Minutes reach = bound(s, dest), round_trip = round_trip_bound(s, dest);
     const Minutes last_start = (slot.day + settings.max_delay_days + 1) * kDayMin;
     Minutes tried = -kInf;
-    for (const Gap& gap : gaps(s, t0, 2 * router.flight_min(map.stores[s].place, dest))) {
+    for (const Gap& gap : gaps(s, t0, 2 * legs.flight_min(map.stores[s].place, dest))) {
       if (gap.start == tried) continue;  // the longest gap at this start did not fit
       if (gap.start >= last_start) {
         choice.reason = "no UAV is free within the days a mission may wait";
         break;
       }
-      if (router.after_working_minutes(gap.start, reach) > cutoff) {
+      if (legs.after_working_minutes(gap.start, reach) > cutoff) {
         choice.reason = "another store delivers sooner";
         break;
       }
-      if (router.after_working_minutes(gap.start, round_trip) > gap.end) continue;  // too short
+      if (legs.after_working_minutes(gap.start, round_trip) > gap.end) continue;  // too short
       tried = gap.start;
       Trip trip =
           plan_trip(m, gap.uav, map.stores[s].place, gap.start, 1.0, true, mode, false, gap.end);
@@ -581,7 +581,7 @@ struct Dispatcher::State {
     for (std::size_t i = 1; i < candidates.size(); ++i) {
       const Minutes reach = bound(candidates[i], dest);
       if (!std::isfinite(reach)) continue;  // cannot reach it at all
-      others.push_back({router.after_working_minutes(earliest_start(candidates[i], t0), reach), i});
+      others.push_back({legs.after_working_minutes(earliest_start(candidates[i], t0), reach), i});
     }
     std::sort(others.begin(), others.end());
     const std::size_t batch = std::max(1u, settings.threads);
@@ -642,7 +642,7 @@ struct Dispatcher::State {
         const auto& stops = at.outbound ? row.outbound : row.inbound;
         const Stop& stop = stops[at.stop];
         from = stop.place;
-        energy = router.battery_at(stop.place, stop.arrive_min, stop.energy_in, now, world);
+        energy = legs.battery_at(stop.place, stop.arrive_min, stop.energy_in, now, world);
         split = stop;
         auto& kept = at.outbound ? kept_out : kept_in;
         kept.assign(stops.begin(), stops.begin() + static_cast<std::ptrdiff_t>(at.stop));
@@ -678,7 +678,7 @@ struct Dispatcher::State {
     }
     if (!trip.ok) return false;  // nothing flies: the plan stands
     auto stitch = [&](std::vector<Stop> kept, std::vector<Stop> fresh) {
-      if (split && !fresh.empty()) fresh.front() = merged(*split, fresh.front(), now, router);
+      if (split && !fresh.empty()) fresh.front() = merged(*split, fresh.front(), now, legs);
       kept.insert(kept.end(), fresh.begin(), fresh.end());
       return kept;
     };
@@ -760,15 +760,15 @@ struct Dispatcher::State {
     const StoreIndex s =
         slot.mission.store ? *slot.mission.store : map.region[slot.mission.destination];
     const PlaceIndex from = map.stores[s].place, to = slot.mission.destination;
-    slot.t_initial = router.flight_min(from, to);
+    slot.t_initial = legs.flight_min(from, to);
     if (from == to) return;
-    RouteRequest request;
+    LegRequest request;
     request.source = from;
     request.target = to;
     request.start_min = slot.mission.release_min;
     request.algorithm = "w-dij";
     request.fallback_to_exact = false;
-    const Plan plan = router.route(request, world);
+    const Plan plan = legs.route(request, world);
     if (plan.status == Status::ok)
       slot.t_initial = plan.stops.back().arrive_min - request.start_min;
   }
@@ -1052,14 +1052,14 @@ struct Dispatcher::State {
     parallel_for(n, settings.threads, [&](std::size_t i) {
       const PlaceIndex p = static_cast<PlaceIndex>(i);
       for (const auto& [reach, s] : candidates[p]) {
-        if (!std::isfinite(reach) || router.after_working_minutes(at, reach) - at >= best_min[p])
+        if (!std::isfinite(reach) || legs.after_working_minutes(at, reach) - at >= best_min[p])
           continue;
-        RouteRequest request;
+        LegRequest request;
         request.source = map.stores[s].place;
         request.target = p;
         request.start_min = at;
         request.algorithm = settings.algorithm;
-        const Plan plan = router.route(request, world);
+        const Plan plan = legs.route(request, world);
         if (plan.status != Status::ok) continue;
         const Minutes minutes = plan.stops.back().arrive_min - at;
         if (minutes < best_min[p] - 1e-9) best_min[p] = minutes, best[p] = s;
@@ -1099,7 +1099,7 @@ struct Dispatcher::State {
         status.place = s.place;
         status.energy = at.kind == Position::before
                             ? 1.0
-                            : router.battery_at(s.place, s.arrive_min, s.energy_in, t, world);
+                            : legs.battery_at(s.place, s.arrive_min, s.energy_in, t, world);
         status.state = s.charge_min > 0 && status.energy < s.energy_out - 1e-9 ? UavState::charging
                                                                                : UavState::waiting;
       } else if (at.kind == Position::flying) {
@@ -1213,7 +1213,7 @@ PlaceIndex Dispatcher::add_place(FleetPlace place, StoreIndex region) {
   s.ledger.add_place();
   for (auto& row : s.bound_cache)
     row.push_back(std::nan(""));
-  s.router.place_added();
+  s.legs.place_added();
   return index;
 }
 
@@ -1287,8 +1287,8 @@ std::uint32_t Dispatcher::repair_rounds() const {
 void Dispatcher::set_progress(ProgressCallback progress) {
   state_->progress = std::move(progress);
 }
-const RouterStats& Dispatcher::router_stats() const {
-  return state_->router.stats();
+const LegSearchStats& Dispatcher::leg_search_stats() const {
+  return state_->legs.stats();
 }
 
 }  // namespace sunroute::dispatch

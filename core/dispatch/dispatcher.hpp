@@ -19,7 +19,7 @@
 
 namespace sunroute::dispatch {
 
-struct RouterStats;  // core/dispatch/router.hpp
+struct LegSearchStats;  // core/dispatch/leg_search.hpp
 
 // Where a UAV is at some time.
 struct UavStatus {
@@ -92,7 +92,7 @@ class Dispatcher {
 
   void set_progress(ProgressCallback progress);
   // Route searches so far: how many, and the time in the solver (for benchmarks).
-  const RouterStats& router_stats() const;
+  const LegSearchStats& leg_search_stats() const;
 
  private:
   struct State;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "core/dispatch/leg_search.hpp"
 #include "core/dispatch/occupancy.hpp"
-#include "core/dispatch/router.hpp"
 
 namespace sunroute::dispatch {
 namespace {
@@ -91,7 +91,7 @@ BenchmarkRun benchmark_day(const SyntheticDaySpec& spec, const BenchmarkOptions&
   BenchmarkRun run;
   run.plan_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-  run.route_searches = dispatcher.router_stats().queries;
+  run.route_searches = dispatcher.leg_search_stats().queries;
   const auto rows = dispatcher.missions();
   run.totals =
       totals_of(dispatcher.map(), rows, dispatcher.uav_count(), dispatcher.repair_rounds());

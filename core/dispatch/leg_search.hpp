@@ -1,5 +1,5 @@
 #pragma once
-// One route search for the dispatcher (internal to core/dispatch): a core Instance built from
+// One leg's route search for the dispatcher (internal to core/dispatch): a core Instance built from
 // the fleet map around one leg, with the constraints of the moment (closures, no-fly zones,
 // charge factors, the places other UAVs fill), solved by name, and the plan mapped back to
 // fleet place indices.
@@ -26,7 +26,7 @@ struct World {
   std::vector<std::vector<std::pair<TimeWindow, double>>> factors;  // per place: cloud factors
 };
 
-struct RouteRequest {
+struct LegRequest {
   PlaceIndex source = 0;
   PlaceIndex target = 0;
   Minutes start_min = 0;
@@ -44,7 +44,7 @@ struct RouteRequest {
   bool free_source = false;
 };
 
-struct RouterStats {
+struct LegSearchStats {
   std::atomic<std::uint64_t> queries{0};
   std::atomic<std::uint64_t> widened{0};    // queries retried on the whole map
   std::atomic<std::uint64_t> fallbacks{0};  // emergency heuristic that fell back to exact
@@ -52,12 +52,12 @@ struct RouterStats {
   std::atomic<std::uint64_t> places{0};     // places per query, summed
 };
 
-class Router {
+class LegSearch {
  public:
-  Router(const FleetMap& map, const RoutingSettings& settings);
+  LegSearch(const FleetMap& map, const RoutingSettings& settings);
 
   // The plan, stops in fleet indices; status no_route (with a reason) when nothing flies.
-  Plan route(const RouteRequest& request, const World& world) const;
+  Plan route(const LegRequest& request, const World& world) const;
 
   // A lower bound on the mission time from `from` to `to` leaving full at any time under any
   // constraints: the static exact optimum on the whole map with every place charging at its
@@ -78,12 +78,12 @@ class Router {
   // Daylight minutes in [t0, t1] (for splitting a stop's charging at a reroute).
   Minutes daylight_minutes(Minutes t0, Minutes t1) const;
   const RoutingSettings& settings() const { return settings_; }
-  RouterStats& stats() const { return stats_; }
+  LegSearchStats& stats() const { return stats_; }
   // The map gained its last place (Dispatcher::add_place): the whole-map models take it in.
   void place_added();
 
  private:
-  Plan solve_on(const RouteRequest& request, const World& world, bool whole_map,
+  Plan solve_on(const LegRequest& request, const World& world, bool whole_map,
                 const std::string& algorithm) const;
 
   const FleetMap& map_;
@@ -92,7 +92,7 @@ class Router {
   Instance static_base_;  // the whole map under static charging at peak rates, for bounds
   std::unique_ptr<ChargingModel> charging_;  // on the whole map, for battery_at
   std::vector<std::uint32_t> capacity_;
-  mutable RouterStats stats_;
+  mutable LegSearchStats stats_;
 };
 
 }  // namespace sunroute::dispatch

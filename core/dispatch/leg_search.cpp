@@ -1,4 +1,4 @@
-#include "core/dispatch/router.hpp"
+#include "core/dispatch/leg_search.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -15,7 +15,7 @@ World::World(const FleetMap& map) : closed(map.places.size()), factors(map.place
     closed[p] = map.places[p].closed;
 }
 
-Router::Router(const FleetMap& map, const RoutingSettings& settings)
+LegSearch::LegSearch(const FleetMap& map, const RoutingSettings& settings)
     : map_(map), settings_(settings) {
   base_.uav = settings.uav;
   base_.charging_model = settings.charging_model;
@@ -28,7 +28,7 @@ Router::Router(const FleetMap& map, const RoutingSettings& settings)
   place_added();
 }
 
-void Router::place_added() {
+void LegSearch::place_added() {
   // Per-place models (the rate at place p depends on p alone), so rebuilding them on the longer
   // list changes nothing for the places before.
   Instance whole = base_;
@@ -45,22 +45,22 @@ void Router::place_added() {
     capacity_.push_back(p.capacity);
 }
 
-Km Router::distance(PlaceIndex a, PlaceIndex b) const {
+Km LegSearch::distance(PlaceIndex a, PlaceIndex b) const {
   const FleetPlace& pa = map_.places[a];
   const FleetPlace& pb = map_.places[b];
   return std::hypot(pa.x_km - pb.x_km, pa.y_km - pb.y_km);
 }
 
-Minutes Router::flight_min(PlaceIndex a, PlaceIndex b) const {
+Minutes LegSearch::flight_min(PlaceIndex a, PlaceIndex b) const {
   return settings_.uav.flight_min(distance(a, b));
 }
 
-Minutes Router::daylight_minutes(Minutes t0, Minutes t1) const {
+Minutes LegSearch::daylight_minutes(Minutes t0, Minutes t1) const {
   return charging_->daylight_minutes(t0, t1);
 }
 
-Energy Router::battery_at(PlaceIndex place, Minutes arrive_min, Energy energy_in, Minutes t,
-                          const World& world) const {
+Energy LegSearch::battery_at(PlaceIndex place, Minutes arrive_min, Energy energy_in, Minutes t,
+                             const World& world) const {
   if (t <= arrive_min) return energy_in;
   // Split [arrive, t] where a factor starts or ends; each piece gains the model's energy times
   // the product of the factors active in it.
@@ -83,7 +83,7 @@ Energy Router::battery_at(PlaceIndex place, Minutes arrive_min, Energy energy_in
   return std::min(1.0, energy);
 }
 
-Plan Router::route(const RouteRequest& request, const World& world) const {
+Plan LegSearch::route(const LegRequest& request, const World& world) const {
   ++stats_.queries;
   Plan plan = solve_on(request, world, settings_.horizon_km <= 0, request.algorithm);
   if (plan.status != Status::ok && settings_.horizon_km > 0) {
@@ -99,7 +99,7 @@ Plan Router::route(const RouteRequest& request, const World& world) const {
   return plan;
 }
 
-Minutes Router::after_working_minutes(Minutes t0, Minutes minutes) const {
+Minutes LegSearch::after_working_minutes(Minutes t0, Minutes minutes) const {
   if (!std::isfinite(minutes)) return minutes;
   if (settings_.night_flight || charging_->is_static() || minutes <= 0) return t0 + minutes;
   // Whole days first, then bisection within the last one (daylight minutes never decrease).
@@ -116,7 +116,7 @@ Minutes Router::after_working_minutes(Minutes t0, Minutes minutes) const {
   return lo;
 }
 
-Minutes Router::static_bound(PlaceIndex from, PlaceIndex to) const {
+Minutes LegSearch::static_bound(PlaceIndex from, PlaceIndex to) const {
   if (from == to) return 0;
   Instance instance = static_base_;
   instance.source = from;
@@ -137,8 +137,8 @@ Minutes Router::static_bound(PlaceIndex from, PlaceIndex to) const {
   return plan.status == Status::ok ? plan.total_min : std::numeric_limits<Minutes>::infinity();
 }
 
-Plan Router::solve_on(const RouteRequest& request, const World& world, bool whole_map,
-                      const std::string& algorithm) const {
+Plan LegSearch::solve_on(const LegRequest& request, const World& world, bool whole_map,
+                         const std::string& algorithm) const {
   Instance instance = base_;
   instance.start_min = request.start_min;
   // The core takes start energies in [reserve, 1]: a UAV that landed with exactly the reserve
