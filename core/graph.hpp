@@ -21,7 +21,9 @@ struct Edge {
 
 class Graph {
  public:
+  // The graph refers to the instance, which must outlive it: a temporary would dangle.
   explicit Graph(const Instance& instance);
+  explicit Graph(const Instance&&) = delete;
 
   const Instance& instance() const { return instance_; }
   std::size_t size() const { return instance_.places.size(); }
