@@ -24,6 +24,15 @@ add_library(sunroute_core STATIC
   dispatch/leg_search.cpp
   dispatch/occupancy.cpp
   dispatch/dispatcher.cpp
+  dispatch/timelines.cpp
+  dispatch/trip_search.cpp
+  dispatch/uav_choice.cpp
+  dispatch/replan.cpp
+  dispatch/planners.cpp
+  dispatch/rank_repair.cpp
+  dispatch/reports.cpp
+  dispatch/regions.cpp
+  dispatch/positions.cpp
   dispatch/simulation.cpp
   dispatch/synthetic.cpp
 )
