@@ -14,6 +14,7 @@ add_library(sunroute_core STATIC
   algorithms/goa.cpp
   algorithms/exact.cpp
   algorithms/exact_dynamic.cpp
+  algorithms/time_grid_search.cpp
   algorithms/charge_bound.cpp
   algorithms/k_shortest.cpp
   algorithms/dg_cta.cpp
