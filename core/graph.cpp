@@ -40,7 +40,7 @@ Graph::Cell Graph::cell_of(PlaceIndex p) const {
           static_cast<std::int64_t>(std::floor(place.y_km / cell_km_))};
 }
 
-double Graph::axis_position(PlaceIndex p) const {
+Km Graph::axis_position(PlaceIndex p) const {
   const Place& place = instance_.places[p];
   const Place& s = instance_.places[instance_.source];
   return (place.x_km - s.x_km) * axis_x_ + (place.y_km - s.y_km) * axis_y_;

@@ -39,19 +39,19 @@ class Graph {
     auto operator<=>(const Cell&) const = default;
   };
   Cell cell_of(PlaceIndex p) const;
-  double axis_position(PlaceIndex p) const;
+  Km axis_position(PlaceIndex p) const;
   // The one range test, on squared km so that neighbour scans need no square root.
-  bool within_range(double dx, double dy) const {
+  bool within_range(Km dx, Km dy) const {
     return dx * dx + dy * dy <= (range_km_ + kEpsilon) * (range_km_ + kEpsilon);
   }
 
   const Instance& instance_;
   Km range_km_;
-  double cell_km_;
+  Km cell_km_;
   double axis_x_ = 0, axis_y_ = 0;  // unit vector source->target (zero if they coincide)
   struct Point {
     Km x, y;
-    double axis;  // position along the source->target axis
+    Km axis;  // position along the source->target axis
     PlaceIndex place;
   };
   std::vector<Point> by_cell_;  // every place, sorted by cell, for contiguous scans

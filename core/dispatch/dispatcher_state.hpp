@@ -1,8 +1,8 @@
 #pragma once
 // Dispatcher::State, private to core/dispatch: what the dispatcher knows (the map, the world's
 // reports, the UAVs' timelines, the reservation ledger, the missions) and what changes it. Its
-// member functions are defined by idea, one file each (the list below); docs/FLEET.md explains
-// the choices. Times are minutes of the instance clock, batteries fractions of a full one.
+// member functions are defined by idea, one file each (named with each group below); docs/FLEET.md
+// explains the choices. Times are minutes of the instance clock, batteries fractions of a full one.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -83,7 +83,7 @@ void parallel_for(std::size_t n, unsigned threads, const F& f) {
 }
 
 struct Dispatcher::State {
-  State(FleetMap m, RoutingSettings s);
+  State(FleetMap m, RoutingSettings s);  // dispatcher.cpp
 
   FleetMap map;
   RoutingSettings settings;
