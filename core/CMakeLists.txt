@@ -14,6 +14,7 @@ add_library(sunroute_core STATIC
   algorithms/goa.cpp
   algorithms/exact.cpp
   algorithms/exact_dynamic.cpp
+  algorithms/time_grid_search.cpp
   algorithms/charge_bound.cpp
   algorithms/k_shortest.cpp
   algorithms/dg_cta.cpp
@@ -21,9 +22,18 @@ add_library(sunroute_core STATIC
   dispatch/fleet.cpp
   dispatch/geometry.cpp
   dispatch/ledger.cpp
-  dispatch/router.cpp
+  dispatch/leg_search.cpp
   dispatch/occupancy.cpp
   dispatch/dispatcher.cpp
+  dispatch/timelines.cpp
+  dispatch/trip_search.cpp
+  dispatch/uav_choice.cpp
+  dispatch/replan.cpp
+  dispatch/planners.cpp
+  dispatch/rank_repair.cpp
+  dispatch/reports.cpp
+  dispatch/regions.cpp
+  dispatch/positions.cpp
   dispatch/simulation.cpp
   dispatch/synthetic.cpp
 )
