@@ -1,43 +1,27 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
+# GDAL and PROJ here, where every suite that reads the sample city sees them (geo, cli, db, api).
+find_package(GDAL 3.6 REQUIRED)
+find_package(PROJ REQUIRED CONFIG)
 
-# Core tests: the routing core only (standard library), drawn maps and brute force.
-add_executable(core_tests
-  test_main.cpp
-  ascii_map.cpp
-  test_graph.cpp
-  test_algorithms.cpp
-  test_exact.cpp
-  test_validator.cpp
-  test_dynamic_exact.cpp
-  test_dynamic_cta.cpp
-  test_k_shortest.cpp
-  test_solar.cpp
-  test_constraints.cpp
-)
-target_link_libraries(core_tests PRIVATE sunroute_core Catch2::Catch2 sunroute_warnings)
-catch_discover_tests(core_tests TEST_PREFIX "core: ")
+# tests/ mirrors the source tree: core/, core/dispatch/, geo/, and the server's io/, cli/, db/,
+# http/ and api/. Each folder is one suite: its own CMakeLists.txt, executable, ctest prefix and
+# helper header. Every suite links Catch2's main (compiled once, here) and the temporary
+# directory (temp_dir.hpp), which the suites that write files share.
+add_library(sunroute_test_main STATIC test_main.cpp temp_dir.cpp)
+target_include_directories(sunroute_test_main PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sunroute_test_main PUBLIC Catch2::Catch2 PRIVATE sunroute_warnings)
 
-# Dispatch tests: the fleet dispatcher of core/dispatch on drawn maps and seeded synthetic days.
-add_executable(dispatch_tests
-  test_main.cpp
-  ascii_map.cpp
-  dispatch/fleet_fixtures.cpp
-  dispatch/test_dispatch.cpp
-  dispatch/test_fleet_days.cpp
-)
-target_link_libraries(dispatch_tests PRIVATE sunroute_core Catch2::Catch2 sunroute_warnings)
-catch_discover_tests(dispatch_tests TEST_PREFIX "dispatch: ")
-
-# Edge tests: JSON reading and writing, and the command line, without a process.
-add_executable(edge_tests
-  test_main.cpp
-  test_json.cpp
-  test_cli.cpp
-)
-target_link_libraries(edge_tests PRIVATE sunroute_cli Catch2::Catch2 sunroute_warnings)
-target_compile_definitions(edge_tests PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-catch_discover_tests(edge_tests TEST_PREFIX "edge: ")
+add_subdirectory(core)
+add_subdirectory(core/dispatch)
+add_subdirectory(geo)
+add_subdirectory(io)
+add_subdirectory(cli)
+add_subdirectory(db)
+add_subdirectory(http)
+add_subdirectory(api)
+add_subdirectory(integration)
+add_subdirectory(web)
 
 # The code follows the repository's .clang-format.
 find_program(CLANG_FORMAT clang-format)
@@ -52,37 +36,6 @@ add_test(NAME "process: solve the sample instance"
          COMMAND $<TARGET_FILE:sunroute> solve --instance ${PROJECT_SOURCE_DIR}/data/sample-instance.json)
 add_test(NAME "process: bad input exits with status 2"
          COMMAND sh -c "echo '{' | '$<TARGET_FILE:sunroute>' solve --instance -; test $? -eq 2")
-
-# GIS tests: imports of every format and every kind of bad data, reprojection, partitioning,
-# exports read again with GDAL, and the QGroundControl plan. They read the sample city in data/.
-find_package(GDAL 3.6 REQUIRED)
-find_package(PROJ REQUIRED CONFIG)
-add_executable(geo_tests
-  test_main.cpp
-  temp_dir.cpp
-  geo/geo_fixtures.cpp
-  geo/cli_run.cpp
-  geo/test_import.cpp
-  geo/test_frame_clock.cpp
-  geo/test_regions.cpp
-  geo/test_export.cpp
-  geo/test_commands.cpp
-  geo/test_fleet.cpp
-  geo/test_fleet_files.cpp
-  geo/test_simulate.cpp
-)
-target_include_directories(geo_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(geo_tests PRIVATE sunroute_cli sunroute_geo GDAL::GDAL PROJ::proj
-                      Catch2::Catch2 sunroute_warnings)
-target_compile_definitions(geo_tests PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-catch_discover_tests(geo_tests TEST_PREFIX "geo: ")
-
-# The SQLite store and the HTTP server, each with its own tests.
-add_subdirectory(db)
-add_subdirectory(http)
-add_subdirectory(api)
-add_subdirectory(integration)
-add_subdirectory(web)
 
 # What QGIS's Temporal Controller needs, checked with GDAL's own ogrinfo (Debian's gdal-bin).
 find_program(OGRINFO ogrinfo)

@@ -2,8 +2,6 @@
 # failures that change nothing, SIGKILL, corruption, threads. Each test uses a temporary file.
 find_package(Threads REQUIRED)
 add_executable(db_tests
-  ../test_main.cpp
-  ../temp_dir.cpp
   db_support.cpp
   test_database.cpp
   test_migrations.cpp
@@ -11,9 +9,8 @@ add_executable(db_tests
   test_concurrency.cpp
   test_wkb.cpp
 )
-target_include_directories(db_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # sunroute_geo and GDAL: the tests import the sample city and read WKB with GDAL.
 target_link_libraries(db_tests PRIVATE sunroute_db sunroute_geo GDAL::GDAL Threads::Threads
-                      Catch2::Catch2 sunroute_warnings)
+                      sunroute_test_main sunroute_warnings)
 target_compile_definitions(db_tests PRIVATE SUNROUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 catch_discover_tests(db_tests TEST_PREFIX "db: ")

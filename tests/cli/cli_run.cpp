@@ -1,4 +1,4 @@
-#include "tests/geo/cli_run.hpp"
+#include "tests/cli/cli_run.hpp"
 
 #include <sstream>
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/graph.hpp"
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 namespace sunroute {
 namespace {

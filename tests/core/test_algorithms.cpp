@@ -11,7 +11,7 @@
 
 #include "core/algorithms/registry.hpp"
 #include "core/generator.hpp"
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 namespace sunroute {
 namespace {

@@ -7,8 +7,8 @@
 #include "core/constraints.hpp"
 #include "core/dispatch/dispatcher.hpp"
 #include "core/dispatch/occupancy.hpp"
-#include "tests/ascii_map.hpp"
-#include "tests/dispatch/fleet_fixtures.hpp"
+#include "tests/core/core_fixtures.hpp"
+#include "tests/core/dispatch/fleet_fixtures.hpp"
 
 namespace sunroute::testing {
 namespace {

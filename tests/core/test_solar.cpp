@@ -14,7 +14,7 @@
 #include "core/charging.hpp"
 #include "core/generator.hpp"
 #include "core/solar_position.hpp"
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 namespace sunroute {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
-// The command line run in-process, for the tests that link sunroute_cli (geo_tests only: the
-// API tests link no CLI, so this is not part of geo_fixtures).
+// The command line run in-process: what the CLI tests share (the API tests link no CLI, so this
+// is not part of geo_fixtures).
 #include <string>
 #include <vector>
 

@@ -11,7 +11,7 @@
 #include "core/generator.hpp"
 #include "core/graph.hpp"
 #include "core/schedule.hpp"
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 namespace sunroute {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "core/algorithms/algorithms.hpp"
 #include "core/generator.hpp"
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 namespace sunroute {
 namespace {

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/cli/commands.hpp"
-#include "tests/geo/cli_run.hpp"
+#include "tests/cli/cli_run.hpp"
 #include "tests/geo/geo_fixtures.hpp"
 
 namespace sunroute::test {

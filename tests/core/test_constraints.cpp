@@ -17,7 +17,7 @@
 #include "core/graph.hpp"
 #include "core/schedule.hpp"
 #include "core/validator.hpp"
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 namespace sunroute {
 namespace {

@@ -14,7 +14,7 @@
 
 #include "geo/import.hpp"
 #include "server/cli/commands.hpp"
-#include "tests/geo/cli_run.hpp"
+#include "tests/cli/cli_run.hpp"
 #include "tests/geo/geo_fixtures.hpp"
 
 namespace sunroute::test {

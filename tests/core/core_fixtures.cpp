@@ -1,4 +1,4 @@
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

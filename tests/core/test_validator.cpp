@@ -7,7 +7,7 @@
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
 #include "core/validator.hpp"
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 namespace sunroute {
 namespace {

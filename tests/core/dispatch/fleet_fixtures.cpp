@@ -1,10 +1,10 @@
-#include "tests/dispatch/fleet_fixtures.hpp"
+#include "tests/core/dispatch/fleet_fixtures.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
 
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 namespace sunroute::testing {
 

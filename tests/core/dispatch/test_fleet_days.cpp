@@ -6,7 +6,7 @@
 #include "core/dispatch/occupancy.hpp"
 #include "core/dispatch/simulation.hpp"
 #include "core/dispatch/synthetic.hpp"
-#include "tests/dispatch/fleet_fixtures.hpp"
+#include "tests/core/dispatch/fleet_fixtures.hpp"
 
 namespace sunroute::testing {
 namespace {

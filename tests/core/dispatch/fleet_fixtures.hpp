@@ -1,6 +1,6 @@
 #pragma once
-// Test helpers for the dispatcher: fleet maps drawn as text (tests/ascii_map.hpp's drawing rules)
-// and small checks.
+// Test helpers for the dispatcher: fleet maps drawn as text (the drawing rules of
+// tests/core/core_fixtures.hpp) and small checks.
 #include <map>
 #include <string>
 #include <vector>

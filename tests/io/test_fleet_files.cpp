@@ -6,7 +6,6 @@
 
 #include "geo/clock.hpp"
 #include "server/io/fleet_json.hpp"
-#include "tests/geo/geo_fixtures.hpp"
 
 namespace sunroute::test {
 namespace {
