@@ -15,7 +15,7 @@
 #include "core/schedule.hpp"
 #include "core/validator.hpp"
 
-namespace sunroute::testing {
+namespace sunroute::test {
 
 Instance ascii_map(const std::vector<std::string>& rows, Km km_per_cell,
                    const std::map<char, Efficiency>& rho, char source, char target) {
@@ -57,6 +57,13 @@ std::vector<std::string> stop_ids(const Instance& instance, const Plan& plan) {
   return ids;
 }
 
+std::vector<PlaceIndex> places_of(const Plan& plan) {
+  std::vector<PlaceIndex> path;
+  for (const Stop& stop : plan.stops)
+    path.push_back(stop.place);
+  return path;
+}
+
 void require_valid(const Instance& instance, const Plan& plan) {
   const auto charging = make_charging_model(instance);
   REQUIRE(charging != nullptr);
@@ -67,6 +74,36 @@ void require_valid(const Instance& instance, const Plan& plan) {
   INFO("plan status " << to_string(plan.status) << ", " << plan.stops.size() << " stops, "
                       << violations.size() << " violations:" << listing.str());
   REQUIRE(violations.empty());
+}
+
+Plan run(const Instance& instance, std::string_view algorithm) {
+  INFO("algorithm " << algorithm);
+  const Plan plan = solve(instance, algorithm);
+  require_valid(instance, plan);
+  return plan;
+}
+
+bool reports(const std::vector<std::string>& found, const std::string& words) {
+  for (const std::string& line : found)
+    if (line.find(words) != std::string::npos) return true;
+  return false;
+}
+
+bool not_worse(double a, double b) {
+  return a <= b + 1e-6 * std::max(1.0, std::abs(b));
+}
+
+double uniform(std::mt19937_64& bits, double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
+}
+
+double integrate_rate(const ChargingModel& model, PlaceIndex place, Minutes t0, Minutes t1) {
+  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / 0.001)));
+  const double h = (t1 - t0) / n;
+  double sum = (model.rate(place, t0) + model.rate(place, t1)) / 2;
+  for (int i = 1; i < n; ++i)
+    sum += model.rate(place, t0 + i * h);
+  return sum * h;
 }
 
 Instance showcase_map() {
@@ -218,4 +255,4 @@ Minutes brute_force_grid(const Instance& instance, Minutes step, Minutes horizon
   return arrival - instance.start_min;
 }
 
-}  // namespace sunroute::testing
+}  // namespace sunroute::test

@@ -1,15 +1,21 @@
 #pragma once
-// Test helpers shared by the core tests: small maps drawn as text, and a plan check that prints
-// what is wrong.
+// What the core tests share: small maps drawn as text, a plan check that prints what is wrong,
+// solving with that check, the brute forces the solvers are checked against, and a few small
+// numeric helpers. (The dispatch tests draw their maps with it too.)
+#include <chrono>
 #include <map>
 #include <optional>
+#include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "core/charging.hpp"
 #include "core/model.hpp"
 #include "core/plan.hpp"
+#include "core/solar_position.hpp"
 
-namespace sunroute::testing {
+namespace sunroute::test {
 
 // The paper's Section 7 UAV, for hand arithmetic in comments and expectations.
 inline constexpr double kFull = 234.99;       // minutes to charge a full battery at rho = 1
@@ -36,9 +42,57 @@ PlaceIndex index_of(const Instance& instance, const std::string& id);
 // The ids of a plan's stops, in order ("S", "A", "D").
 std::vector<std::string> stop_ids(const Instance& instance, const Plan& plan);
 
+// The places of a plan's stops, in order.
+std::vector<PlaceIndex> places_of(const Plan& plan);
+
 // Checks `plan` with validate_plan under the instance's charging model; on failure the Catch2
 // message lists every violation.
 void require_valid(const Instance& instance, const Plan& plan);
+
+// solve(instance, algorithm), checked with require_valid; a failure names the algorithm.
+Plan run(const Instance& instance, std::string_view algorithm);
+
+// True when some line of `found` (a validator's violations) mentions `words`.
+bool reports(const std::vector<std::string>& found, const std::string& words);
+
+// a is no worse (no longer) than b, up to a relative 1e-6.
+bool not_worse(double a, double b);
+
+// Uniform in [lo, hi) from raw bits, as the generator does.
+double uniform(std::mt19937_64& bits, double lo, double hi);
+
+// The energy a charging model gives `place` from t0 to t1 by the trapezoid rule on a
+// 0.001-minute grid: slow, simple, and independent of the models' closed forms (on whole-minute
+// ends its points include the solar-position model's nodes, where the rate has its kinks).
+double integrate_rate(const ChargingModel& model, PlaceIndex place, Minutes t0, Minutes t1);
+
+// A place and date for the solar-position model: the site of clock minute 0 = 06:00 local time
+// of `date`.
+struct Scene {
+  const char* name;
+  double latitude_deg, longitude_deg;
+  std::chrono::year_month_day date;
+  Minutes utc_offset_min;
+
+  SolarSite site() const {
+    return {latitude_deg, longitude_deg, utc_minutes(date, 360 - utc_offset_min), utc_offset_min};
+  }
+  // Minutes after local midnight of `date` of a UTC instant.
+  Minutes local(Minutes utc_min) const { return utc_min + utc_offset_min - utc_minutes(date); }
+  // The instance clock of a UTC instant (clock 0 = 06:00 local).
+  Minutes clock(Minutes utc_min) const { return local(utc_min) - 360; }
+};
+
+// Phoenix, AZ keeps MST (UTC-7) all year; London is on GMT in December and BST (UTC+1) in June.
+inline const Scene kPhoenixJune{"Phoenix, 2026-06-21", 33.4484, -112.0740,
+                                std::chrono::year{2026} / 6 / 21, -420};
+inline const Scene kPhoenixDecember{"Phoenix, 2026-12-21", 33.4484, -112.0740,
+                                    std::chrono::year{2026} / 12 / 21, -420};
+inline const Scene kLondonDecember{"London, 2026-12-21", 51.5074, -0.1278,
+                                   std::chrono::year{2026} / 12 / 21, 0};
+inline const Scene kLondonJune{"London, 2026-06-21", 51.5074, -0.1278,
+                               std::chrono::year{2026} / 6 / 21, 60};
+inline const Scene kScenes[] = {kPhoenixJune, kPhoenixDecember, kLondonDecember, kLondonJune};
 
 // For time-dependent models: solves `instance` with exact, replays it, and checks that its
 // certified gap is within [0, 0.5] min and that no other dynamic algorithm's plan (each
@@ -62,4 +116,4 @@ Minutes brute_force_two_stops(const Instance& instance);
 // landing at exact time l waits, charging, until the next grid time. +inf if none.
 Minutes brute_force_grid(const Instance& instance, Minutes step, Minutes horizon_min);
 
-}  // namespace sunroute::testing
+}  // namespace sunroute::test

@@ -13,24 +13,10 @@
 #include "core/generator.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
 
-using testing::ascii_map;
-using testing::index_of;
-using testing::require_valid;
-using testing::stop_ids;
 using Ids = std::vector<std::string>;
-
-using testing::kFull;
-using testing::kPerKm;
-
-Plan run(const Instance& instance, std::string_view algorithm) {
-  INFO("algorithm " << algorithm);
-  const Plan plan = solve(instance, algorithm);
-  require_valid(instance, plan);
-  return plan;
-}
 
 // The showcase map, 0.08 km cells, monotone (west to east):
 //
@@ -56,7 +42,7 @@ Plan run(const Instance& instance, std::string_view algorithm) {
 //                       (112.7952).                               50.667 + 394.7832 = 445.4499
 // So the optimum is S-M-Q-D at 367.5864 minutes.
 Instance showcase() {
-  Instance instance = testing::showcase_map();
+  Instance instance = showcase_map();
   instance.monotone = true;
   return instance;
 }
@@ -271,4 +257,4 @@ TEST_CASE("the registry lists the algorithms by name", "[algorithms]") {
 }
 
 }  // namespace
-}  // namespace sunroute
+}  // namespace sunroute::test

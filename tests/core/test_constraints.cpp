@@ -19,29 +19,11 @@
 #include "core/validator.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
 
-using testing::ascii_map;
-using testing::brute_force_grid;
-using testing::check_exact_dynamic;
-using testing::index_of;
-using testing::kFull;
-using testing::kPerKm;
-using testing::require_valid;
-using testing::stop_ids;
 using Ids = std::vector<std::string>;
 using Ring = std::vector<std::pair<Km, Km>>;
-
-// Trapezoid rule on a fine grid: slow, simple, and independent of the closed forms.
-double integrate_rate(const ChargingModel& model, PlaceIndex place, Minutes t0, Minutes t1) {
-  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / 0.001)));
-  const double h = (t1 - t0) / n;
-  double sum = (model.rate(place, t0) + model.rate(place, t1)) / 2;
-  for (int i = 1; i < n; ++i)
-    sum += model.rate(place, t0 + i * h);
-  return sum * h;
-}
 
 // An axis-aligned rectangle as a ring.
 Ring box(Km x0, Km y0, Km x1, Km y1) {
@@ -51,12 +33,6 @@ Ring box(Km x0, Km y0, Km x1, Km y1) {
 std::vector<std::string> violations_of(const Instance& instance, const Plan& plan) {
   const auto charging = make_charging_model(instance);
   return validate_plan(instance, *charging, plan);
-}
-
-bool reports(const std::vector<std::string>& found, const std::string& words) {
-  for (const std::string& line : found)
-    if (line.find(words) != std::string::npos) return true;
-  return false;
 }
 
 // S(0,0) -- D(1.2,0): one 20-minute leg that uses 0.8 of the battery.
@@ -105,17 +81,14 @@ TEST_CASE("charge factors: the rate is the base times the factors in force, whic
 TEST_CASE("charge factors: closed forms agree with numeric integration over the pieces",
           "[constraints][factors]") {
   std::mt19937_64 bits(11);
-  auto uniform = [&](double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
-  };
   for (const char* base : {"static", "kaplanis"}) {
     Instance instance = two_legs(0.6);
     instance.charging_model = base;
     for (int k = 0; k < 8; ++k) {
-      const Minutes from = uniform(0, 2500);
+      const Minutes from = uniform(bits, 0, 2500);
       instance.charge_factors.push_back({static_cast<PlaceIndex>(k % 2),
-                                         {from, from + uniform(5, 600)},
-                                         k % 4 == 3 ? 0.0 : uniform(0.05, 1)});
+                                         {from, from + uniform(bits, 5, 600)},
+                                         k % 4 == 3 ? 0.0 : uniform(bits, 0.05, 1)});
     }
     const auto model = make_charging_model(instance);
     const Graph graph(instance);
@@ -124,14 +97,14 @@ TEST_CASE("charge factors: closed forms agree with numeric integration over the 
       best = std::max(best, model->peak_rate(p));
     for (int trial = 0; trial < 24; ++trial) {
       const PlaceIndex place = static_cast<PlaceIndex>(trial % 3);
-      const Minutes t0 = uniform(0, 2500), t1 = t0 + uniform(0, 900);
+      const Minutes t0 = uniform(bits, 0, 2500), t1 = t0 + uniform(bits, 0, 900);
       INFO(base << ", place " << place << ", from " << t0 << " to " << t1);
       const Energy gained = model->energy_gained(place, t0, t1);
       CHECK(gained == Approx(integrate_rate(*model, place, t0, t1)).epsilon(1e-5).margin(1e-9));
       CHECK(model->cumulative_energy(place, t1) - model->cumulative_energy(place, t0) ==
             Approx(gained).margin(1e-12));
       // time_to_gain is the earliest time the charge is done.
-      const Energy want = uniform(0.001, 0.6);
+      const Energy want = uniform(bits, 0.001, 0.6);
       const Minutes done = model->time_to_gain(place, t0, want);
       if (std::isfinite(done)) {
         CHECK(model->energy_gained(place, t0, done) == Approx(want).epsilon(1e-9));
@@ -169,25 +142,22 @@ TEST_CASE("the validator's own zone test agrees with the solvers' on random legs
   // A plan that flies one leg while a zone is active is flagged exactly when
   // segment_meets_ring says the leg meets the zone (away from the micrometre of tolerance).
   std::mt19937_64 bits(5);
-  auto uniform = [&](double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
-  };
   int met = 0, missed = 0;
   for (int trial = 0; trial < 400; ++trial) {
     Instance instance;
-    const Km ax = uniform(0, 2), ay = uniform(0, 2);
-    const double angle = uniform(0, 6.283), length = uniform(0.1, 1.4);
+    const Km ax = uniform(bits, 0, 2), ay = uniform(bits, 0, 2);
+    const double angle = uniform(bits, 0, 6.283), length = uniform(bits, 0.1, 1.4);
     instance.places = {{"S", ax, ay, 1},
                        {"D", ax + length * std::cos(angle), ay + length * std::sin(angle), 1}};
     instance.target = 1;
     // A random star-shaped ring around a point near the leg.
-    const double along = uniform(-0.3, 1.3);
-    const Km cx = ax + along * length * std::cos(angle) + uniform(-0.5, 0.5);
-    const Km cy = ay + along * length * std::sin(angle) + uniform(-0.5, 0.5);
+    const double along = uniform(bits, -0.3, 1.3);
+    const Km cx = ax + along * length * std::cos(angle) + uniform(bits, -0.5, 0.5);
+    const Km cy = ay + along * length * std::sin(angle) + uniform(bits, -0.5, 0.5);
     Ring ring;
     const int sides = 3 + trial % 6;
     for (int k = 0; k < sides; ++k) {
-      const double a = 6.283 * k / sides + uniform(0, 0.5), r = uniform(0.05, 0.6);
+      const double a = 6.283 * k / sides + uniform(bits, 0, 0.5), r = uniform(bits, 0.05, 0.6);
       ring.push_back({cx + r * std::cos(a), cy + r * std::sin(a)});
     }
     instance.no_fly = {{ring, {-1e6, 1e6}}};
@@ -516,7 +486,7 @@ TEST_CASE("a cloud at one place makes exact charge at another", "[constraints][e
   const Plan exact = solve(instance, "exact");
   require_valid(instance, exact);
   CHECK(stop_ids(instance, exact) == Ids{"S", "B", "D"});
-  const Minutes brute = testing::brute_force_two_stops(instance);
+  const Minutes brute = brute_force_two_stops(instance);
   CHECK(exact.total_min <= brute + 1e-6);
   CHECK(exact.total_min >= brute - 0.1);
   CHECK(*exact.stats.lower_bound_min <= brute + 1e-6);
@@ -551,9 +521,6 @@ namespace {
 // force handles in a blink.
 Instance constrained_map(std::uint64_t seed) {
   std::mt19937_64 bits(seed * 7919 + 3);
-  auto uniform = [&](double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
-  };
   const double side = 2.0 + 0.15 * static_cast<double>(seed % 6);
   Instance instance = paper_map({.side_km = side,
                                  .landing_places = 3 + static_cast<std::uint32_t>(seed % 3),
@@ -564,24 +531,26 @@ Instance constrained_map(std::uint64_t seed) {
   instance.start_min = seed % 2 ? static_cast<double>((seed * 53) % 600) : 0.0;
   instance.night_flight = seed % 5 == 3;
   if (seed % 4 == 1) instance.uav.reserve = 0.05;
-  if (seed % 3 != 2) instance.start_energy = uniform(0.55, 1.0);
+  if (seed % 3 != 2) instance.start_energy = uniform(bits, 0.55, 1.0);
   const auto places = static_cast<PlaceIndex>(instance.places.size());
   const Minutes t0 = instance.start_min;
   for (std::uint64_t k = bits() % 4; k > 0; --k) {
-    const Minutes from = t0 + uniform(-50, 500);
+    const Minutes from = t0 + uniform(bits, -50, 500);
     instance.blocks.push_back(
-        {static_cast<PlaceIndex>(bits() % places), {from, from + uniform(5, 300)}});
+        {static_cast<PlaceIndex>(bits() % places), {from, from + uniform(bits, 5, 300)}});
   }
   for (std::uint64_t k = bits() % 3; k > 0; --k) {
-    const Km x = uniform(0.3, side - 0.3), y = uniform(0.3, side - 0.3), r = uniform(0.05, 0.4);
-    const Minutes from = t0 + uniform(-50, 400);
-    instance.no_fly.push_back({box(x - r, y - r, x + r, y + r), {from, from + uniform(10, 400)}});
+    const Km x = uniform(bits, 0.3, side - 0.3), y = uniform(bits, 0.3, side - 0.3),
+             r = uniform(bits, 0.05, 0.4);
+    const Minutes from = t0 + uniform(bits, -50, 400);
+    instance.no_fly.push_back(
+        {box(x - r, y - r, x + r, y + r), {from, from + uniform(bits, 10, 400)}});
   }
   for (std::uint64_t k = bits() % 4; k > 0; --k) {
-    const Minutes from = t0 + uniform(-50, 600);
+    const Minutes from = t0 + uniform(bits, -50, 600);
     instance.charge_factors.push_back({static_cast<PlaceIndex>(bits() % places),
-                                       {from, from + uniform(20, 500)},
-                                       k % 3 == 0 ? 0.0 : uniform(0.1, 0.9)});
+                                       {from, from + uniform(bits, 20, 500)},
+                                       k % 3 == 0 ? 0.0 : uniform(bits, 0.1, 0.9)});
   }
   return instance;
 }
@@ -686,4 +655,4 @@ TEST_CASE("without constraints nothing changes: the same plans as before", "[con
   CHECK(after.stats.expansions == before.stats.expansions);
 }
 
-}  // namespace sunroute
+}  // namespace sunroute::test

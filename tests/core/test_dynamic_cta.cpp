@@ -24,41 +24,17 @@
 #include "core/schedule.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
 
-using testing::ascii_map;
-using testing::index_of;
-using testing::require_valid;
-using testing::stop_ids;
 using Ids = std::vector<std::string>;
 
-using testing::kFull;
-
 constexpr double kPi = std::numbers::pi;
-
-bool not_worse(double a, double b) {
-  return a <= b + 1e-6 * std::max(1.0, std::abs(b));
-}
-
-Plan run(const Instance& instance, const char* algorithm) {
-  INFO("algorithm " << algorithm);
-  const Plan plan = solve(instance, algorithm);
-  require_valid(instance, plan);
-  return plan;
-}
 
 Instance dynamic(Instance instance, Minutes start = 0) {
   instance.charging_model = "kaplanis";
   instance.start_min = start;
   return instance;
-}
-
-std::vector<PlaceIndex> places_of(const Plan& plan) {
-  std::vector<PlaceIndex> path;
-  for (const Stop& stop : plan.stops)
-    path.push_back(stop.place);
-  return path;
 }
 
 // The cumulative sun on day 0, written out independently of the library (see the top).
@@ -365,7 +341,7 @@ TEST_CASE("dg-cta keeps Algorithm 1's plan when a skipped place is where to spen
 }
 
 TEST_CASE("dg-cta on a path it cannot fly reports Algorithm 1's reason", "[dg-cta]") {
-  Instance instance = dynamic(testing::showcase_map());
+  Instance instance = dynamic(showcase_map());
   instance.path = std::vector<PlaceIndex>{index_of(instance, "S"), index_of(instance, "P"),
                                           index_of(instance, "D")};  // P-D is 1.68 km
   const Plan plan = run(instance, "dg-cta");
@@ -412,7 +388,7 @@ TEST_CASE("a trip started at 17:00 waits overnight and flies only in daylight", 
 // The showcase map (see test_algorithms.cpp), monotone, under the sun from 06:00.
 TEST_CASE("heuristic: Equation 26 ranks the paths, DG-CTA times them, W-Dij bounds them",
           "[heuristic][drawn]") {
-  Instance instance = testing::showcase_map();
+  Instance instance = showcase_map();
   instance.monotone = true;
   instance = dynamic(instance);
   // Equation 26 with gamma1 = 0.5 (flight minutes T_f; rho_avg over the intermediate places):
@@ -475,7 +451,7 @@ TEST_CASE("heuristic: Equation 26 ranks the paths, DG-CTA times them, W-Dij boun
 
 TEST_CASE("heuristic: a truncated enumeration says so", "[heuristic][budget]") {
   SECTION("the path budget") {
-    Instance instance = testing::showcase_map();
+    Instance instance = showcase_map();
     instance.monotone = true;
     instance = dynamic(instance);
     instance.heuristic.max_paths = 1;
@@ -628,4 +604,4 @@ TEST_CASE("heuristic on random maps: valid, never worse than w-dij, more candida
 }
 
 }  // namespace
-}  // namespace sunroute
+}  // namespace sunroute::test

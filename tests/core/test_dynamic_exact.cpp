@@ -1,6 +1,7 @@
 // Time-dependent charging: the Kaplanis closed forms against numeric integration, the paper's
-// worked example of Section 7, and the exact time-dependent solver against every other algorithm
-// and against brute force over departure levels.
+// worked example of Section 7, and the exact time-dependent solver, under the Kaplanis and the
+// solar-position models, against every other algorithm and against brute force over departure
+// levels.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -13,24 +14,10 @@
 #include "core/schedule.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
 
-using testing::brute_force_two_stops;
-using testing::check_exact_dynamic;
-using testing::require_valid;
-using testing::stop_ids;
 using Ids = std::vector<std::string>;
-
-// Trapezoid rule on a 0.001-minute grid: slow, simple, and independent of the closed forms.
-double integrate_rate(const ChargingModel& model, PlaceIndex place, Minutes t0, Minutes t1) {
-  const int n = static_cast<int>(std::ceil((t1 - t0) / 0.001));
-  const double h = (t1 - t0) / n;
-  double sum = (model.rate(place, t0) + model.rate(place, t1)) / 2;
-  for (int i = 1; i < n; ++i)
-    sum += model.rate(place, t0 + i * h);
-  return sum * h;
-}
 
 Instance one_place(Efficiency rho) {
   Instance instance;
@@ -52,15 +39,37 @@ Instance paper_example() {
   return instance;
 }
 
-Instance small_dynamic(std::uint64_t seed) {
+// The random maps below run under each time-dependent model: `maps` of them, seeds 0 to maps - 1
+// (the generator's seed is first_seed + seed), and each run must route or compare at least
+// `at_least` of them. The solar-position model runs at the four scenes in turn, on fewer maps.
+struct ModelRuns {
+  const char* model;
+  std::uint64_t maps;
+  std::uint64_t first_seed;
+  int at_least;
+};
+
+// Map number `seed` under `model`: the solar-position model at scene seed % 4.
+void charge_under(Instance& instance, const std::string& model, std::uint64_t seed) {
+  instance.charging_model = model;
+  if (model == "solar-position") instance.site = kScenes[seed % 4].site();
+}
+
+std::string scene_of(const Instance& instance, std::uint64_t seed) {
+  return instance.site ? std::string(", ") + kScenes[seed % 4].name : "";
+}
+
+Instance small_dynamic(std::uint64_t seed, const std::string& model = "kaplanis",
+                       std::uint64_t first_seed = 500) {
   const std::uint32_t places = 4 + static_cast<std::uint32_t>(seed % 5);
   Instance instance = paper_map({.side_km = 2.5 + 0.25 * static_cast<double>(seed % 7),
                                  .landing_places = places,
                                  .min_efficiency = 0.1 + 0.2 * static_cast<double>(seed % 4),
-                                 .seed = 500 + seed,
+                                 .seed = first_seed + seed,
                                  .monotone = seed % 2 == 0});
-  instance.charging_model = "kaplanis";
-  // Mornings, noon and late afternoons, so that some trips run into the night.
+  charge_under(instance, model, seed);
+  // Mornings (before dawn at some scenes), noon and late afternoons, so that some trips run into
+  // the night.
   instance.start_min = static_cast<double>((seed * 97) % 700);
   instance.night_flight = seed % 5 == 4;
   return instance;
@@ -140,8 +149,8 @@ TEST_CASE("a trip that cannot finish by sunset waits the night on a landing plac
           "[dynamic][night]") {
   // S -> A -> D, 1.4 km legs, leaving at 17:00 (t = 660): A charges until sunset, the night
   // passes on the ground, and the UAV goes on next morning.
-  Instance instance = testing::ascii_map({"S.......A.......D"}, 0.175,
-                                         {{'S', 1.0}, {'A', 0.6}, {'D', 1.0}}, 'S', 'D');
+  Instance instance =
+      ascii_map({"S.......A.......D"}, 0.175, {{'S', 1.0}, {'A', 0.6}, {'D', 1.0}}, 'S', 'D');
   instance.charging_model = "kaplanis";
   instance.start_min = 660;
   for (const char* algorithm : {"exact", "cta", "d-dij", "w-dij"}) {
@@ -168,38 +177,45 @@ TEST_CASE("a trip that cannot finish by sunset waits the night on a landing plac
 }
 
 TEST_CASE("exact is never worse than any dynamic algorithm on random small maps",
-          "[dynamic][exact][random]") {
+          "[dynamic][exact][random][solar]") {
+  const ModelRuns runs =
+      GENERATE(values<ModelRuns>({{"kaplanis", 120, 500, 60}, {"solar-position", 60, 700, 30}}));
+  INFO(runs.model);
   int routed = 0;
   double worst_gap = 0;
-  for (std::uint64_t seed = 0; seed < 120; ++seed) {
-    const Instance instance = small_dynamic(seed);
-    INFO("seed " << seed << ", start " << instance.start_min);
+  for (std::uint64_t seed = 0; seed < runs.maps; ++seed) {
+    const Instance instance = small_dynamic(seed, runs.model, runs.first_seed);
+    INFO("seed " << seed << scene_of(instance, seed) << ", start " << instance.start_min);
     const auto gap = check_exact_dynamic(instance);
     if (!gap) continue;
     ++routed;
     worst_gap = std::max(worst_gap, *gap);
   }
   INFO("worst gap " << worst_gap);
-  CHECK(routed >= 60);
+  CHECK(routed >= runs.at_least);
 }
 
 TEST_CASE("exact agrees with brute force over departure levels on tiny maps",
-          "[dynamic][exact][brute]") {
+          "[dynamic][exact][brute][solar]") {
   // Monotone maps with two landing places: the only paths are S-D, S-A-D, S-B-D and S-A-B-D
   // (or S-B-A-D). On a two-stop path the level leaving the second stop is "just enough" for the
   // last leg in some optimal plan (more battery at the target is wasted), so one scan over the
   // level leaving the first stop covers every plan; schedule_route times each.
+  const ModelRuns runs =
+      GENERATE(values<ModelRuns>({{"kaplanis", 150, 900, 20}, {"solar-position", 60, 1900, 10}}));
+  INFO(runs.model);
   int compared = 0;
-  for (std::uint64_t seed = 0; seed < 150; ++seed) {
+  for (std::uint64_t seed = 0; seed < runs.maps; ++seed) {
     Instance instance = paper_map({.side_km = 1.8 + 0.12 * static_cast<double>(seed % 10),
                                    .landing_places = 2,
                                    .min_efficiency = 0.2,
-                                   .seed = 900 + seed,
+                                   .seed = runs.first_seed + seed,
                                    .monotone = true});
-    instance.charging_model = "kaplanis";
+    charge_under(instance, runs.model, seed);
     instance.start_min = static_cast<double>((seed * 131) % 700);
     const Plan exact = solve(instance, "exact");
     if (exact.status != Status::ok) continue;
+    require_valid(instance, exact);
     const Minutes brute = brute_force_two_stops(instance);
     INFO("seed " << seed << ": exact " << exact.total_min << ", brute force " << brute);
     REQUIRE(std::isfinite(brute));
@@ -210,12 +226,8 @@ TEST_CASE("exact agrees with brute force over departure levels on tiny maps",
     CHECK(exact.total_min >= brute - gap - 0.1);
     ++compared;
   }
-  CHECK(compared >= 20);
+  CHECK(compared >= runs.at_least);
 }
-
-}  // namespace sunroute
-
-namespace sunroute {
 
 TEST_CASE("the charge bound never exceeds what a real plan charges", "[dynamic][bound]") {
   // ChargeBound::needed is the least best-place energy any plan must charge from a state. Every
@@ -250,10 +262,6 @@ TEST_CASE("the charge bound never exceeds what a real plan charges", "[dynamic][
   }
   CHECK(checked > 300);
 }
-
-}  // namespace sunroute
-
-namespace sunroute {
 
 TEST_CASE("the charge bound looks one leg ahead from any battery level", "[dynamic][bound]") {
   // A review found this: U (rho 0.2) next to M (rho 1, 0.15 km east), T 1.51 km from U (out of
@@ -299,4 +307,4 @@ TEST_CASE("a coarse step's lower bound stays below every plan a fine step finds"
   CHECK(compared >= 30);
 }
 
-}  // namespace sunroute
+}  // namespace sunroute::test

@@ -20,31 +20,14 @@
 #include "core/schedule.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
 
-using testing::ascii_map;
-using testing::require_valid;
-using testing::stop_ids;
 using Ids = std::vector<std::string>;
-
-using testing::kFull;
-using testing::kPerKm;
 
 bool same_total(double a, double b) {
   return std::abs(a - b) <= 1e-6 * std::max(1.0, b);
 }
-bool not_worse(double a, double b) {
-  return a <= b + 1e-6 * std::max(1.0, b);
-}
-
-std::vector<PlaceIndex> places_of(const Plan& plan) {
-  std::vector<PlaceIndex> path;
-  for (const Stop& stop : plan.stops)
-    path.push_back(stop.place);
-  return path;
-}
-
 // True when the plan lands somewhere twice.
 bool revisits(const Plan& plan) {
   std::vector<PlaceIndex> places = places_of(plan);
@@ -322,11 +305,6 @@ TEST_CASE("goa and goa-unpruned equal the enumeration of simple paths", "[exact]
   CHECK(lemma_loses >= 3);  // the comparison covers cases where the lemma cuts the optimum
 }
 
-// Uniform in [lo, hi) from raw bits, as the generator does.
-double uniform(std::mt19937_64& bits, double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
-}
-
 // A random map shaped like the drawn revisit map: S and D 2.7 to 2.98 km apart, a poor hub v
 // near the middle, a rich spur w 0.3 to 0.7 km to its side, and up to two other places.
 Instance spur_map(std::mt19937_64& bits) {
@@ -563,4 +541,4 @@ TEST_CASE("Lemma 4.1 as goa applies it prunes the optimum", "[exact][goa][drawn]
 }
 
 }  // namespace
-}  // namespace sunroute
+}  // namespace sunroute::test

@@ -13,11 +13,8 @@
 #include "core/graph.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
-
-using testing::ascii_map;
-using testing::index_of;
 
 // (id, km) pairs of a place's out-edges, in the order out_edges gives them.
 std::vector<std::pair<std::string, Km>> edges_of(const Graph& graph, const std::string& from) {
@@ -44,7 +41,7 @@ std::set<std::string> id_set(const std::vector<std::pair<std::string, Km>>& edge
 // Legs: S-P 0.72, P-Q 0.96, Q-D 0.72, P-M 0.8, M-Q 0.8, S-M 1.36 (15-8-17 cells), M-D 1.36.
 // Too long: S-Q 1.68, P-D 1.68, S-D 2.4.
 Instance showcase() {
-  return testing::showcase_map();
+  return showcase_map();
 }
 
 TEST_CASE("ascii_map places letters at column and row times the cell size", "[graph][ascii]") {
@@ -153,11 +150,6 @@ TEST_CASE("monotone forbids only backward legs along a diagonal axis", "[graph]"
   const Graph free_graph(instance);
   CHECK(id_set(edges_of(free_graph, "B")) == std::set<std::string>{"C", "S", "D"});
   CHECK(id_set(edges_of(free_graph, "D")) == std::set<std::string>{"B", "C", "S"});
-}
-
-// Uniform in [lo, hi) from raw bits, as the generator does.
-double uniform(std::mt19937_64& bits, double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
 }
 
 // Out-edges by brute force over all places: the definition of Section 3.2, written out.
@@ -291,4 +283,4 @@ TEST_CASE("monotone: legs exactly perpendicular to a diagonal axis go both ways"
 }
 
 }  // namespace
-}  // namespace sunroute
+}  // namespace sunroute::test

@@ -8,7 +8,7 @@
 #include "core/generator.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
 
 Km length(const Graph& graph, const std::vector<PlaceIndex>& path) {
@@ -29,7 +29,7 @@ std::string ids(const Instance& instance, const std::vector<PlaceIndex>& path) {
 
 TEST_CASE("k shortest paths on the showcase map", "[k-shortest]") {
   // Monotone showcase: S-P-Q-D 2.40, S-M-D 2.72, S-M-Q-D and S-P-M-D 2.88, S-P-M-Q-D 3.04 km.
-  Instance instance = testing::showcase_map();
+  Instance instance = showcase_map();
   instance.monotone = true;
   const Graph graph(instance);
   const auto paths = k_shortest_paths(graph, 10);
@@ -82,4 +82,4 @@ TEST_CASE("k shortest paths equal the shortest of all simple paths", "[k-shortes
   }
 }
 
-}  // namespace sunroute
+}  // namespace sunroute::test

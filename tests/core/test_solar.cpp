@@ -1,6 +1,6 @@
 // The solar-position charging model: the NOAA solar geometry against published sunrise, sunset
-// and noon elevations, the model's interface invariants against numeric integration, and the
-// exact time-dependent solver under it, replayed by the validator and against brute force.
+// and noon elevations, and the model's interface invariants against numeric integration. (The
+// exact time-dependent solver runs under it on random maps in test_dynamic_exact.cpp.)
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
@@ -12,43 +12,16 @@
 
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
-#include "core/generator.hpp"
 #include "core/solar_position.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
 
 using namespace std::chrono_literals;
 using std::chrono::year_month_day;
-using testing::brute_force_two_stops;
-using testing::check_exact_dynamic;
-using testing::require_valid;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// A place and date: the site of clock minute 0 = 06:00 local time of `date`.
-struct Scene {
-  const char* name;
-  double latitude_deg, longitude_deg;
-  year_month_day date;
-  Minutes utc_offset_min;
-
-  SolarSite site() const {
-    return {latitude_deg, longitude_deg, utc_minutes(date, 360 - utc_offset_min), utc_offset_min};
-  }
-  // Minutes after local midnight of `date` of a UTC instant.
-  Minutes local(Minutes utc_min) const { return utc_min + utc_offset_min - utc_minutes(date); }
-  // The instance clock of a UTC instant (clock 0 = 06:00 local).
-  Minutes clock(Minutes utc_min) const { return local(utc_min) - 360; }
-};
-
-// Phoenix, AZ keeps MST (UTC-7) all year; London is on GMT in December and BST (UTC+1) in June.
-const Scene kPhoenixJune{"Phoenix, 2026-06-21", 33.4484, -112.0740, 2026y / 6 / 21, -420};
-const Scene kPhoenixDecember{"Phoenix, 2026-12-21", 33.4484, -112.0740, 2026y / 12 / 21, -420};
-const Scene kLondonDecember{"London, 2026-12-21", 51.5074, -0.1278, 2026y / 12 / 21, 0};
-const Scene kLondonJune{"London, 2026-06-21", 51.5074, -0.1278, 2026y / 6 / 21, 60};
-const Scene kScenes[] = {kPhoenixJune, kPhoenixDecember, kLondonDecember, kLondonJune};
 
 Instance solar_instance(const Scene& scene, std::vector<Efficiency> rhos) {
   Instance instance;
@@ -58,32 +31,6 @@ Instance solar_instance(const Scene& scene, std::vector<Efficiency> rhos) {
   instance.target = static_cast<PlaceIndex>(rhos.size() - 1);
   instance.charging_model = "solar-position";
   instance.site = scene.site();
-  return instance;
-}
-
-// Trapezoid rule on a 0.001-minute grid: slow, simple, and independent of the closed forms (on
-// whole-minute ends its points include the model's nodes, where the rate has its kinks).
-double integrate_rate(const ChargingModel& model, PlaceIndex place, Minutes t0, Minutes t1) {
-  const int n = static_cast<int>(std::ceil((t1 - t0) / 0.001));
-  const double h = (t1 - t0) / n;
-  double sum = (model.rate(place, t0) + model.rate(place, t1)) / 2;
-  for (int i = 1; i < n; ++i)
-    sum += model.rate(place, t0 + i * h);
-  return sum * h;
-}
-
-Instance small_solar(std::uint64_t seed) {
-  const std::uint32_t places = 4 + static_cast<std::uint32_t>(seed % 5);
-  Instance instance = paper_map({.side_km = 2.5 + 0.25 * static_cast<double>(seed % 7),
-                                 .landing_places = places,
-                                 .min_efficiency = 0.1 + 0.2 * static_cast<double>(seed % 4),
-                                 .seed = 700 + seed,
-                                 .monotone = seed % 2 == 0});
-  instance.charging_model = "solar-position";
-  instance.site = kScenes[seed % 4].site();
-  // Before dawn, mornings, noon and late afternoons, so that some trips run into the night.
-  instance.start_min = static_cast<double>((seed * 97) % 700);
-  instance.night_flight = seed % 5 == 4;
   return instance;
 }
 
@@ -173,7 +120,7 @@ TEST_CASE("solar position: polar day and polar night have no sunrise", "[solar][
   double highest = 0;
   for (Minutes t = 1440 - 360; t < 2 * 1440 - 360; t += 0.5)
     highest = std::max(highest, bright.rate(0, t));
-  CHECK(highest == Approx(0.5 / testing::kFull).epsilon(1e-12));
+  CHECK(highest == Approx(0.5 / kFull).epsilon(1e-12));
 }
 
 TEST_CASE("solar-position: the rate is zero at night and rho at each day's highest sun",
@@ -184,7 +131,7 @@ TEST_CASE("solar-position: the rate is zero at night and rho at each day's highe
     const SolarPositionCharging model(instance);
     CHECK(model.name() == "solar-position");
     CHECK_FALSE(model.is_static());
-    CHECK(model.peak_rate(0) == Approx(0.8 / testing::kFull));
+    CHECK(model.peak_rate(0) == Approx(0.8 / kFull));
     for (int day = 0; day < 30; ++day) {
       INFO("day " << day);
       const Minutes midnight = 1440.0 * day - 360;
@@ -409,50 +356,4 @@ TEST_CASE("solar-position: the model is built in milliseconds", "[solar][model]"
   CHECK(fastest < 100);
 }
 
-TEST_CASE("solar-position: exact plans replay and are never worse than any other algorithm",
-          "[solar][exact][random]") {
-  int routed = 0;
-  double worst_gap = 0;
-  for (std::uint64_t seed = 0; seed < 60; ++seed) {
-    const Instance instance = small_solar(seed);
-    INFO("seed " << seed << ", " << kScenes[seed % 4].name << ", start " << instance.start_min);
-    const auto gap = check_exact_dynamic(instance);
-    if (!gap) continue;
-    ++routed;
-    worst_gap = std::max(worst_gap, *gap);
-  }
-  INFO("worst gap " << worst_gap);
-  CHECK(routed >= 30);
-}
-
-TEST_CASE("solar-position: exact agrees with brute force over departure levels on tiny maps",
-          "[solar][exact][brute]") {
-  // As for kaplanis (test_dynamic_exact.cpp): monotone maps with two landing places, whose only
-  // paths are S-D, S-A-D, S-B-D, S-A-B-D and S-B-A-D; on a two-stop path one scan over the level
-  // leaving the first stop covers every plan (the second leaves with just enough).
-  int compared = 0;
-  for (std::uint64_t seed = 0; seed < 60; ++seed) {
-    Instance instance = paper_map({.side_km = 1.8 + 0.12 * static_cast<double>(seed % 10),
-                                   .landing_places = 2,
-                                   .min_efficiency = 0.2,
-                                   .seed = 1900 + seed,
-                                   .monotone = true});
-    instance.charging_model = "solar-position";
-    instance.site = kScenes[seed % 4].site();
-    instance.start_min = static_cast<double>((seed * 131) % 700);
-    const Plan exact = solve(instance, "exact");
-    if (exact.status != Status::ok) continue;
-    require_valid(instance, exact);
-    const Minutes brute = brute_force_two_stops(instance);
-    INFO("seed " << seed << ": exact " << exact.total_min << ", brute force " << brute);
-    REQUIRE(std::isfinite(brute));
-    const double gap = exact.total_min - *exact.stats.lower_bound_min;
-    CHECK(exact.total_min <= brute + 1e-6);
-    CHECK(*exact.stats.lower_bound_min <= brute + 1e-6);
-    CHECK(exact.total_min >= brute - gap - 0.1);
-    ++compared;
-  }
-  CHECK(compared >= 10);
-}
-
-}  // namespace sunroute
+}  // namespace sunroute::test

@@ -9,11 +9,8 @@
 #include "core/validator.hpp"
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute {
+namespace sunroute::test {
 namespace {
-
-using testing::ascii_map;
-using testing::index_of;
 
 // 0.1 km cells: S(0,0), A(1.2,0) rho 0.5, B(1.2,0.5) rho 1, D(2.4,0); S-A = A-D = 1.2 km,
 // S-B = B-D = 1.3 km (5-12-13), A-B 0.5, S-D 2.4 (out of range). exact flies S-B-D:
@@ -36,13 +33,6 @@ Instance triangle() {
 std::vector<std::string> violations(const Instance& instance, const Plan& plan) {
   const StaticCharging charging(instance);
   return validate_plan(instance, charging, plan);
-}
-
-// True when some violation mentions `words`.
-bool reports(const std::vector<std::string>& found, const std::string& words) {
-  for (const std::string& line : found)
-    if (line.find(words) != std::string::npos) return true;
-  return false;
 }
 
 std::string listing(const std::vector<std::string>& found) {
@@ -199,4 +189,4 @@ TEST_CASE("the validator checks the reserve and the start time", "[validator]") 
 }
 
 }  // namespace
-}  // namespace sunroute
+}  // namespace sunroute::test

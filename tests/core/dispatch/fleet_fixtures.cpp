@@ -6,7 +6,7 @@
 
 #include "tests/core/core_fixtures.hpp"
 
-namespace sunroute::testing {
+namespace sunroute::test {
 
 using namespace dispatch;
 
@@ -104,4 +104,4 @@ void require_consistent(const FleetMap& map, const RoutingSettings& settings,
   }
 }
 
-}  // namespace sunroute::testing
+}  // namespace sunroute::test

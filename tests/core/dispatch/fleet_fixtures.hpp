@@ -8,7 +8,7 @@
 #include "core/dispatch/dispatcher.hpp"
 #include "core/dispatch/fleet.hpp"
 
-namespace sunroute::testing {
+namespace sunroute::test {
 
 // Every letter is a place (efficiency from `rho`, default 1; capacity from `capacity`, default
 // `default_capacity`); the letters in `stores` are stores with that many UAVs. Regions: the
@@ -37,4 +37,4 @@ std::string path_of(const dispatch::FleetMap& map, const std::vector<Stop>& stop
 void require_consistent(const dispatch::FleetMap& map, const dispatch::RoutingSettings& settings,
                         const std::vector<dispatch::MissionResult>& rows);
 
-}  // namespace sunroute::testing
+}  // namespace sunroute::test

@@ -10,7 +10,7 @@
 #include "tests/core/core_fixtures.hpp"
 #include "tests/core/dispatch/fleet_fixtures.hpp"
 
-namespace sunroute::testing {
+namespace sunroute::test {
 namespace {
 
 using namespace dispatch;
@@ -310,9 +310,9 @@ TEST_CASE("the validator sees what the ledger would miss", "[dispatch]") {
 }
 
 }  // namespace
-}  // namespace sunroute::testing
+}  // namespace sunroute::test
 
-namespace sunroute::testing {
+namespace sunroute::test {
 namespace {
 
 using namespace dispatch;
@@ -452,4 +452,4 @@ TEST_CASE("the dispatcher refuses maps and settings it cannot use", "[dispatch]"
 }
 
 }  // namespace
-}  // namespace sunroute::testing
+}  // namespace sunroute::test

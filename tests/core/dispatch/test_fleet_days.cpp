@@ -8,7 +8,7 @@
 #include "core/dispatch/synthetic.hpp"
 #include "tests/core/dispatch/fleet_fixtures.hpp"
 
-namespace sunroute::testing {
+namespace sunroute::test {
 namespace {
 
 using namespace dispatch;
@@ -200,4 +200,4 @@ TEST_CASE("every mission affected by a rain report flies round it while it rains
 }
 
 }  // namespace
-}  // namespace sunroute::testing
+}  // namespace sunroute::test
