@@ -11,7 +11,9 @@
 #include <limits>
 #include <stdexcept>
 
-namespace sunroute::http::test {
+namespace sunroute::test {
+
+using namespace http;
 
 namespace net = boost::asio;
 namespace bhttp = boost::beast::http;
@@ -216,4 +218,4 @@ std::vector<std::string> Recorder::lines() {
   return lines_;
 }
 
-}  // namespace sunroute::http::test
+}  // namespace sunroute::test

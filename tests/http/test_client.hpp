@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-namespace sunroute::http::test {
+namespace sunroute::test {
 
 using namespace std::chrono_literals;
 
@@ -28,18 +28,18 @@ using namespace std::chrono_literals;
 inline constexpr std::chrono::milliseconds kPatience = 5s;
 
 // Short deadlines so that the suite runs in seconds; a test that checks one sets it shorter.
-Config test_config();
+http::Config test_config();
 
 // A handler answering 200 with "METHOD TARGET BODY".
-Response echo(const Request& request);
+http::Response echo(const http::Request& request);
 
-Response text_response(unsigned status, std::string body, unsigned version = 11);
+http::Response text_response(unsigned status, std::string body, unsigned version = 11);
 
 std::string to_string(boost::beast::string_view text);
 
 class RunningServer {
  public:
-  RunningServer(Config config, Handler handler, Hooks hooks = {});
+  RunningServer(http::Config config, http::Handler handler, http::Hooks hooks = {});
   ~RunningServer();  // stop(), then waits for run() to return
   RunningServer(const RunningServer&) = delete;
   RunningServer& operator=(const RunningServer&) = delete;
@@ -50,7 +50,7 @@ class RunningServer {
   bool wait_until_stopped(std::chrono::milliseconds limit = kPatience);
 
  private:
-  Server server_;
+  http::Server server_;
   std::promise<void> stopped_;
   std::future<void> stopped_future_;
   std::thread thread_;
@@ -73,7 +73,7 @@ class Client {
   void send(std::string_view bytes);
   // One response; `head` for the answer to a HEAD request (a header only). Throws when no
   // complete response arrives within kPatience.
-  Response read_response(bool head = false);
+  http::Response read_response(bool head = false);
   Closing wait_for_close();
   // Sends `bytes` one at a time, `gap` apart, until the server closes the connection. Returns how
   // many were sent by then, or nothing if all were sent and the connection stayed open.
@@ -126,4 +126,4 @@ class Recorder {
   std::vector<std::string> lines_;
 };
 
-}  // namespace sunroute::http::test
+}  // namespace sunroute::test

@@ -15,7 +15,7 @@
 #include <vector>
 
 using namespace sunroute::http;
-using namespace sunroute::http::test;
+using namespace sunroute::test;
 namespace bhttp = boost::beast::http;
 
 namespace {

@@ -14,7 +14,7 @@
 #include <vector>
 
 using namespace sunroute::http;
-using namespace sunroute::http::test;
+using namespace sunroute::test;
 namespace bhttp = boost::beast::http;
 
 TEST_CASE("a GET and a POST on one persistent connection, then Connection: close") {

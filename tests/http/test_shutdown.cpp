@@ -9,7 +9,7 @@
 #include <memory>
 
 using namespace sunroute::http;
-using namespace sunroute::http::test;
+using namespace sunroute::test;
 
 namespace {
 
