@@ -22,25 +22,6 @@ struct Fixture : ApiFixture {
   }
 };
 
-json body_of(const api::Response& response) {
-  return json::parse(response.body());
-}
-
-// A problem answer: status, content type, code and (if given) pointer.
-void require_problem(const api::Response& response, unsigned status, const std::string& code,
-                     const std::string& pointer = "") {
-  INFO(response.body());
-  REQUIRE(response.result_int() == status);
-  CHECK(response[http::field::content_type] == "application/problem+json");
-  CHECK(response[http::field::access_control_allow_origin] == "*");
-  const json problem = body_of(response);
-  CHECK(problem["status"] == status);
-  CHECK(problem["code"] == code);
-  CHECK(problem.contains("title"));
-  CHECK(problem.contains("detail"));
-  if (!pointer.empty()) CHECK(problem["pointer"] == pointer);
-}
-
 const std::string kRoute =
     R"({"from":"S01","to":"P0250","depart":"2026-06-21T08:00:00","charging":"dynamic"})";
 
@@ -60,7 +41,7 @@ TEST_CASE("health, info and metrics") {
                           R"(sunroute_http_requests_total{route="/api/v1/info",status="200"} 1)"));
 }
 
-TEST_CASE("unknown paths, wrong methods and preflights; CORS on every answer") {
+TEST_CASE("unknown paths, wrong methods and preflights, and CORS on every answer") {
   const Fixture f;
   require_problem(f.call(http::verb::get, "/api/v1/nothing"), 404, "NotFound");
   const auto wrong = f.call(http::verb::put, "/api/v1/maps");

@@ -9,32 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "geo/clock.hpp"
-#include "geo/import.hpp"
 #include "server/api/api.hpp"
 #include "server/api/fleet_api.hpp"
-#include "server/io/map_json.hpp"
 #include "tests/api/api_fixture.hpp"
-#include "tests/geo/geo_fixtures.hpp"
 
 namespace sunroute::test {
 namespace {
 
 using nlohmann::json;
 namespace http = boost::beast::http;
-
-json body_of(const api::Response& response) {
-  return json::parse(response.body());
-}
-
-void require_problem(const api::Response& response, unsigned status, const std::string& code,
-                     const std::string& pointer = "") {
-  INFO(response.body());
-  REQUIRE(response.result_int() == status);
-  CHECK(response[http::field::content_type] == "application/problem+json");
-  const json problem = body_of(response);
-  CHECK(problem["code"] == code);
-  if (!pointer.empty()) CHECK(problem["pointer"] == pointer);
-}
 
 // A server over one database file that can be stopped and started again (a restart).
 struct Server {
@@ -46,9 +29,7 @@ struct Server {
 
   explicit Server(api::ApiConfig c = {}) : config(std::move(c)) {
     start();
-    geo::ImportResult imported = geo::import_map({sample_city("phoenix.gpkg")}, {});
-    const auto summary = io::import_and_partition(imported);
-    REQUIRE(database->insert_map(imported.map, summary.dump()) == 1);
+    REQUIRE(insert_sample_city(*database) == 1);
   }
   void start() {
     database = std::make_unique<db::Database>(path);
@@ -61,12 +42,7 @@ struct Server {
   }
   api::Response call(http::verb method, const std::string& target, const std::string& body = "",
                      const std::string& type = "application/json") const {
-    api::Request request{method, target, 11};
-    request.set(http::field::host, "test");
-    if (!body.empty()) request.set(http::field::content_type, type);
-    request.body() = body;
-    request.prepare_payload();
-    return (*api)(request);
+    return (*api)(request_to(method, target, body, type));
   }
   json get(const std::string& target) const {
     const auto answer = call(http::verb::get, target);

@@ -134,12 +134,12 @@ TEST_CASE("GET /openapi.json is a valid OpenAPI 3.0 document") {
   REQUIRE(answer.result_int() == 200);
   CHECK(answer[http::field::content_type] == "application/vnd.oai.openapi+json;version=3.0");
   CHECK(answer[http::field::access_control_allow_origin] == "*");
-  const json doc = json::parse(answer.body());
+  const json doc = body_of(answer);
   CHECK(doc == document());
   REQUIRE(doc["openapi"].is_string());
   CHECK(doc["openapi"].get<std::string>().rfind("3.0.", 0) == 0);
   CHECK(doc["info"]["title"] == "sunroute");
-  const json info = json::parse(f.call(http::verb::get, "/api/v1/info").body());
+  const json info = body_of(f.call(http::verb::get, "/api/v1/info"));
   CHECK(doc["info"]["version"] == info["version"]);
   REQUIRE(doc["paths"].is_object());
   REQUIRE(doc["components"]["schemas"].is_object());
@@ -253,7 +253,7 @@ TEST_CASE("every documented path and method answers as documented") {
       CHECK(!answer[http::field::location].empty());
     if (status >= 400) {
       CHECK(type == "application/problem+json");
-      const json problem = json::parse(answer.body());
+      const json problem = body_of(answer);
       const json& codes = doc["components"]["schemas"]["Problem"]["properties"]["code"]["enum"];
       CHECK(std::find(codes.begin(), codes.end(), problem["code"]) != codes.end());
       CHECK(problem["status"] == status);

@@ -58,7 +58,7 @@ void require_not_found(const api::Response& response) {
   INFO(response.body());
   REQUIRE(response.result_int() == 404);
   CHECK(response[http::field::content_type] == "application/problem+json");
-  const json problem = json::parse(response.body());
+  const json problem = body_of(response);
   CHECK(problem["code"] == "NotFound");
   CHECK(problem["status"] == 404);
 }
@@ -163,7 +163,7 @@ TEST_CASE("static files: HEAD, conditional GET, other methods") {
     REQUIRE(answer.result_int() == 405);
     CHECK(answer[http::field::allow] == "GET, HEAD");
     CHECK(answer[http::field::content_type] == "application/problem+json");
-    CHECK(json::parse(answer.body())["code"] == "MethodNotAllowed");
+    CHECK(body_of(answer)["code"] == "MethodNotAllowed");
   }
 }
 
