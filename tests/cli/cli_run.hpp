@@ -6,11 +6,16 @@
 
 namespace sunroute::test {
 
-// One `sunroute ARGS...` run in-process (cli::main_command), with empty standard input.
+// What a command run in-process ends with: its exit status, standard output and error.
 struct Run {
   int status;
   std::string out, err;
 };
+
+// One `sunroute ARGS...` (cli::main_command), with empty standard input.
 Run run(const std::vector<std::string>& args);
+
+// One `sunroute solve ARGS...` (cli::solve_command), with `input` on standard input.
+Run run_solve(const std::vector<std::string>& args, const std::string& input = "");
 
 }  // namespace sunroute::test

@@ -12,25 +12,15 @@
 #include "core/validator.hpp"
 #include "server/cli/commands.hpp"
 #include "server/io/instance_json.hpp"
+#include "tests/cli/cli_run.hpp"
+#include "tests/temp_dir.hpp"
 
-using namespace sunroute;
-using nlohmann::json;
-
+namespace sunroute::test {
 namespace {
 
+using nlohmann::json;
+
 const std::string kSample = std::string(SUNROUTE_DATA_DIR) + "/sample-instance.json";
-
-struct Run {
-  int status;
-  std::string out, err;
-};
-
-Run solve(std::vector<std::string> args, const std::string& input = "") {
-  std::istringstream in(input);
-  std::ostringstream out, err;
-  const int status = cli::solve_command(args, in, out, err);
-  return {status, out.str(), err.str()};
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -47,7 +37,7 @@ const char* kTiny = R"({"source": "S", "target": "D", "nodes": [
 }  // namespace
 
 TEST_CASE("solve on the sample instance prints a plan that replays", "[cli]") {
-  const Run run = solve({"--instance", kSample});
+  const Run run = run_solve({"--instance", kSample});
   REQUIRE(run.status == 0);
   REQUIRE(run.err.empty());
   const json result = json::parse(run.out);
@@ -74,7 +64,7 @@ TEST_CASE("solve reads standard input with --instance -", "[cli]") {
   // S -> A 1.2 km (20 min, lands with 0.2); A has rho 0.5 and nothing better ahead, so it charges
   // just enough for A -> D: 0.8 - 0.2 = 0.6 of the battery, 0.6 * 234.99 / 0.5 = 281.988 min;
   // A -> D 20 min. Total 321.988 min.
-  const Run run = solve({"--instance", "-"}, kTiny);
+  const Run run = run_solve({"--instance", "-"}, kTiny);
   REQUIRE(run.status == 0);
   const json result = json::parse(run.out);
   CHECK(result.at("path") == json({"S", "A", "D"}));
@@ -85,26 +75,26 @@ TEST_CASE("solve reads standard input with --instance -", "[cli]") {
 }
 
 TEST_CASE("options --algorithm and --path override the instance", "[cli]") {
-  const Run run = solve({"-i", "-", "--algorithm", "cta", "--path", "S,A,D"}, kTiny);
+  const Run run = run_solve({"-i", "-", "--algorithm", "cta", "--path", "S,A,D"}, kTiny);
   REQUIRE(run.status == 0);
   const json result = json::parse(run.out);
   CHECK(result.at("algorithm") == "cta");
   CHECK(result.at("path") == json({"S", "A", "D"}));
 
-  const Run bad = solve({"-i", "-", "--algorithm", "fastest"}, kTiny);
+  const Run bad = run_solve({"-i", "-", "--algorithm", "fastest"}, kTiny);
   CHECK(bad.status == 2);
   CHECK(bad.out.empty());
   const json error = json::parse(bad.err);
   CHECK(error.at("code") == "unknown_algorithm");
   CHECK(error.at("pointer") == "--algorithm");
 
-  const Run bad_path = solve({"-i", "-", "-a", "cta", "--path", "S,B,D"}, kTiny);
+  const Run bad_path = run_solve({"-i", "-", "-a", "cta", "--path", "S,B,D"}, kTiny);
   CHECK(bad_path.status == 2);
   CHECK(json::parse(bad_path.err).at("pointer") == "/path/1");
 }
 
 TEST_CASE("bad input gives exit status 2 and one JSON object on stderr", "[cli][errors]") {
-  const Run not_json = solve({"-i", "-"}, "{\"source\": ");
+  const Run not_json = run_solve({"-i", "-"}, "{\"source\": ");
   CHECK(not_json.status == 2);
   CHECK(not_json.out.empty());
   REQUIRE(lines_of(not_json.err).size() == 1);
@@ -113,21 +103,21 @@ TEST_CASE("bad input gives exit status 2 and one JSON object on stderr", "[cli][
   CHECK(error.contains("message"));
   CHECK(error.contains("pointer"));
 
-  const Run missing = solve({"-i", "/nonexistent/instance.json"});
+  const Run missing = run_solve({"-i", "/nonexistent/instance.json"});
   CHECK(missing.status == 2);
   CHECK(json::parse(missing.err).at("code") == "io_error");
 
-  const Run no_instance = solve({});
+  const Run no_instance = run_solve({});
   CHECK(no_instance.status == 2);
   CHECK(json::parse(no_instance.err).at("code") == "invalid_argument");
 
-  const Run unknown_option = solve({"-i", "-", "--fast"}, kTiny);
+  const Run unknown_option = run_solve({"-i", "-", "--fast"}, kTiny);
   CHECK(unknown_option.status == 2);
   CHECK(json::parse(unknown_option.err).at("code") == "invalid_argument");
 }
 
 TEST_CASE("no route is an answer, not an error", "[cli]") {
-  const Run run = solve({"-i", "-"}, R"({"source": "S", "target": "D", "nodes": [
+  const Run run = run_solve({"-i", "-"}, R"({"source": "S", "target": "D", "nodes": [
     {"id": "S", "x_km": 0, "y_km": 0, "rho": 1}, {"id": "D", "x_km": 5, "y_km": 0, "rho": 1}]})");
   CHECK(run.status == 0);
   const json result = json::parse(run.out);
@@ -141,7 +131,7 @@ TEST_CASE("batch mode answers line by line and goes on after a bad line", "[cli]
   json other = tiny;
   other["algorithm"] = "d-dij";
   const std::string input = tiny.dump() + "\n{not json}\n" + other.dump() + "\n";
-  const Run run = solve({"-i", "-", "--batch"}, input);
+  const Run run = run_solve({"-i", "-", "--batch"}, input);
   CHECK(run.status == 2);  // some line was bad
   const auto lines = lines_of(run.out);
   REQUIRE(lines.size() == 3);
@@ -152,7 +142,7 @@ TEST_CASE("batch mode answers line by line and goes on after a bad line", "[cli]
   CHECK(error.at("error").at("code") == "invalid_json");
   CHECK(json::parse(lines[2]).at("algorithm") == "d-dij");
 
-  const Run clean = solve({"-i", "-", "--batch"}, tiny.dump() + "\n" + tiny.dump() + "\n");
+  const Run clean = run_solve({"-i", "-", "--batch"}, tiny.dump() + "\n" + tiny.dump() + "\n");
   CHECK(clean.status == 0);
   CHECK(lines_of(clean.out).size() == 2);
 }
@@ -167,8 +157,8 @@ TEST_CASE("the main command dispatches and explains itself", "[cli]") {
 }
 
 TEST_CASE("experiment --quick writes sane CSVs for figures 10, 11 and 12", "[cli][experiment]") {
-  const auto folder = std::filesystem::temp_directory_path() / "sunroute-experiment-test";
-  std::filesystem::remove_all(folder);
+  const TempDir dir;
+  const std::filesystem::path folder = dir.path("experiment");
   std::ostringstream out, err;
   REQUIRE(cli::experiment_command({"--quick", "--out", folder.string()}, out, err) == 0);
 
@@ -232,7 +222,6 @@ TEST_CASE("experiment --quick writes sane CSVs for figures 10, 11 and 12", "[cli
     REQUIRE(png.read(magic.data(), 8));
     CHECK(magic == std::string("\x89PNG\r\n\x1a\n", 8));
   }
-  std::filesystem::remove_all(folder);
 
   std::ostringstream bad_out, bad_err;
   CHECK(cli::experiment_command({"--figure", "13"}, bad_out, bad_err) == 2);
@@ -265,3 +254,5 @@ TEST_CASE("bench --fleet plans a small day with both planners and the certified 
   CHECK(cli::bench_command({"--fleet", "--missions", "0"}, none_out, none_err) == 2);
   CHECK(none_err.str().find("--missions") != std::string::npos);
 }
+
+}  // namespace sunroute::test

@@ -6,10 +6,10 @@
 #include "server/io/instance_json.hpp"
 #include "server/io/solve.hpp"
 
-using namespace sunroute;
-using nlohmann::json;
-
+namespace sunroute::test {
 namespace {
+
+using nlohmann::json;
 
 json valid_instance() {
   return json::parse(R"({
@@ -505,3 +505,5 @@ TEST_CASE("write_instance writes what read_solve_request reads back", "[json][co
   // The plans agree too.
   CHECK(io::run_solve(again).at("total_min") == io::run_solve(request).at("total_min"));
 }
+
+}  // namespace sunroute::test
