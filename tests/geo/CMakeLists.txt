@@ -1,6 +1,7 @@
 # GIS tests: imports of every format and every kind of bad data, reprojection, partitioning,
-# exports read again with GDAL, fleet maps. They read the sample city in data/. What they share
-# (geo_fixtures.hpp) is a library of its own: the CLI and API tests use it too.
+# routes and map layers on real maps, exports read again with GDAL, fleet maps. They read the
+# sample city in data/. What they share (geo_fixtures.hpp) is a library of its own: the io, CLI
+# and API tests use it too.
 add_library(sunroute_test_geo STATIC geo_fixtures.cpp)
 target_link_libraries(sunroute_test_geo PUBLIC sunroute_geo GDAL::GDAL PROJ::proj sunroute_test_main
                       PRIVATE sunroute_warnings)
@@ -13,5 +14,5 @@ add_executable(geo_tests
   test_export.cpp
   test_fleet.cpp
 )
-target_link_libraries(geo_tests PRIVATE sunroute_io sunroute_test_geo sunroute_warnings)
+target_link_libraries(geo_tests PRIVATE sunroute_test_geo sunroute_warnings)
 catch_discover_tests(geo_tests TEST_PREFIX "geo: ")

@@ -1,11 +1,15 @@
 #include "tests/geo/geo_fixtures.hpp"
 
+#include <catch2/catch.hpp>
 #include <fstream>
 #include <sstream>
 
 #include <gdal_priv.h>
 #include <geodesic.h>
 #include <ogrsf_frmts.h>
+
+#include "geo/clock.hpp"
+#include "geo/import.hpp"
 
 namespace sunroute::test {
 
@@ -43,6 +47,20 @@ std::string sample_city(const std::string& relative) {
   return std::string(SUNROUTE_DATA_DIR) + "/phoenix/" + relative;
 }
 
+const geo::GeoMap& sample_city_map() {
+  static const geo::GeoMap map = geo::import_map({sample_city("phoenix.gpkg")}, {}).map;
+  return map;
+}
+
+geo::RouteRequest downtown_to(const std::string& place, const std::string& model) {
+  geo::RouteRequest request;
+  request.from = "S01";
+  request.to = place;
+  request.depart = geo::parse_iso8601("2026-06-21T08:00:00", "America/Phoenix");
+  request.charging_model = model;
+  return request;
+}
+
 std::string LayerInfo::field_type(const std::string& field) const {
   for (const auto& [name, type] : fields)
     if (name == field) return type;
@@ -66,6 +84,13 @@ std::vector<LayerInfo> read_with_gdal(const std::string& path) {
     layers.push_back(std::move(info));
   }
   return layers;
+}
+
+const LayerInfo& layer_named(const std::vector<LayerInfo>& layers, const std::string& name) {
+  for (const auto& layer : layers)
+    if (layer.name == name) return layer;
+  FAIL("no layer " << name);
+  throw;
 }
 
 }  // namespace sunroute::test

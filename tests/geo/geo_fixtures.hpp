@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "geo/geo_map.hpp"
+#include "geo/route.hpp"
 #include "tests/temp_dir.hpp"
 
 namespace sunroute::test {
@@ -26,6 +27,12 @@ std::string read_file(const std::string& path);
 // The sample city in data/phoenix.
 std::string sample_city(const std::string& relative);
 
+// The sample city's GeoPackage as imported, read once: what the route tests plan on.
+const geo::GeoMap& sample_city_map();
+
+// A route from the store S01 downtown to `place`, leaving 2026-06-21 08:00 Phoenix time.
+geo::RouteRequest downtown_to(const std::string& place, const std::string& model = "static");
+
 // A reader of one file with GDAL (independent of geo/'s importer): layer name -> (feature
 // count, field name -> OGR type name).
 struct LayerInfo {
@@ -36,5 +43,8 @@ struct LayerInfo {
   std::string field_type(const std::string& field) const;
 };
 std::vector<LayerInfo> read_with_gdal(const std::string& path);
+
+// The layer called `name`; fails the test when there is none.
+const LayerInfo& layer_named(const std::vector<LayerInfo>& layers, const std::string& name);
 
 }  // namespace sunroute::test
