@@ -15,10 +15,10 @@
 
 using namespace sunroute;
 using db::Database;
-using db::FleetWrite;
-using db::MissionRecord;
 using db::DbError;
 using db::DbErrorKind;
+using db::FleetWrite;
+using db::MissionRecord;
 using db::WeatherRecord;
 
 namespace {

@@ -118,12 +118,11 @@ TEST_CASE("a rain report reroutes every affected mission around the area and lea
   REQUIRE(path_of(map, before[0].outbound) == "SD");  // straight through where the rain will be
   REQUIRE(path_of(map, before[1].outbound) == "SE");
 
-  WeatherReport rain;
-  rain.id = "shower";
-  rain.kind = WeatherKind::rain;
-  rain.ring = {{0.9, -0.1}, {1.5, -0.1}, {1.5, 0.2}, {0.9, 0.2}};
-  rain.window = {10, 400};
-  rain.arrival_min = 0;
+  const WeatherReport rain{.id = "shower",
+                           .kind = WeatherKind::rain,
+                           .ring = {{0.9, -0.1}, {1.5, -0.1}, {1.5, 0.2}, {0.9, 0.2}},
+                           .window = {10, 400},
+                           .arrival_min = 0};
   const auto changed = dispatcher.report_weather(rain);
   CHECK(changed == std::vector<MissionIndex>{0});
 
@@ -162,12 +161,11 @@ const std::vector<std::string> kMidFlight{"..................B......", "........
                                           "S...........A...........D"};
 
 WeatherReport storm_on_a_d(Minutes arrival) {
-  WeatherReport storm;
-  storm.id = "storm";
-  storm.kind = WeatherKind::wind;
-  storm.ring = {{1.6, -0.1}, {2.0, -0.1}, {2.0, 0.2}, {1.6, 0.2}};
-  storm.window = {0, 2000};
-  storm.arrival_min = arrival;
+  const WeatherReport storm{.id = "storm",
+                            .kind = WeatherKind::wind,
+                            .ring = {{1.6, -0.1}, {2.0, -0.1}, {2.0, 0.2}, {1.6, 0.2}},
+                            .window = {0, 2000},
+                            .arrival_min = arrival};
   return storm;
 }
 
@@ -329,13 +327,12 @@ TEST_CASE("a cloud report re-plans the missions that charge under it, from where
       std::vector{mission("far", place_of(map, 'D'), 0), mission("near", place_of(map, 'N'), 0)},
       0);
   const auto before = dispatcher.missions();
-  WeatherReport cloud;
-  cloud.id = "overcast";
-  cloud.kind = WeatherKind::cloud;
-  cloud.factor = 0.5;
-  cloud.ring = {{1.1, -0.1}, {1.3, -0.1}, {1.3, 0.1}, {1.1, 0.1}};  // A only
-  cloud.window = {0, 2000};
-  cloud.arrival_min = 5;  // both UAVs in the air
+  const WeatherReport cloud{.id = "overcast",
+                            .kind = WeatherKind::cloud,
+                            .ring = {{1.1, -0.1}, {1.3, -0.1}, {1.3, 0.1}, {1.1, 0.1}},  // A only
+                            .window = {0, 2000},
+                            .factor = 0.5,
+                            .arrival_min = 5};  // both UAVs in the air
   CHECK(dispatcher.report_weather(cloud) == std::vector<MissionIndex>{0});
   const auto after = dispatcher.missions();
   require_consistent(map, dispatcher.settings(), after);
@@ -368,13 +365,13 @@ TEST_CASE(
   with.region.push_back(0);
   const auto p = static_cast<PlaceIndex>(with.places.size() - 1);
   const PlaceIndex d = place_of(without, 'D');
-  WeatherReport cloud;  // over P only, before the point is known
-  cloud.id = "overcast";
-  cloud.kind = WeatherKind::cloud;
-  cloud.factor = 0.5;
-  cloud.ring = {{1.1, -0.1}, {1.3, -0.1}, {1.3, 0.1}, {1.1, 0.1}};
-  cloud.window = {0, 2000};
-  cloud.arrival_min = 1;
+  // Over P only, before the point is known.
+  const WeatherReport cloud{.id = "overcast",
+                            .kind = WeatherKind::cloud,
+                            .ring = {{1.1, -0.1}, {1.3, -0.1}, {1.3, 0.1}, {1.1, 0.1}},
+                            .window = {0, 2000},
+                            .factor = 0.5,
+                            .arrival_min = 1};
   const RoutingSettings settings = static_settings(Planner::prioritized);
 
   // From the start (as a replay on the grown map sees it).

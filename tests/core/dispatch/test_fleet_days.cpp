@@ -92,19 +92,17 @@ TEST_CASE("the plans do not depend on the number of threads", "[dispatch]") {
 
 TEST_CASE("the simulation's totals are the sums of its rows", "[dispatch][constraints]") {
   SimulationInput input = synthetic_day(small_day(5));
-  WeatherReport rain;
-  rain.id = "rain";
-  rain.kind = WeatherKind::rain;
-  rain.ring = {{1.0, 1.0}, {2.0, 1.0}, {2.0, 2.0}, {1.0, 2.0}};
-  rain.window = {120, 240};
-  rain.arrival_min = 100;
-  WeatherReport cloud;
-  cloud.id = "cloud";
-  cloud.kind = WeatherKind::cloud;
-  cloud.factor = 0.3;
-  cloud.ring = {{0, 0}, {1.5, 0}, {1.5, 3}, {0, 3}};
-  cloud.window = {200, 500};
-  cloud.arrival_min = 150;
+  const WeatherReport rain{.id = "rain",
+                           .kind = WeatherKind::rain,
+                           .ring = {{1.0, 1.0}, {2.0, 1.0}, {2.0, 2.0}, {1.0, 2.0}},
+                           .window = {120, 240},
+                           .arrival_min = 100};
+  const WeatherReport cloud{.id = "cloud",
+                            .kind = WeatherKind::cloud,
+                            .ring = {{0, 0}, {1.5, 0}, {1.5, 3}, {0, 3}},
+                            .window = {200, 500},
+                            .factor = 0.3,
+                            .arrival_min = 150};
   input.weather = {rain, cloud};
   std::size_t reports = 0;
   const SimulationResult result = simulate(input, [&](const Progress& p) {
@@ -158,12 +156,11 @@ TEST_CASE("the simulation's totals are the sums of its rows", "[dispatch][constr
 TEST_CASE("every mission affected by a rain report flies round it while it rains",
           "[dispatch][constraints]") {
   SimulationInput input = synthetic_day(small_day(6));
-  WeatherReport rain;
-  rain.id = "band";
-  rain.kind = WeatherKind::rain;
-  rain.ring = {{0.8, 1.2}, {2.2, 1.2}, {2.2, 1.8}, {0.8, 1.8}};
-  rain.window = {60, 300};
-  rain.arrival_min = 30;
+  const WeatherReport rain{.id = "band",
+                           .kind = WeatherKind::rain,
+                           .ring = {{0.8, 1.2}, {2.2, 1.2}, {2.2, 1.8}, {0.8, 1.8}},
+                           .window = {60, 300},
+                           .arrival_min = 30};
   Dispatcher dispatcher(input.map, input.settings);
   dispatcher.add_missions(input.missions, 0);
   const auto before = dispatcher.missions();
