@@ -50,6 +50,13 @@ PlaceIndex index_of(const Instance& instance, const std::string& id) {
   throw std::invalid_argument("no place " + id);
 }
 
+std::vector<PlaceIndex> path_through(const Instance& instance, std::string_view letters) {
+  std::vector<PlaceIndex> path;
+  for (const char letter : letters)
+    path.push_back(index_of(instance, std::string(1, letter)));
+  return path;
+}
+
 std::vector<std::string> stop_ids(const Instance& instance, const Plan& plan) {
   std::vector<std::string> ids;
   for (const Stop& stop : plan.stops)

@@ -39,6 +39,9 @@ Instance showcase_map();
 // The index of the place with this id (one letter on drawn maps); throws when there is none.
 PlaceIndex index_of(const Instance& instance, const std::string& id);
 
+// The path through the drawn places named by `letters`, in order ("SABD").
+std::vector<PlaceIndex> path_through(const Instance& instance, std::string_view letters);
+
 // The ids of a plan's stops, in order ("S", "A", "D").
 std::vector<std::string> stop_ids(const Instance& instance, const Plan& plan);
 

@@ -105,8 +105,7 @@ TEST_CASE("cta: Algorithm 1 on the shortest path, or on a given one", "[algorith
     CHECK(plan.stops[2].energy_in == Approx(0.0).margin(1e-12));
   }
   SECTION("an explicit path") {
-    const auto at = [&](const char* id) { return index_of(instance, id); };
-    instance.path = std::vector<PlaceIndex>{at("S"), at("P"), at("M"), at("Q"), at("D")};
+    instance.path = path_through(instance, "SPMQD");
     const Plan plan = run(instance, "cta");
     // S-P-M-Q-D, 3.04 km = 50.667 min. P: M (0.5 > 0.1) is 0.8 km on: 0.52 -> 0.53333,
     // 0.01333 * 2349.9 = 31.332. M: Q (1 > 0.5) 0.8 km on: 0 -> 0.53333, 0.53333 * 469.98 =
@@ -118,8 +117,7 @@ TEST_CASE("cta: Algorithm 1 on the shortest path, or on a given one", "[algorith
     CHECK(plan.total_min == Approx(445.4499));
   }
   SECTION("an explicit path with a leg beyond the range") {
-    instance.path = std::vector<PlaceIndex>{index_of(instance, "S"), index_of(instance, "P"),
-                                            index_of(instance, "D")};  // P-D is 1.68 km
+    instance.path = path_through(instance, "SPD");  // P-D is 1.68 km
     const Plan plan = run(instance, "cta");
     CHECK(plan.status == Status::no_route);
     CHECK(plan.stops.empty());

@@ -228,8 +228,7 @@ TEST_CASE("dg-cta charges less at a morning stop when the sun is rising (Fig. 12
                 {{'S', 0.1}, {'A', 0.5}, {'B', 0.48}, {'C', 0.9}, {'D', 0.1}}, 'S', 'D');
   instance = dynamic(instance);
   // S-B is also exactly 1.5 km, so the shortest path could skip A: fix the path.
-  const auto at = [&](const char* id) { return index_of(instance, id); };
-  const std::vector<PlaceIndex> path{at("S"), at("A"), at("B"), at("C"), at("D")};
+  const std::vector<PlaceIndex> path = path_through(instance, "SABCD");
   instance.path = path;
 
   const Plan cta = run(instance, "cta");
@@ -292,15 +291,21 @@ TEST_CASE("Operation 5.4 misses the last departure that lands before sunset (a k
   CHECK(scan.objective < dg.stops[2].depart_min - 17);
 }
 
-TEST_CASE("dg-cta flies past the places where Algorithm 1 charges nothing", "[dg-cta][drawn]") {
-  // 0.1 km cells: S(0) A(0.3) B(1.5) D(2.7); A lands 0.8, and B (0.9 > 0.2) is 1.2 km on, so
-  // Algorithm 1 leaves A with 0.8 as it landed: A is not a "stayed node". P' = S-B-D, with S-B
-  // exactly one battery: B lands empty and fills 0.8 for D.
+// 0.1 km cells: S(0) A(0.3) B(1.5) D(2.7), peak rho A 0.2 and B 0.9, on the given path S-A-B-D,
+// from `start`.
+Instance poor_a(Minutes start) {
   Instance instance = ascii_map({"S..A...........B...........D"}, 0.1,
                                 {{'S', 0.1}, {'A', 0.2}, {'B', 0.9}, {'D', 0.1}}, 'S', 'D');
-  instance = dynamic(instance, 60);
-  const auto at = [&](const char* id) { return index_of(instance, id); };
-  instance.path = std::vector<PlaceIndex>{at("S"), at("A"), at("B"), at("D")};
+  instance = dynamic(instance, start);
+  instance.path = path_through(instance, "SABD");
+  return instance;
+}
+
+TEST_CASE("dg-cta flies past the places where Algorithm 1 charges nothing", "[dg-cta][drawn]") {
+  // A lands 0.8, and B (0.9 > 0.2) is 1.2 km on, so Algorithm 1 leaves A with 0.8 as it
+  // landed: A is not a "stayed node". P' = S-B-D, with S-B exactly one battery: B lands empty
+  // and fills 0.8 for D.
+  const Instance instance = poor_a(60);
   const Plan cta = run(instance, "cta");
   CHECK(stop_ids(instance, cta) == Ids{"S", "A", "B", "D"});
   CHECK(cta.stops[1].charge_min == 0);
@@ -313,24 +318,20 @@ TEST_CASE("dg-cta flies past the places where Algorithm 1 charges nothing", "[dg
 
 TEST_CASE("dg-cta keeps Algorithm 1's plan when a skipped place is where to spend the night",
           "[dg-cta][drawn][night]") {
-  // The map of the previous test, started at 17:40 (700). A lands 0.8 at 17:45 and Algorithm 1
+  // poor_a started at 17:40 (700). A lands 0.8 at 17:45 and Algorithm 1
   // charges nothing there, but the 20-minute leg to B would land after sunset: the UAV spends the
   // night at A and flies to B at 06:00, landing at 1460. Flying past A (P' = S-B-D), the 25-minute
   // leg S-B cannot start before sunrise either, and lands at 1465: B's charging starts 5 minutes
   // later (and without A's 0.0004 of evening sun), which in the faint early sun costs 0.6 minutes
   // at the end. Theorem 4.1 does not hold under the sun, so DG-CTA keeps Algorithm 1's plan on
   // the given path.
-  Instance instance = ascii_map({"S..A...........B...........D"}, 0.1,
-                                {{'S', 0.1}, {'A', 0.2}, {'B', 0.9}, {'D', 0.1}}, 'S', 'D');
-  instance = dynamic(instance, 700);
-  const auto at = [&](const char* id) { return index_of(instance, id); };
-  instance.path = std::vector<PlaceIndex>{at("S"), at("A"), at("B"), at("D")};
+  const Instance instance = poor_a(700);
   const Plan cta = run(instance, "cta");
   REQUIRE(stop_ids(instance, cta) == Ids{"S", "A", "B", "D"});
   CHECK(cta.stops[1].depart_min == Approx(1440));
   CHECK(cta.stops[2].arrive_min == Approx(1460));
   Instance skipped = instance;
-  skipped.path = std::vector<PlaceIndex>{at("S"), at("B"), at("D")};
+  skipped.path = path_through(instance, "SBD");
   const Plan reduced = run(skipped, "cta");
   CHECK(reduced.stops[1].arrive_min == Approx(1465));
   CHECK(reduced.total_min == Approx(cta.total_min + 0.6).margin(0.01));
@@ -342,8 +343,7 @@ TEST_CASE("dg-cta keeps Algorithm 1's plan when a skipped place is where to spen
 
 TEST_CASE("dg-cta on a path it cannot fly reports Algorithm 1's reason", "[dg-cta]") {
   Instance instance = dynamic(showcase_map());
-  instance.path = std::vector<PlaceIndex>{index_of(instance, "S"), index_of(instance, "P"),
-                                          index_of(instance, "D")};  // P-D is 1.68 km
+  instance.path = path_through(instance, "SPD");  // P-D is 1.68 km
   const Plan plan = run(instance, "dg-cta");
   CHECK(plan.status == Status::no_route);
   CHECK_THAT(plan.reason, Catch::Contains("P -> D"));

@@ -168,6 +168,14 @@ expect_json() {
   [ "$got" = "$2" ] || fail "$3: $1 is '$got', expected '$2'"
 }
 
+# snapshot NAME PATH: GET PATH (200) and keep its body, normalised, as $WORK/NAME.json (what
+# the restart tests compare before and after).
+snapshot() {
+  http GET "$2"
+  expect_status 200 "GET $2"
+  jq -S . "$WORK/body" >"$WORK/$1.json" || fail "GET $2 is not JSON"
+}
+
 # raw_request REQUEST [TIMEOUT]: send bytes (printf %b escapes) over a plain TCP connection and
 # read until the server closes it (or TIMEOUT seconds pass). The answer is in $WORK/raw;
 # RAW_STATUS is its status code (000 for no answer).

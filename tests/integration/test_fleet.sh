@@ -11,12 +11,6 @@ command -v sqlite3 >/dev/null || fail "sqlite3 is not installed (./dev installs 
 DB=$WORK/fleet.db
 JSON=(-H 'Content-Type: application/json')
 
-snapshot() {  # snapshot NAME PATH: GET PATH (200), kept normalised as $WORK/NAME.json
-  http GET "$2"
-  expect_status 200 "GET $2"
-  jq -S . "$WORK/body" >"$WORK/$1.json" || fail "GET $2 is not JSON"
-}
-
 start_server "$DB"
 
 # Two missions near Papago (S06): A2's first leg crosses the storm below.

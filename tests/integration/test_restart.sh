@@ -9,13 +9,6 @@ command -v sqlite3 >/dev/null || fail "sqlite3 is not installed (./dev installs 
 DB=$WORK/restart.db
 (cd "$DATA/phoenix/shp" && zip -q -j "$WORK/city.shp.zip" ./*)
 
-# snapshot NAME PATH: GET PATH (200) and keep its body, normalised, as $WORK/NAME.json.
-snapshot() {
-  http GET "$2"
-  expect_status 200 "GET $2"
-  jq -S . "$WORK/body" >"$WORK/$1.json" || fail "GET $2 is not JSON"
-}
-
 start_server "$DB"
 http POST '/api/v1/maps?name=uploaded' -H 'Content-Type: application/zip' --data-binary "@$WORK/city.shp.zip"
 expect_status 201 "upload a map"
