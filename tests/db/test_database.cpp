@@ -15,9 +15,9 @@
 
 using namespace sunroute;
 using db::Database;
+using db::DbError;
 using db::FleetWrite;
 using db::MissionRecord;
-using db::DbError;
 using db::WeatherRecord;
 
 namespace {

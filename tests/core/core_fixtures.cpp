@@ -1,4 +1,4 @@
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -15,7 +15,7 @@
 #include "core/schedule.hpp"
 #include "core/validator.hpp"
 
-namespace sunroute::testing {
+namespace sunroute::test {
 
 Instance ascii_map(const std::vector<std::string>& rows, Km km_per_cell,
                    const std::map<char, Efficiency>& rho, char source, char target) {
@@ -50,11 +50,25 @@ PlaceIndex index_of(const Instance& instance, const std::string& id) {
   throw std::invalid_argument("no place " + id);
 }
 
+std::vector<PlaceIndex> path_through(const Instance& instance, std::string_view letters) {
+  std::vector<PlaceIndex> path;
+  for (const char letter : letters)
+    path.push_back(index_of(instance, std::string(1, letter)));
+  return path;
+}
+
 std::vector<std::string> stop_ids(const Instance& instance, const Plan& plan) {
   std::vector<std::string> ids;
   for (const Stop& stop : plan.stops)
     ids.push_back(instance.places[stop.place].id);
   return ids;
+}
+
+std::vector<PlaceIndex> places_of(const Plan& plan) {
+  std::vector<PlaceIndex> path;
+  for (const Stop& stop : plan.stops)
+    path.push_back(stop.place);
+  return path;
 }
 
 void require_valid(const Instance& instance, const Plan& plan) {
@@ -67,6 +81,36 @@ void require_valid(const Instance& instance, const Plan& plan) {
   INFO("plan status " << to_string(plan.status) << ", " << plan.stops.size() << " stops, "
                       << violations.size() << " violations:" << listing.str());
   REQUIRE(violations.empty());
+}
+
+Plan run(const Instance& instance, std::string_view algorithm) {
+  INFO("algorithm " << algorithm);
+  const Plan plan = solve(instance, algorithm);
+  require_valid(instance, plan);
+  return plan;
+}
+
+bool reports(const std::vector<std::string>& found, const std::string& words) {
+  for (const std::string& line : found)
+    if (line.find(words) != std::string::npos) return true;
+  return false;
+}
+
+bool not_worse(double a, double b) {
+  return a <= b + 1e-6 * std::max(1.0, std::abs(b));
+}
+
+double uniform(std::mt19937_64& bits, double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
+}
+
+double integrate_rate(const ChargingModel& model, PlaceIndex place, Minutes t0, Minutes t1) {
+  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / 0.001)));
+  const double h = (t1 - t0) / n;
+  double sum = (model.rate(place, t0) + model.rate(place, t1)) / 2;
+  for (int i = 1; i < n; ++i)
+    sum += model.rate(place, t0 + i * h);
+  return sum * h;
 }
 
 Instance showcase_map() {
@@ -218,4 +262,4 @@ Minutes brute_force_grid(const Instance& instance, Minutes step, Minutes horizon
   return arrival - instance.start_min;
 }
 
-}  // namespace sunroute::testing
+}  // namespace sunroute::test

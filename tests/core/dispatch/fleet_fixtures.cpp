@@ -1,12 +1,12 @@
-#include "tests/dispatch/fleet_fixtures.hpp"
+#include "tests/core/dispatch/fleet_fixtures.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
 
-#include "tests/ascii_map.hpp"
+#include "tests/core/core_fixtures.hpp"
 
-namespace sunroute::testing {
+namespace sunroute::test {
 
 using namespace dispatch;
 
@@ -104,4 +104,4 @@ void require_consistent(const FleetMap& map, const RoutingSettings& settings,
   }
 }
 
-}  // namespace sunroute::testing
+}  // namespace sunroute::test
