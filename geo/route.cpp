@@ -2,12 +2,12 @@
 
 #include <chrono>
 #include <map>
+#include <stdexcept>
 
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
 #include "core/graph.hpp"
 #include "geo/frame.hpp"
-#include "geo/geo_error.hpp"
 
 namespace sunroute::geo {
 
@@ -19,15 +19,12 @@ bool closed_during(const LandingPlace& place, UtcSeconds from, UtcSeconds to) {
 
 namespace {
 
+// The request was checked at the edge (server/io/route_request.hpp): what fails here is a bug.
 const AlgorithmInfo& algorithm_for(const RouteRequest& request, bool dynamic) {
   const AlgorithmInfo* algorithm = find_algorithm(request.algorithm);
-  if (!algorithm)
-    throw GeoError(ErrorCode::invalid_argument, {},
-                   "unknown algorithm \"" + request.algorithm + "\"");
-  if (dynamic ? !algorithm->dynamic_charging : !algorithm->static_charging)
-    throw GeoError(ErrorCode::invalid_argument, {},
-                   "algorithm \"" + request.algorithm + "\" does not support " +
-                       (dynamic ? "time-dependent" : "static") + " charging");
+  if (!algorithm || !(dynamic ? algorithm->dynamic_charging : algorithm->static_charging))
+    throw std::invalid_argument("plan_route: an unchecked algorithm \"" + request.algorithm +
+                                "\"");
   return *algorithm;
 }
 
@@ -105,12 +102,9 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
     instance.uav = request.uav;
     const auto source = route.problem.index_of(request.from);
     const auto target = route.problem.index_of(request.to);
-    if (!source)
-      throw GeoError(ErrorCode::unknown_place, {}, "no store or place \"" + request.from + "\"");
-    if (!target)
-      throw GeoError(ErrorCode::unknown_place, {}, "no landing place \"" + request.to + "\"");
-    if (*source == *target)
-      throw GeoError(ErrorCode::invalid_argument, {}, "the route starts where it ends");
+    if (!source || !target || *source == *target)
+      throw std::invalid_argument("plan_route: unchecked ends \"" + request.from + "\", \"" +
+                                  request.to + "\"");
     instance.source = *source;
     instance.target = *target;
     instance.start_min = route.clock.start_min;
@@ -125,8 +119,8 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
         SolarSite{centre.lat, centre.lon, route.clock.origin / 60.0, route.clock.utc_offset_min};
     auto charging = make_charging_model(instance);
     if (!charging)
-      throw GeoError(ErrorCode::invalid_argument, {},
-                     "unknown charging model \"" + request.charging_model + "\"");
+      throw std::invalid_argument("plan_route: an unchecked charging model \"" +
+                                  request.charging_model + "\"");
     const AlgorithmInfo& algorithm = algorithm_for(request, !charging->is_static());
     const Graph graph(instance);
     route.plan = algorithm.solve(graph, *charging);

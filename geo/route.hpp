@@ -51,9 +51,9 @@ struct RoutingMap {
 };
 RoutingMap prepare_routing_map(GeoMap map, int epsg = 0);
 
-// Throws GeoError(not_found) for an unknown id, GeoError(invalid_option) for an unknown
-// algorithm or model, or one that does not fit the model (goa on dynamic charging). A request
-// whose epsg differs from the map's frame is projected on the fly.
+// The request is valid (server/io/route_request.hpp reads it at the edge: known ids, a model and
+// an algorithm that fit); a request that is not is a bug, std::invalid_argument. A request whose
+// epsg differs from the map's frame is projected on the fly.
 PlannedRoute plan_route(const RoutingMap& map, const RouteRequest& request);
 // The same for a map used once (the command line): prepares it in request.epsg.
 PlannedRoute plan_route(const GeoMap& map, const RouteRequest& request);

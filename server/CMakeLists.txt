@@ -10,6 +10,7 @@ add_subdirectory(http)
 add_library(sunroute_io STATIC
   io/instance_json.cpp
   io/route_export.cpp
+  io/route_request.cpp
   io/solve.cpp
   io/map_json.cpp
   io/fleet_json.cpp
@@ -21,7 +22,6 @@ target_link_libraries(sunroute_io PUBLIC sunroute_core sunroute_geo nlohmann_jso
 add_library(sunroute_api STATIC
   api/problem.cpp
   api/router.cpp
-  api/route_request.cpp
   api/api.cpp
   api/ogcapi.cpp
   api/openapi.cpp

@@ -18,11 +18,11 @@
 #include "server/api/json_body.hpp"
 #include "server/api/ogcapi.hpp"
 #include "server/api/openapi.hpp"
-#include "server/api/route_request.hpp"
 #include "server/api/static_files.hpp"
 #include "server/io/instance_json.hpp"
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
+#include "server/io/route_request.hpp"
 #include "server/io/solve.hpp"
 #include "server/db/db_error.hpp"
 
@@ -424,48 +424,52 @@ Response Api::patch_place(const Call& call) const {
   fail(ErrorCode::not_found, "no landing place \"" + place + "\"");
 }
 
+namespace {
+
+// The map a route is planned on: the cached one itself, unless the request adds [lon, lat]
+// points (then a copy, projected for this request alone, held in `extended`).
+const geo::RoutingMap& routed_map(const geo::RoutingMap& loaded, const io::RouteBody& body,
+                                  std::optional<geo::RoutingMap>& extended) {
+  if (!body.from_point && !body.to_point) return loaded;
+  extended = geo::prepare_routing_map(io::with_points(loaded.map, body));
+  return *extended;
+}
+
+}  // namespace
+
 Response Api::plan_route(const Call& call) const {
   const std::int64_t map_id = call.id("map");
   const auto loaded = routing_map(map_id);
   const json body = json_body(call);
-  RouteBody route_body = read_route_body(body, loaded->map, false);
+  io::RouteBody route_body = io::read_route_body(body, loaded->map);
   route_body.request.time_limit_ms = config_.max_time_limit_ms;  // the per-request bound
-  // The cached map itself, unless the request adds [lon, lat] points (then a copy, projected
-  // for this request alone).
   std::optional<geo::RoutingMap> extended;
-  if (route_body.from_point || route_body.to_point)
-    extended = geo::prepare_routing_map(with_points(loaded->map, route_body));
-  const geo::RoutingMap& routed = extended ? *extended : *loaded;
-  const geo::GeoMap& routed_map = routed.map;
-  if (routed_map.places.size() + routed_map.stores.size() > config_.max_places)
+  const geo::RoutingMap& routed = routed_map(*loaded, route_body, extended);
+  if (routed.map.places.size() + routed.map.stores.size() > config_.max_places)
     fail(ErrorCode::too_big, "the map is larger than this server routes");
   const geo::PlannedRoute route = geo::plan_route(routed, route_body.request);
   metrics_.observe("sunroute_routing_seconds", {{"algorithm", route_body.request.algorithm}},
                    route.runtime_ms / 1000.0);
   if (route.plan.status == Status::no_route)
     fail(ErrorCode::no_route, "no route: " + route.plan.reason);
-  const std::string geojson = io::route_geojson(route, route_body.request, routed_map);
-  const std::string totals = io::route_totals_json(route, route_body.request).dump();
-  const std::int64_t id = database_.insert_route(map_id, body.dump(), geojson, totals);
-  Response response = json_response(call.request, geojson, http::status::created, kGeoJson);
+  const io::RouteDocument document = io::route_document(route, route_body.request, routed.map);
+  const std::int64_t id =
+      database_.insert_route(map_id, body.dump(), document.geojson, document.totals.dump());
+  Response response = json_response(call.request, document.geojson, http::status::created, kGeoJson);
   response.set(http::field::location, "/api/v1/routes/" + std::to_string(id));
   return response;
 }
 
 Response Api::compare_routes(const Call& call) const {
   const auto loaded = routing_map(call.id("map"));
-  RouteBody route_body = read_route_body(json_body(call), loaded->map, true);
+  io::RouteBody route_body =
+      io::read_route_body(json_body(call), loaded->map, io::RouteLimits{.compare = true});
   // One request's bound, shared by the algorithms it compares.
   route_body.request.time_limit_ms =
       config_.max_time_limit_ms / static_cast<double>(route_body.algorithms.size());
-  // The cached map itself, unless the request adds [lon, lat] points (then a copy, projected
-  // for this request alone).
   std::optional<geo::RoutingMap> extended;
-  if (route_body.from_point || route_body.to_point)
-    extended = geo::prepare_routing_map(with_points(loaded->map, route_body));
-  const geo::RoutingMap& routed = extended ? *extended : *loaded;
-  const geo::GeoMap& routed_map = routed.map;
-  ordered_json compare_request = io::route_request_json(route_body.request, routed_map);
+  const geo::RoutingMap& routed = routed_map(*loaded, route_body, extended);
+  ordered_json compare_request = io::route_request_json(route_body.request, routed.map);
   compare_request.erase("algorithm");
   compare_request["algorithms"] = route_body.algorithms;
   ordered_json results = ordered_json::array();

@@ -1,6 +1,7 @@
 // `sunroute import`, `route` and `export`: the GIS layer on the command line (docs/CLI.md).
 #include <algorithm>
 #include <iostream>
+#include <map>
 
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
@@ -14,12 +15,41 @@
 #include "server/io/instance_json.hpp"
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
+#include "server/io/route_request.hpp"
 
 namespace sunroute::cli {
 namespace {
 
 namespace po = boost::program_options;
 using nlohmann::ordered_json;
+
+// The route request of `sunroute route`, read by the API's own reader (the same checks, codes
+// and messages as POST /routes) from the JSON its options make; the pointer names the option.
+io::RouteBody read_route_options(const po::variables_map& values, const geo::GeoMap& map) {
+  static const std::map<std::string, std::string> kOptionOf{
+      {"/from", "--from"},         {"/to", "--to"},
+      {"/depart", "--depart"},     {"/charging", "--charging"},
+      {"/charging_model", "--charging-model"}, {"/algorithm", "--algorithm"},
+      {"/reserve", "--reserve"},   {"/night_flight", "--night-flight"},
+      {"/time_step_min", "--time-step"}};
+  nlohmann::json body = {{"charging", values["charging"].as<std::string>()},
+                         {"algorithm", values["algorithm"].as<std::string>()},
+                         {"reserve", values["reserve"].as<double>()},
+                         {"night_flight", values.count("night-flight") > 0},
+                         {"time_step_min", values["time-step"].as<double>()}};
+  for (const char* key : {"from", "to", "depart"})
+    if (values.count(key)) body[key] = values[key].as<std::string>();
+  if (values.count("charging-model"))
+    body["charging_model"] = values["charging-model"].as<std::string>();
+  try {
+    // The command line plans alone on its machine: finer and coarser steps than a server's.
+    return io::read_route_body(body, map, io::RouteLimits{.min_time_step = 0.01, .max_time_step = 60});
+  } catch (const Error& error) {
+    const auto option = kOptionOf.find(error.pointer());
+    throw Error(error.code(), error.what(),
+                option == kOptionOf.end() ? error.pointer() : option->second);
+  }
+}
 
 }  // namespace
 
@@ -79,38 +109,10 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
       out << options;
       return 0;
     }
-    for (const char* required : {"from", "to", "depart"})
-      if (!values.count(required))
-        fail(ErrorCode::invalid_argument, std::string("--") + required + " is required", std::string("--") + required);
     const io::RouteFormat format = io::route_format(values["format"].as<std::string>(), "--format");
     geo::ImportResult imported =
         geo::import_map(files_of(values, "map"), read_import_options(values));
-    geo::RouteRequest request;
-    request.from = values["from"].as<std::string>();
-    request.to = values["to"].as<std::string>();
-    try {
-      request.depart =
-          geo::parse_iso8601(values["depart"].as<std::string>(), imported.map.time_zone);
-    } catch (const geo::GeoError& error) {
-      fail(ErrorCode::invalid_argument, error.what(), "--depart");
-    }
-    const std::string charging = values["charging"].as<std::string>();
-    if (charging != "static" && charging != "dynamic")
-      fail(ErrorCode::invalid_argument, "--charging is static or dynamic", "--charging");
-    request.charging_model = values.count("charging-model")
-                                 ? values["charging-model"].as<std::string>()
-                                 : (charging == "dynamic" ? "kaplanis" : "static");
-    if ((charging == "static") != (request.charging_model == "static") &&
-        values.count("charging-model"))
-      fail(ErrorCode::invalid_argument, "--charging " + charging + " does not go with model " + request.charging_model, "--charging-model");
-    request.algorithm = values["algorithm"].as<std::string>();
-    request.night_flight = values.count("night-flight") > 0;
-    request.uav.reserve = values["reserve"].as<double>();
-    if (!(request.uav.reserve >= 0 && request.uav.reserve < 1))
-      fail(ErrorCode::invalid_argument, "--reserve is in [0, 1)", "--reserve");
-    request.time_step_min = values["time-step"].as<double>();
-    if (!(request.time_step_min >= 0.01 && request.time_step_min <= 60))
-      fail(ErrorCode::invalid_argument, "--time-step is from 0.01 to 60 minutes", "--time-step");
+    geo::RouteRequest request = read_route_options(values, imported.map).request;
     request.epsg = values["epsg"].as<int>();
     const double altitude = values["altitude"].as<double>();
     if (!(altitude > 0 && altitude <= 500))
@@ -122,7 +124,9 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
       err << ordered_json{{"status", to_string(route.plan.status)}, {"reason", route.plan.reason}}
                  .dump()
           << "\n";
-      return route.plan.status == Status::no_route ? 3 : 0;
+      return route.plan.status == Status::no_route
+                 ? error_info(ErrorCode::no_route).exit_status
+                 : 0;
     }
     return 0;
   });

@@ -59,15 +59,19 @@ ordered_json route_totals_json(const geo::PlannedRoute& route, const geo::RouteR
   return totals;
 }
 
-std::string route_geojson(const geo::PlannedRoute& route, const geo::RouteRequest& request,
-                          const geo::GeoMap& map) {
-  const std::string members = "\"request\":" +
-                              route_request_json(request, map)
-                                  .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                              ",\"totals\":" +
-                              route_totals_json(route, request)
-                                  .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  return geo::write_geojson(geo::merge_layers(geo::route_layers(route), "route"), members);
+RouteDocument route_document(const geo::PlannedRoute& route, const geo::RouteRequest& request,
+                             const geo::GeoMap& map) {
+  RouteDocument document;
+  document.totals = route_totals_json(route, request);
+  const std::string members =
+      "\"request\":" +
+      route_request_json(request, map).dump(-1, ' ', false,
+                                            nlohmann::json::error_handler_t::replace) +
+      ",\"totals\":" +
+      document.totals.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  document.geojson =
+      geo::write_geojson(geo::merge_layers(geo::route_layers(route), "route"), members);
+  return document;
 }
 
 namespace {
@@ -168,7 +172,7 @@ std::string export_route(const std::string& geojson, const RouteFormat& format, 
 
 std::string export_route(const geo::PlannedRoute& route, const geo::RouteRequest& request,
                          const geo::GeoMap& map, const RouteFormat& format, double altitude_m) {
-  return export_route(route_geojson(route, request, map), format, altitude_m);
+  return export_route(route_document(route, request, map).geojson, format, altitude_m);
 }
 
 }  // namespace sunroute::io

@@ -29,24 +29,29 @@ nlohmann::ordered_json route_request_json(const geo::RouteRequest& request, cons
 nlohmann::ordered_json route_totals_json(const geo::PlannedRoute& route,
                                          const geo::RouteRequest& request);
 
-// One RFC 7946 FeatureCollection (legs and stops, written by GDAL) with "request" and "totals"
-// members added on the collection (foreign members, RFC 7946 section 6.1).
-std::string route_geojson(const geo::PlannedRoute& route, const geo::RouteRequest& request,
-                          const geo::GeoMap& map);
+// A planned route as the server stores it: its totals (route_totals_json) and one RFC 7946
+// FeatureCollection (legs and stops, written by GDAL) with "request" and "totals" members added
+// on the collection (foreign members, RFC 7946 section 6.1). The totals are computed once.
+struct RouteDocument {
+  nlohmann::ordered_json totals;
+  std::string geojson;
+};
+RouteDocument route_document(const geo::PlannedRoute& route, const geo::RouteRequest& request,
+                             const geo::GeoMap& map);
 
 // A QGroundControl plan file (fileType Plan, mission version 2) for the route in `collection`
-// (route_geojson's output): a takeoff at the source, and for each charging stop a waypoint above
+// (a RouteDocument's geojson): a takeoff at the source, and for each charging stop a waypoint above
 // it, a landing, a delay for the ground time and a takeoff; a waypoint above the target and a
 // landing there. Coordinates [lat, lon, alt] with altitudes relative to home
 // (MAV_FRAME_GLOBAL_RELATIVE_ALT), cruise at `altitude_m`, at the schedule's speed (a speed
 // change after every takeoff: the request's max_range_km per max_flight_min).
 nlohmann::ordered_json qgc_plan(const nlohmann::json& collection, double altitude_m = 60.0);
 
-// The route in `format`, from its GeoJSON (route_geojson's output, as the server stores it): the
+// The route in `format`, from its GeoJSON (a RouteDocument's, as the server stores it): the
 // one source of every export, so that all formats say the same.
 std::string export_route(const std::string& geojson, const RouteFormat& format, double altitude_m);
 
-// route_geojson, then export_route.
+// route_document, then export_route.
 std::string export_route(const geo::PlannedRoute& route, const geo::RouteRequest& request,
                          const geo::GeoMap& map, const RouteFormat& format, double altitude_m);
 

@@ -72,7 +72,26 @@ TEST_CASE("sunroute route writes the route file, and nothing when it fails") {
                        "P0250", "--depart", "2026-06-21T08:00:00", "--charging", "dynamic",
                        "--algorithm", "goa", "-o", missing});
   CHECK(goa.status == 2);
-  CHECK_THAT(goa.err, Catch::Contains("does not support time-dependent charging"));
+  // The API's reader, so the API's code and words, with the option as the pointer.
+  CHECK(nlohmann::json::parse(goa.err) ==
+        nlohmann::json{{"code", "invalid_value"},
+                       {"message", "algorithm \"goa\" does not work with time-dependent charging"},
+                       {"pointer", "--algorithm"}});
+  const Run unknown_algorithm =
+      run({"route", "--map", sample_city("phoenix.gpkg"), "--from", "S01", "--to", "P0250",
+           "--depart", "2026-06-21T08:00:00", "--algorithm", "fastest", "-o", missing});
+  CHECK(unknown_algorithm.status == 2);
+  CHECK(nlohmann::json::parse(unknown_algorithm.err)["code"] == "unknown_algorithm");
+  CHECK(nlohmann::json::parse(unknown_algorithm.err)["pointer"] == "--algorithm");
+  const Run coarse = run({"route", "--map", sample_city("phoenix.gpkg"), "--from", "S01", "--to",
+                          "P0250", "--depart", "2026-06-21T08:00:00", "--time-step", "61", "-o",
+                          missing});
+  CHECK(coarse.status == 2);
+  CHECK(nlohmann::json::parse(coarse.err) ==
+        nlohmann::json{{"code", "invalid_value"},
+                       {"message", "\"time_step_min\" is from 0.01 to 60 minutes"},
+                       {"pointer", "--time-step"}});
+  CHECK(!std::filesystem::exists(missing));
 }
 
 TEST_CASE("sunroute export writes map layers that import again") {

@@ -1,16 +1,16 @@
-#include "server/api/route_request.hpp"
+#include "server/io/route_request.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
 #include "geo/clock.hpp"
 #include "geo/geo_error.hpp"
-#include "core/error.hpp"
 
-namespace sunroute::api {
+namespace sunroute::io {
 namespace {
 
 using nlohmann::json;
@@ -75,9 +75,17 @@ void check_algorithm(const std::string& name, bool dynamic, const std::string& p
                          (dynamic ? "time-dependent" : "static") + " charging", pointer);
 }
 
+// 0.05, 10, 0.01, 60: as people write them (six significant digits).
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
 }  // namespace
 
-RouteBody read_route_body(const json& body, const geo::GeoMap& map, bool compare) {
+RouteBody read_route_body(const json& body, const geo::GeoMap& map, const RouteLimits& limits) {
+  const bool compare = limits.compare;
   check_syntax(body, compare);
   RouteBody out;
   geo::RouteRequest& request = out.request;
@@ -136,8 +144,12 @@ RouteBody read_route_body(const json& body, const geo::GeoMap& map, bool compare
     fail(ErrorCode::invalid_value, "\"reserve\" is in [0, 1)", "/reserve");
   request.night_flight = body.value("night_flight", false);
   request.time_step_min = body.value("time_step_min", 0.1);
-  if (!(request.time_step_min >= 0.05 && request.time_step_min <= 10))
-    fail(ErrorCode::invalid_value, "\"time_step_min\" is from 0.05 to 10 minutes", "/time_step_min");
+  if (!(request.time_step_min >= limits.min_time_step &&
+        request.time_step_min <= limits.max_time_step))
+    fail(ErrorCode::invalid_value,
+         "\"time_step_min\" is from " + number_text(limits.min_time_step) + " to " +
+             number_text(limits.max_time_step) + " minutes",
+         "/time_step_min");
   return out;
 }
 
@@ -161,4 +173,4 @@ geo::GeoMap with_points(const geo::GeoMap& map, const RouteBody& body) {
   return out;
 }
 
-}  // namespace sunroute::api
+}  // namespace sunroute::io
