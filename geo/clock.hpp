@@ -6,15 +6,15 @@
 #include <string>
 #include <string_view>
 
+#include "geo/units.hpp"
+
 namespace sunroute::geo {
 
-using UtcSeconds = double;  // seconds since 1970-01-01T00:00:00Z
-
-// Throws GeoError(invalid_option) for a name the tz database does not know.
+// Throws GeoError(invalid_argument) for a name the tz database does not know.
 void check_time_zone(const std::string& time_zone);
 
 // "2026-06-21T09:30:00-07:00", "...Z", fractions of a second, or no offset (then local time in
-// `time_zone`). Throws GeoError(invalid_option) naming the text when it is not such a time.
+// `time_zone`). Throws GeoError(invalid_argument) naming the text when it is not such a time.
 UtcSeconds parse_iso8601(std::string_view text, const std::string& time_zone);
 
 // "2026-06-21T16:30:00Z", to the whole second (the core's minutes carry no more precision).
@@ -28,10 +28,10 @@ std::string format_iso8601_local(UtcSeconds time, const std::string& time_zone);
 // day of (departure - 6 h), so that a departure before 06:00 lies in the night of day 0.
 struct CoreClock {
   UtcSeconds origin = 0;      // the UTC instant of the core's minute 0 (06:00 local, day 0)
-  double utc_offset_min = 0;  // local time minus UTC at the origin
-  double start_min = 0;       // the departure on the core's clock
-  UtcSeconds to_utc(double core_min) const { return origin + core_min * 60.0; }
-  double to_core(UtcSeconds time) const { return (time - origin) / 60.0; }
+  Minutes utc_offset_min = 0;  // local time minus UTC at the origin
+  Minutes start_min = 0;       // the departure on the core's clock
+  UtcSeconds to_utc(Minutes core_min) const { return origin + core_min * 60.0; }
+  Minutes to_core(UtcSeconds time) const { return (time - origin) / 60.0; }
 };
 CoreClock core_clock_for(UtcSeconds departure, const std::string& time_zone);
 

@@ -57,7 +57,7 @@ std::string_view file_extension(ExportFormat format);  // ".geojson", ".gpkg", "
 
 // The bytes of a file holding `layers` in `format`. GeoJSON holds one FeatureCollection: give it
 // one layer (merge_layers makes one of several). GPX takes at most one point and one line layer.
-// Throws GeoError(write_failed) with GDAL's message if GDAL cannot write it.
+// Throws GeoError(io_error) with GDAL's message if GDAL cannot write it.
 std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat format);
 
 // One layer as an RFC 7946 FeatureCollection (longitude, latitude in WGS84, at most 7

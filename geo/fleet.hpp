@@ -89,7 +89,7 @@ FleetGeoMap fleet_map(const RoutingMap& map, UtcSeconds day, const FleetOptions&
 PlaceIndex add_point(FleetGeoMap& map, LonLat point);
 
 // The core's mission for `spec`: its destination place (a point is added with add_point), its
-// release on the clock and its store. Throws GeoError(not_found) for an unknown place or store,
+// release on the clock and its store. Throws GeoError(unknown_place) for an unknown place or store,
 // GeoError(invalid_data) for a release before day 0 or a destination that is a store; the
 // message starts with spec.where.
 dispatch::Mission to_mission(FleetGeoMap& map, const MissionSpec& spec);

@@ -13,15 +13,15 @@
 namespace sunroute::geo {
 
 struct XyKm {
-  double x_km = 0;  // east
-  double y_km = 0;  // north
+  Km x_km = 0;  // east
+  Km y_km = 0;  // north
 };
 
 class LocalFrame {
  public:
   // The UTM zone (WGS84) that holds `centroid`, e.g. EPSG:32612 for Phoenix.
   static LocalFrame utm_for(LonLat centroid);
-  // A projected CRS by EPSG code; throws GeoError(invalid_option) for a code that is unknown or
+  // A projected CRS by EPSG code; throws GeoError(invalid_argument) for a code that is unknown or
   // not projected in metres.
   static LocalFrame from_epsg(int epsg, LonLat centroid);
   // utm_for the centroid of every place and store of `map`, or from_epsg when epsg > 0.
@@ -54,7 +54,7 @@ class LocalFrame {
 };
 
 // Geodesic distance on the WGS84 ellipsoid (PROJ's geodesic routines, Karney's algorithm).
-double geodesic_km(LonLat a, LonLat b);
+Km geodesic_km(LonLat a, LonLat b);
 
 // The centroid of a set of positions (the mean longitude and latitude: fine for a city).
 LonLat centroid_of(const std::vector<LonLat>& positions);

@@ -6,24 +6,26 @@
 #include <string>
 #include <vector>
 
+#include "geo/units.hpp"
+
 namespace sunroute::geo {
 
 struct LonLat {
-  double lon = 0;  // degrees east, -180..180
-  double lat = 0;  // degrees north, -90..90
+  Degrees lon = 0;  // east, -180..180
+  Degrees lat = 0;  // north, -90..90
 };
 
 // A span of time during which a place takes no UAV, as UTC seconds since 1970 [from, to).
 struct ClosedInterval {
-  double from_utc_s = 0;
-  double to_utc_s = 0;
+  UtcSeconds from_utc_s = 0;
+  UtcSeconds to_utc_s = 0;
 };
 
 struct LandingPlace {
   std::string id;
   std::string name;
   LonLat position;
-  double rho = 1;    // peak charging efficiency, (0, 1]
+  Efficiency rho = 1;  // peak charging efficiency, (0, 1]
   int capacity = 1;  // UAVs that can be on the ground here at once (Section 6.1)
   std::vector<ClosedInterval> closed;
   std::string store_id;  // the store whose service region holds it ("" until partitioned)
@@ -34,7 +36,7 @@ struct Store {
   std::string name;
   LonLat position;
   int fleet_size = 1;
-  double rho = 1;  // charging efficiency of the store's own pad
+  Efficiency rho = 1;  // charging efficiency of the store's own pad
 };
 
 // Polygons as rings of positions; the first ring of each polygon is its outer boundary, the

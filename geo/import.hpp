@@ -27,7 +27,7 @@ struct FieldMapping {
 
 // "rho=eff,id=place_no,layer:Shops=stores": comma-separated KEY=VALUE pairs; a key of the form
 // layer:NAME sets a layer's role (places, stores, regions or ignore). Throws
-// GeoError(invalid_option) for an unknown key or role.
+// GeoError(invalid_argument) for an unknown key or role.
 FieldMapping parse_field_mapping(std::string_view text);
 
 struct ImportOptions {

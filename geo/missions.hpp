@@ -21,7 +21,7 @@ struct MissionGenerator {
   double express_share = 0.1;  // this fraction of missions have weight 2 (the rest 1)
 };
 
-// Missions "M00001", ... in order of release. Throws GeoError(invalid_option) for a bad date or
+// Missions "M00001", ... in order of release. Throws GeoError(invalid_argument) for a bad date or
 // hours, GeoError(invalid_data) for a map without landing places or stores. The same map, spec
 // and seed give the same missions on every platform (mt19937_64 and our own distributions).
 std::vector<MissionSpec> generate_missions(const GeoMap& map, const MissionGenerator& spec);

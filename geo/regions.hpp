@@ -16,7 +16,7 @@ namespace sunroute::geo {
 // One cell per store, computed in the local frame and clipped to the bounding box of every
 // store and place grown by `margin_km`; positions back in WGS84.
 std::vector<Region> voronoi_regions(const GeoMap& map, const LocalFrame& frame,
-                                    double margin_km = 1.0);
+                                    Km margin_km = 1.0);
 
 enum class AssignedBy { data, region, mission_time, unreachable };
 std::string_view to_string(AssignedBy how);
@@ -25,7 +25,7 @@ struct Assignment {
   std::string place_id;
   std::string store_id;  // "" when unreachable
   AssignedBy how = AssignedBy::unreachable;
-  double mission_min = 0;  // for mission_time: the winning store's static mission time
+  Minutes mission_min = 0;  // for mission_time: the winning store's static mission time
 };
 
 struct Partition {

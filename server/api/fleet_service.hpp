@@ -75,7 +75,7 @@ class FleetService {
 
   // Adds and plans missions. Throws Error (pointers into the request) for ids that name
   // nothing, repeated ids, releases before the fleet's first day or a `now` before the fleet's
-  // clock; api::ProblemError 413 over the bounds; store errors as they are. Nothing is changed
+  // clock; Error(too_big) over the bounds; database errors as they are. Nothing is changed
   // unless it returns.
   FleetOutcome add_missions(std::int64_t map_id, const MissionsRequest& request);
   // Reports weather; areas without an arrival arrive at the fleet's clock.

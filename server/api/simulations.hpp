@@ -29,7 +29,7 @@ struct PreparedSimulation {
 };
 
 // Reads a request body (docs/API.md, "Simulations") against `routing`. Throws Error
-// with JSON pointers, ProblemError 413 over config's bounds.
+// with JSON pointers, Error(too_big) over config's bounds.
 PreparedSimulation prepare_simulation(const nlohmann::json& body, const geo::RoutingMap& routing,
                                       const FleetConfig& config);
 

@@ -72,14 +72,14 @@ struct FleetInfo {
   std::int64_t map_id = 0;
   std::int64_t map_version = 0;  // the map's version the fleet was made from
   std::string snapshot_json;
-  double clock_utc_s = 0;
+  geo::UtcSeconds clock_utc_s = 0;
   std::int64_t inputs = 0;  // length of the input log
 };
 
 struct FleetInput {
   std::int64_t seq = 0;
   std::string kind;  // missions, weather, closure
-  double now_min = 0;
+  Minutes now_min = 0;
   std::string payload_json;
 };
 
@@ -96,7 +96,7 @@ struct MissionRecord {
   std::string client_ref;                 // "" when writing: "m<id>" is made up
   std::string dest_place_id;              // or "" for a point
   std::optional<geo::LonLat> dest_point;  // a point destination
-  double release_utc_s = 0;
+  geo::UtcSeconds release_utc_s = 0;
   double weight = 1;
   std::string fixed_store_id;  // "" = none
   std::string status;          // planned, undeliverable
@@ -111,7 +111,7 @@ struct MissionRecord {
 struct MissionEvent {
   std::int64_t mission_index = 0;  // when writing
   std::int64_t seq = 0;            // read only
-  double at_utc_s = 0;
+  geo::UtcSeconds at_utc_s = 0;
   std::string kind;  // created, planned, rerouted, delayed, undeliverable, replanned
   std::string reason;
   std::string detail;
@@ -122,7 +122,7 @@ struct ReservationRecord {
   std::string place_id;
   std::int64_t mission_index = 0;  // writing; reading: the mission's id in mission_id
   std::int64_t uav_index = 0;
-  double from_utc_s = 0, to_utc_s = 0;
+  geo::UtcSeconds from_utc_s = 0, to_utc_s = 0;
   // read only
   std::int64_t mission_id = 0;
   std::string mission_ref;
@@ -134,7 +134,7 @@ struct WeatherRecord {
   std::string client_ref;
   std::string kind;              // cloud, rain, wind
   std::optional<double> factor;  // cloud only
-  double from_utc_s = 0, to_utc_s = 0, arrival_utc_s = 0;
+  geo::UtcSeconds from_utc_s = 0, to_utc_s = 0, arrival_utc_s = 0;
   std::vector<geo::Polygon> area;                     // lon/lat
   std::vector<std::int64_t> changed_mission_indices;  // writing
   std::string changed_json;                           // reading: the missions' ids, as JSON
@@ -150,7 +150,7 @@ struct FleetWrite {
   std::vector<UavRecord> uavs;
   std::int64_t expected_inputs = 0;  // the log's length before this write: else conflict
   std::string snapshot_json;         // the fleet's snapshot after the call ("" = unchanged)
-  double clock_utc_s = 0;
+  geo::UtcSeconds clock_utc_s = 0;
   FleetInput input;                     // seq is expected_inputs
   std::vector<MissionRecord> missions;  // new (id 0) or changed (their id)
   std::vector<MissionEvent> events;     // appended to each mission's history
@@ -239,11 +239,11 @@ class Database {
                                            std::int64_t offset = 0) const;
   std::int64_t count_missions(std::int64_t map_id) const;
   // The planned missions whose [departure, return] meets [from, to], by UAV then departure.
-  std::vector<MissionRecord> active_missions(std::int64_t map_id, double from_utc_s,
-                                             double to_utc_s) const;
+  std::vector<MissionRecord> active_missions(std::int64_t map_id, geo::UtcSeconds from_utc_s,
+                                             geo::UtcSeconds to_utc_s) const;
   // Ground spans meeting [from, to], by place then time.
-  std::vector<ReservationRecord> reservations(std::int64_t map_id, double from_utc_s,
-                                              double to_utc_s) const;
+  std::vector<ReservationRecord> reservations(std::int64_t map_id, geo::UtcSeconds from_utc_s,
+                                              geo::UtcSeconds to_utc_s) const;
   std::vector<WeatherRecord> weather_reports(std::int64_t map_id) const;  // by id
 
   // Simulations (run apart from fleets). update_simulation changes the given fields.
