@@ -83,12 +83,7 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
       "fleet", "instead: the fleet-dispatch day (both planners, and the certified baseline)")(
       "missions", po::value<std::uint32_t>()->default_value(1000), "--fleet: missions of the day")(
       "threads", po::value<unsigned>()->default_value(1), "--fleet: the dispatcher's threads");
-  try {
-    const po::variables_map values = parse_options(args, options);
-    if (values.count("help")) {
-      out << options;
-      return 0;
-    }
+  return run_command(args, options, out, err, [&](const po::variables_map& values) {
     const bool quick = values.count("quick") > 0;
     const std::uint32_t queries = quick ? 3 : values["queries"].as<std::uint32_t>();
     const std::uint64_t seed = values["seed"].as<std::uint64_t>();
@@ -193,10 +188,7 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
           << std::flush;
     }
     return 0;
-  } catch (const Error& error) {  // also --city's map that cannot be read
-    err << error.what() << "\n";
-    return error.info().exit_status;
-  }
+  });
 }
 
 }  // namespace sunroute::cli

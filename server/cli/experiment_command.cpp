@@ -447,12 +447,7 @@ int experiment_command(const std::vector<std::string>& args, std::ostream& out, 
       po::value<unsigned>()->default_value(std::max(1u, std::thread::hardware_concurrency())),
       "threads for figure 10 (figure 11 times one map at a time)")(
       "quick", "a small run: 20 maps, 40 places, MCE 0.1, 0.5 and 0.9");
-  try {
-    const po::variables_map values = parse_options(args, options);
-    if (values.count("help")) {
-      out << options;
-      return 0;
-    }
+  return run_command(args, options, out, err, [&](const po::variables_map& values) {
     const std::string figure = values["figure"].as<std::string>();
     if (figure != "10" && figure != "11" && figure != "12" && figure != "all")
       fail(ErrorCode::invalid_argument, "--figure must be 10, 11, 12 or all", "--figure");
@@ -477,10 +472,7 @@ int experiment_command(const std::vector<std::string>& args, std::ostream& out, 
     plot(settings, err);
     out << "wrote " << (settings.out / "figure*.csv").string() << " and .png\n";
     return 0;
-  } catch (const Error& error) {
-    err << error.what() << "\n";
-    return error.info().exit_status;
-  }
+  });
 }
 
 }  // namespace sunroute::cli

@@ -111,12 +111,7 @@ int missions_command(const std::vector<std::string>& args, std::ostream& out, st
       "fraction of missions with weight 2")("out,o", po::value<std::string>()->default_value("-"),
                                             "file: .csv or .jsonl (- = CSV on standard output)");
   options.add(import_options());
-  return guarded(err, [&] {
-    const po::variables_map values = parse_options(args, options);
-    if (values.count("help")) {
-      out << options;
-      return 0;
-    }
+  return run_command(args, options, out, err, [&](const po::variables_map& values) {
     geo::ImportResult imported =
         geo::import_map(files_of(values, "map"), read_import_options(values));
     io::import_and_partition(imported, values["epsg"].as<int>());
@@ -161,12 +156,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out, st
       "quiet,q", "no progress on standard error");
   options.add(fleet_settings_options());
   options.add(import_options());
-  return guarded(err, [&] {
-    const po::variables_map values = parse_options(args, options);
-    if (values.count("help")) {
-      out << options;
-      return 0;
-    }
+  return run_command(args, options, out, err, [&](const po::variables_map& values) {
     if (!values.count("missions")) bad_option("--missions", "--missions FILE is required");
     const geo::RoutingMap routing = routing_map_of(values);
     const std::string& zone = routing.map.time_zone;

@@ -103,12 +103,7 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
       "night-flight", "allow flying at night")("time-step", po::value<double>()->default_value(0.1),
                                                "exact dynamic solver resolution, min");
   options.add(import_options());
-  return guarded(err, [&] {
-    const po::variables_map values = parse_options(args, options);
-    if (values.count("help")) {
-      out << options;
-      return 0;
-    }
+  return run_command(args, options, out, err, [&](const po::variables_map& values) {
     const io::RouteFormat format = io::route_format(values["format"].as<std::string>(), "--format");
     geo::ImportResult imported =
         geo::import_map(files_of(values, "map"), read_import_options(values));
@@ -141,12 +136,7 @@ int export_command(const std::vector<std::string>& args, std::ostream& out, std:
       "format", po::value<std::string>()->default_value("gpkg"), "geojson, gpkg, kml, gpx or shp")(
       "output,o", po::value<std::string>()->default_value("-"), "file, or - for standard output");
   options.add(import_options());
-  return guarded(err, [&] {
-    const po::variables_map values = parse_options(args, options);
-    if (values.count("help")) {
-      out << options;
-      return 0;
-    }
+  return run_command(args, options, out, err, [&](const po::variables_map& values) {
     const auto format = geo::export_format(values["format"].as<std::string>());
     if (!format)
       fail(ErrorCode::invalid_argument, "unknown format (geojson, gpkg, kml, gpx or shp)", "--format");

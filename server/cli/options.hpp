@@ -45,4 +45,20 @@ int guarded(std::ostream& err, Body body) {
   }
 }
 
+// A subcommand's body: parses `args` against `options`, answers --help with them, else runs
+// `body(values)`; all of it guarded.
+template <class Body>
+int run_command(const std::vector<std::string>& args,
+                const boost::program_options::options_description& options, std::ostream& out,
+                std::ostream& err, Body body) {
+  return guarded(err, [&]() -> int {
+    const boost::program_options::variables_map values = parse_options(args, options);
+    if (values.count("help")) {
+      out << options;
+      return 0;
+    }
+    return body(values);
+  });
+}
+
 }  // namespace sunroute::cli

@@ -106,13 +106,8 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
                                                    "seconds a simulation may run (then it fails)");
   fleet.add(fleet_settings_options("fleet-"));
   options.add(fleet);
-  return guarded(err, [&]() -> int {
+  return run_command(args, options, out, err, [&](const po::variables_map& values) -> int {
     try {
-      const po::variables_map values = parse_options(args, options);
-      if (values.count("help")) {
-        out << options;
-        return 0;
-      }
       const std::string path = values["db"].as<std::string>();
       std::filesystem::create_directories(std::filesystem::absolute(path).parent_path());
       db::Database database(path);
