@@ -27,7 +27,7 @@ std::string format_iso8601_local(UtcSeconds time, const std::string& time_zone);
 // The core's clock for a trip that departs at `departure` in `time_zone`: day 0 is the local
 // day of (departure - 6 h), so that a departure before 06:00 lies in the night of day 0.
 struct CoreClock {
-  UtcSeconds origin = 0;      // the UTC instant of the core's minute 0 (06:00 local, day 0)
+  UtcSeconds origin = 0;       // the UTC instant of the core's minute 0 (06:00 local, day 0)
   Minutes utc_offset_min = 0;  // local time minus UTC at the origin
   Minutes start_min = 0;       // the departure on the core's clock
   UtcSeconds to_utc(Minutes core_min) const { return origin + core_min * 60.0; }

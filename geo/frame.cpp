@@ -54,8 +54,7 @@ LocalFrame::LocalFrame(int epsg, LonLat centroid)
   const detail::ErrorCapture capture;  // PROJ's "crs not found" becomes the GeoError below
   OGRSpatialReference projected;
   if (projected.importFromEPSG(epsg) != OGRERR_NONE)
-    throw GeoError(ErrorCode::invalid_argument, {},
-                   "EPSG:" + std::to_string(epsg) + " is unknown");
+    throw GeoError(ErrorCode::invalid_argument, {}, "EPSG:" + std::to_string(epsg) + " is unknown");
   if (!projected.IsProjected() || std::abs(projected.GetLinearUnits() - 1.0) > 1e-12)
     throw GeoError(ErrorCode::invalid_argument, {},
                    "EPSG:" + std::to_string(epsg) + " is not a projected CRS in metres");

@@ -26,7 +26,7 @@ struct LandingPlace {
   std::string name;
   LonLat position;
   Efficiency rho = 1;  // peak charging efficiency, (0, 1]
-  int capacity = 1;  // UAVs that can be on the ground here at once (Section 6.1)
+  int capacity = 1;    // UAVs that can be on the ground here at once (Section 6.1)
   std::vector<ClosedInterval> closed;
   std::string store_id;  // the store whose service region holds it ("" until partitioned)
 };

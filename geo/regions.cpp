@@ -30,8 +30,7 @@ class Geos {
   };
   using Ptr = std::unique_ptr<GEOSGeometry, Deleter>;
   Ptr own(GEOSGeometry* geometry) const {
-    if (!geometry)
-      throw GeoError(ErrorCode::invalid_data, {}, "a GEOS geometry operation failed");
+    if (!geometry) throw GeoError(ErrorCode::invalid_data, {}, "a GEOS geometry operation failed");
     return Ptr(geometry, Deleter{context_});
   }
 

@@ -15,8 +15,7 @@ namespace sunroute::geo {
 
 // One cell per store, computed in the local frame and clipped to the bounding box of every
 // store and place grown by `margin_km`; positions back in WGS84.
-std::vector<Region> voronoi_regions(const GeoMap& map, const LocalFrame& frame,
-                                    Km margin_km = 1.0);
+std::vector<Region> voronoi_regions(const GeoMap& map, const LocalFrame& frame, Km margin_km = 1.0);
 
 enum class AssignedBy { data, region, mission_time, unreachable };
 std::string_view to_string(AssignedBy how);

@@ -23,8 +23,7 @@ namespace {
 const AlgorithmInfo& algorithm_for(const RouteRequest& request, bool dynamic) {
   const AlgorithmInfo* algorithm = find_algorithm(request.algorithm);
   if (!algorithm || !(dynamic ? algorithm->dynamic_charging : algorithm->static_charging))
-    throw std::invalid_argument("plan_route: an unchecked algorithm \"" + request.algorithm +
-                                "\"");
+    throw std::invalid_argument("plan_route: an unchecked algorithm \"" + request.algorithm + "\"");
   return *algorithm;
 }
 

@@ -19,12 +19,12 @@
 #include "server/api/ogcapi.hpp"
 #include "server/api/openapi.hpp"
 #include "server/api/static_files.hpp"
+#include "server/db/db_error.hpp"
 #include "server/io/instance_json.hpp"
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
 #include "server/io/route_request.hpp"
 #include "server/io/solve.hpp"
-#include "server/db/db_error.hpp"
 
 namespace sunroute::api {
 namespace {
@@ -50,14 +50,16 @@ std::string upload_extension(const Call& call) {
   if (const std::string format = call.param("format"); !format.empty()) {
     const auto found = by_format.find(format);
     if (found == by_format.end())
-      fail(ErrorCode::unsupported_media_type, "unknown format \"" + format + "\" (geojson, shp, gpkg, csv or kml)");
+      fail(ErrorCode::unsupported_media_type,
+           "unknown format \"" + format + "\" (geojson, shp, gpkg, csv or kml)");
     return found->second;
   }
   std::string type(call.request[http::field::content_type]);
   type = type.substr(0, type.find(';'));
   const auto found = by_type.find(type);
   if (found == by_type.end())
-    fail(ErrorCode::unsupported_media_type, "say the upload's format with ?format=geojson|shp|gpkg|csv|kml or its Content-Type "
+    fail(ErrorCode::unsupported_media_type,
+         "say the upload's format with ?format=geojson|shp|gpkg|csv|kml or its Content-Type "
          "(got \"" +
              type + "\")");
   return found->second;
@@ -282,12 +284,15 @@ Response Api::info(const Call& call) const {
 Response Api::solve(const Call& call) const {
   io::SolveRequest request = io::read_solve_request(json_body(call));
   if (request.instance.places.size() > config_.max_places)
-    fail(ErrorCode::too_big, "the instance has " + std::to_string(request.instance.places.size()) +
-             " nodes; this server routes at most " + std::to_string(config_.max_places), "/nodes");
+    fail(ErrorCode::too_big,
+         "the instance has " + std::to_string(request.instance.places.size()) +
+             " nodes; this server routes at most " + std::to_string(config_.max_places),
+         "/nodes");
   request.instance.budget.time_limit_ms =
       std::min(request.instance.budget.time_limit_ms, config_.max_time_limit_ms);
   if (request.instance.time_step_min < 0.05)  // the same bound on routing work as for routes
-    fail(ErrorCode::invalid_value, "time_step_min must be at least 0.05 on this server", "/time_step_min");
+    fail(ErrorCode::invalid_value, "time_step_min must be at least 0.05 on this server",
+         "/time_step_min");
   return json_response(call.request, io::run_solve(request).dump());
 }
 
@@ -360,14 +365,12 @@ Response Api::patch_place(const Call& call) const {
   const std::int64_t map_id = call.id("map");
   const auto loaded = map(map_id);
   const json body = json_body(call);
-  if (!body.is_object())
-    fail(ErrorCode::wrong_type, "a patch is a JSON object");
+  if (!body.is_object()) fail(ErrorCode::wrong_type, "a patch is a JSON object");
   db::PlacePatch patch;
   for (const auto& [key, value] : body.items()) {
     const std::string pointer = "/" + key;
     if (key == "rho") {
-      if (!value.is_number())
-        fail(ErrorCode::wrong_type, "rho is a number", pointer);
+      if (!value.is_number()) fail(ErrorCode::wrong_type, "rho is a number", pointer);
       patch.rho = value.get<double>();
       if (!(*patch.rho > 0 && *patch.rho <= 1))
         fail(ErrorCode::invalid_value, "rho must be in (0, 1]", pointer);
@@ -380,7 +383,8 @@ Response Api::patch_place(const Call& call) const {
       patch.capacity = static_cast<int>(capacity);
     } else if (key == "closed") {
       if (!value.is_array())
-        fail(ErrorCode::wrong_type, "closed is a list of {\"from\": ISO8601, \"to\": ISO8601}", pointer);
+        fail(ErrorCode::wrong_type, "closed is a list of {\"from\": ISO8601, \"to\": ISO8601}",
+             pointer);
       std::vector<geo::ClosedInterval> closed;
       for (std::size_t i = 0; i < value.size(); ++i) {
         const std::string at = pointer + "/" + std::to_string(i);
@@ -407,7 +411,8 @@ Response Api::patch_place(const Call& call) const {
   }
   const std::string& place = call.path.at("place");
   if (!database_.update_place(map_id, place, patch))
-    fail(ErrorCode::not_found, "no landing place \"" + place + "\" on map " + std::to_string(map_id));
+    fail(ErrorCode::not_found,
+         "no landing place \"" + place + "\" on map " + std::to_string(map_id));
   const auto updated = map(map_id);
   for (const auto& candidate : updated->places) {
     if (candidate.id != place) continue;
@@ -455,7 +460,8 @@ Response Api::plan_route(const Call& call) const {
   const io::RouteDocument document = io::route_document(route, route_body.request, routed.map);
   const std::int64_t id =
       database_.insert_route(map_id, body.dump(), document.geojson, document.totals.dump());
-  Response response = json_response(call.request, document.geojson, http::status::created, kGeoJson);
+  Response response =
+      json_response(call.request, document.geojson, http::status::created, kGeoJson);
   response.set(http::field::location, "/api/v1/routes/" + std::to_string(id));
   return response;
 }

@@ -15,8 +15,8 @@
 #include "geo/route.hpp"
 #include "server/api/fleet_service.hpp"
 #include "server/api/router.hpp"
-#include "server/http/metrics.hpp"
 #include "server/db/database.hpp"
+#include "server/http/metrics.hpp"
 
 namespace sunroute::api {
 

@@ -30,7 +30,8 @@ std::optional<double> time_param(const Call& call, const std::string& name,
   try {
     return geo::parse_iso8601(text, zone);
   } catch (const geo::GeoError& error) {
-    fail(ErrorCode::invalid_argument, std::string(error.what()) + " (in a query, write + as %2B or use Z)", name);
+    fail(ErrorCode::invalid_argument,
+         std::string(error.what()) + " (in a query, write + as %2B or use Z)", name);
   }
 }
 
@@ -41,7 +42,8 @@ std::int64_t count_param(const Call& call, const std::string& name, std::int64_t
   std::int64_t value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size() || value < 0 || value > most)
-    fail(ErrorCode::invalid_argument, name + " is a whole number from 0 to " + std::to_string(most), name);
+    fail(ErrorCode::invalid_argument, name + " is a whole number from 0 to " + std::to_string(most),
+         name);
   return value;
 }
 
@@ -147,16 +149,19 @@ std::vector<Span> spans_of(const json& plan) {
 // service against the fleet's map.
 ClosureSpec read_closure(const json& value, const std::string& where, const std::string& zone) {
   if (!value.is_object())
-    fail(ErrorCode::wrong_type, "a closure is {\"place\", \"from\", \"to\"[, \"arrival\"][, \"id\"]}", where);
+    fail(ErrorCode::wrong_type,
+         "a closure is {\"place\", \"from\", \"to\"[, \"arrival\"][, \"id\"]}", where);
   for (const auto& [key, field] : value.items()) {
     if (key != "place" && key != "from" && key != "to" && key != "arrival" && key != "id")
-      fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (place, from, to, arrival, id)", where + "/" + key);
+      fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (place, from, to, arrival, id)",
+           where + "/" + key);
     if (!field.is_string())
       fail(ErrorCode::wrong_type, "\"" + key + "\" is a string", where + "/" + key);
   }
   for (const char* required : {"place", "from", "to"})
     if (!value.contains(required))
-      fail(ErrorCode::missing_field, std::string("a closure needs \"") + required + "\"", where + "/" + required);
+      fail(ErrorCode::missing_field, std::string("a closure needs \"") + required + "\"",
+           where + "/" + required);
   auto time = [&](const char* key) {
     try {
       return geo::parse_iso8601(value[key].get<std::string>(), zone);
@@ -377,8 +382,7 @@ Response FleetApi::get_reservations(const Call& call) const {
   const std::string& zone = routing->map.time_zone;
   const double from = time_param(call, "from", zone).value_or(-kInf);
   const double to = time_param(call, "to", zone).value_or(kInf);
-  if (to < from)
-    fail(ErrorCode::invalid_argument, "\"to\" is before \"from\"", "to");
+  if (to < from) fail(ErrorCode::invalid_argument, "\"to\" is before \"from\"", "to");
   const std::string place = call.param("place");
   ordered_json list = ordered_json::array();
   for (const db::ReservationRecord& r : database_.reservations(map_id, from, to)) {
@@ -512,8 +516,9 @@ Response FleetApi::get_simulation(const Call& call) const {
   const std::string self = "/api/v1/simulations/" + std::to_string(id);
   if (format != "json") {
     if (record->state != "done")
-      fail(ErrorCode::not_found, "simulation " + std::to_string(id) + " is " + record->state + ": no " + format +
-               " yet (GET " + self + " says how far it is)");
+      fail(ErrorCode::not_found, "simulation " + std::to_string(id) + " is " + record->state +
+                                     ": no " + format + " yet (GET " + self +
+                                     " says how far it is)");
     Response response =
         json_response(call.request, format == "geojson" ? record->geojson : record->csv,
                       http::status::ok, format == "geojson" ? kGeoJson : "text/csv");

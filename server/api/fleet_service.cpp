@@ -297,7 +297,8 @@ void FleetService::within_time_limit(Fleet& fleet, const std::string& doing,
     work();
   } catch (const TimeLimit&) {
     fleet.dispatcher->set_progress({});
-    fail(ErrorCode::too_big, doing + " took longer than " +
+    fail(ErrorCode::too_big,
+         doing + " took longer than " +
              std::to_string(static_cast<long>(config_.write_time_limit_ms / 1000)) +
              " s; nothing was changed" + advice);
   }
@@ -333,15 +334,18 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   if (request.missions.empty())
     fail(ErrorCode::invalid_value, "no missions", request.pointer_prefix);
   if (request.missions.size() > config_.max_missions_per_request)
-    fail(ErrorCode::too_big, std::to_string(request.missions.size()) + " missions in one request; this server takes " +
-             std::to_string(config_.max_missions_per_request) + " at a time", request.pointer_prefix);
+    fail(ErrorCode::too_big,
+         std::to_string(request.missions.size()) + " missions in one request; this server takes " +
+             std::to_string(config_.max_missions_per_request) + " at a time",
+         request.pointer_prefix);
   const auto fleet_ptr = fleet_of(map_id);
   Fleet& fleet = *fleet_ptr;
   std::lock_guard lock(fleet.mutex);
   if (!fleet.loaded) load(fleet);
   if (fleet.records.size() + request.missions.size() > config_.max_fleet_missions)
-    fail(ErrorCode::too_big, "the fleet of map " + std::to_string(map_id) + " would hold more than " +
-             std::to_string(config_.max_fleet_missions) + " missions");
+    fail(ErrorCode::too_big, "the fleet of map " + std::to_string(map_id) +
+                                 " would hold more than " +
+                                 std::to_string(config_.max_fleet_missions) + " missions");
 
   // A new fleet: the map as it is now, on the clock of the first release's day.
   const bool creating = !fleet.exists;
@@ -371,18 +375,24 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     if (!spec.to.empty()) {
       const auto place = map.place(spec.to);
       if (!place || map.is_point[*place])
-        fail(ErrorCode::unknown_place, "no landing place \"" + spec.to + "\" on map " + std::to_string(map_id), at(where, "to"));
+        fail(ErrorCode::unknown_place,
+             "no landing place \"" + spec.to + "\" on map " + std::to_string(map_id),
+             at(where, "to"));
       if (map.is_store[*place])
-        fail(ErrorCode::invalid_value, "\"" + spec.to + "\" is a store, not a landing place to deliver to", at(where, "to"));
+        fail(ErrorCode::invalid_value,
+             "\"" + spec.to + "\" is a store, not a landing place to deliver to", at(where, "to"));
     }
     if (!spec.store.empty() && !map.store(spec.store))
       fail(ErrorCode::unknown_place, "no store \"" + spec.store + "\"", at(where, "store"));
     if (map.to_core(spec.release) < 0)
-      fail(ErrorCode::invalid_value, "the release is before the fleet's first day (" +
-              geo::format_iso8601_utc(map.clock.origin) + ", 06:00 local time)", at(where, "release"));
+      fail(ErrorCode::invalid_value,
+           "the release is before the fleet's first day (" +
+               geo::format_iso8601_utc(map.clock.origin) + ", 06:00 local time)",
+           at(where, "release"));
     const std::string ref = spec.id.empty() ? ref_for(first_index + i) : spec.id;
     if (fleet.refs.count(ref))
-      fail(ErrorCode::conflict, "the map's fleet has a mission \"" + ref + "\" already", at(where, "id"));
+      fail(ErrorCode::conflict, "the map's fleet has a mission \"" + ref + "\" already",
+           at(where, "id"));
     if (!batch_refs.insert(ref).second)
       fail(ErrorCode::duplicate_id, "mission id \"" + ref + "\" twice", at(where, "id"));
     geo::MissionSpec named = spec;
@@ -405,10 +415,11 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
   if (request.now) {
     now = map.to_core(*request.now);
     if (now < clock_min)
-      fail(ErrorCode::invalid_value, "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
-              " already: \"now\" cannot go back", "/now");
-    if (now < 0)
-      fail(ErrorCode::invalid_value, "\"now\" is before the fleet's first day", "/now");
+      fail(ErrorCode::invalid_value,
+           "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
+               " already: \"now\" cannot go back",
+           "/now");
+    if (now < 0) fail(ErrorCode::invalid_value, "\"now\" is before the fleet's first day", "/now");
   }
 
   // Plan. The live state runs ahead of the store until the commit; any failure on the way
@@ -476,22 +487,29 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
     const std::string properties = where + "/properties";
     if (area.arrival) {
       if (map.to_core(*area.arrival) < clock_min)
-        fail(ErrorCode::invalid_value, "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
-                " already: a report cannot arrive before it", properties + "/arrival");
+        fail(ErrorCode::invalid_value,
+             "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
+                 " already: a report cannot arrive before it",
+             properties + "/arrival");
     } else {
       area.arrival = map.to_utc(clock_min);
     }
     if (map.to_core(area.to) <= clock_min)
-      fail(ErrorCode::invalid_value, "the window ends before the fleet's clock (" +
-              geo::format_iso8601_utc(map.to_utc(clock_min)) + ")", properties + "/to");
+      fail(ErrorCode::invalid_value,
+           "the window ends before the fleet's clock (" +
+               geo::format_iso8601_utc(map.to_utc(clock_min)) + ")",
+           properties + "/to");
     if (map.to_core(area.from) < -dispatch::kDayMin)
-      fail(ErrorCode::invalid_value, "the window starts more than a day before the fleet's first day", properties + "/from");
+      fail(ErrorCode::invalid_value,
+           "the window starts more than a day before the fleet's first day", properties + "/from");
     try {
       reports.push_back(geo::to_weather_reports(map, area));
     } catch (const geo::GeoError& error) {
       const std::string message = error.what();
       const auto colon = message.find(": ");
-      fail(ErrorCode::invalid_value, colon == std::string::npos ? message : message.substr(colon + 2), where + "/" + error.where().field);
+      fail(ErrorCode::invalid_value,
+           colon == std::string::npos ? message : message.substr(colon + 2),
+           where + "/" + error.where().field);
     }
     latest = std::max(latest, map.to_core(*area.arrival));
   }
@@ -549,7 +567,8 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
   std::lock_guard lock(fleet.mutex);
   if (!fleet.loaded) load(fleet);
   if (!fleet.exists)
-    fail(ErrorCode::conflict, "map " + std::to_string(map_id) +
+    fail(ErrorCode::conflict,
+         "map " + std::to_string(map_id) +
              " has no fleet yet: closures are reported to a running fleet (post missions first); "
              "the map's own closures are PATCH /api/v1/maps/" +
              std::to_string(map_id) + "/landing-places/{place}");
@@ -570,21 +589,30 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
     ClosureSpec& c = closures[i];
     const auto place = map.place(c.place);
     if (!place || map.is_point[*place])
-      fail(ErrorCode::unknown_place, "no landing place \"" + c.place + "\" on map " + std::to_string(map_id), at(c.where, "place"));
+      fail(ErrorCode::unknown_place,
+           "no landing place \"" + c.place + "\" on map " + std::to_string(map_id),
+           at(c.where, "place"));
     if (map.is_store[*place])
-      fail(ErrorCode::invalid_value, "\"" + c.place + "\" is a store; only landing places are closed", at(c.where, "place"));
+      fail(ErrorCode::invalid_value,
+           "\"" + c.place + "\" is a store; only landing places are closed", at(c.where, "place"));
     const std::string clock = geo::format_iso8601_utc(fleet.to_utc(fleet.clock_min));
     if (!c.arrival_utc_s) c.arrival_utc_s = fleet.to_utc(fleet.clock_min);
     if (map.to_core(*c.arrival_utc_s) < fleet.clock_min)
-      fail(ErrorCode::invalid_value, "the fleet's clock is at " + clock + " already: a closure cannot arrive before it", at(c.where, "arrival"));
+      fail(ErrorCode::invalid_value,
+           "the fleet's clock is at " + clock + " already: a closure cannot arrive before it",
+           at(c.where, "arrival"));
     if (map.to_core(c.to_utc_s) <= fleet.clock_min)
-      fail(ErrorCode::invalid_value, "the closure ends before the fleet's clock (" + clock + ")", at(c.where, "to"));
+      fail(ErrorCode::invalid_value, "the closure ends before the fleet's clock (" + clock + ")",
+           at(c.where, "to"));
     if (!(c.to_utc_s > *c.arrival_utc_s))
-      fail(ErrorCode::invalid_value, "the closure ends before it arrives (" + geo::format_iso8601_utc(*c.arrival_utc_s) +
-              "): it would change nothing", at(c.where, "to"));
+      fail(ErrorCode::invalid_value,
+           "the closure ends before it arrives (" + geo::format_iso8601_utc(*c.arrival_utc_s) +
+               "): it would change nothing",
+           at(c.where, "to"));
     if (!c.id.empty()) {
       if (known_ids.count(c.id))
-        fail(ErrorCode::conflict, "the map's fleet has a closure \"" + c.id + "\" already", at(c.where, "id"));
+        fail(ErrorCode::conflict, "the map's fleet has a closure \"" + c.id + "\" already",
+             at(c.where, "id"));
       if (!batch_ids.insert(c.id).second)
         fail(ErrorCode::duplicate_id, "closure id \"" + c.id + "\" twice", at(c.where, "id"));
     }

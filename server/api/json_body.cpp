@@ -14,7 +14,8 @@ nlohmann::json json_body(const Call& call) {
   const bool is_json = type == "application/json" ||
                        (type.size() > 5 && type.compare(type.size() - 5, 5, "+json") == 0);
   if (!is_json)
-    fail(ErrorCode::unsupported_media_type, "send the body as Content-Type: application/json (got \"" + type + "\")");
+    fail(ErrorCode::unsupported_media_type,
+         "send the body as Content-Type: application/json (got \"" + type + "\")");
   return io::parse_json(call.request.body());
 }
 

@@ -156,8 +156,7 @@ std::array<double, 4> parse_bbox(const std::string& text) {
   }
   if (start <= text.size())  // a fifth part
     fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
-  if (count != 4)
-    fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
+  if (count != 4) fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
   return out;
 }
 
@@ -264,8 +263,7 @@ void add_ogcapi_routes(Router& router, const db::Database& database) {
     const CollectionId id = parse_collection(call.path.at("collection"));
     const auto info = database.map_info(id.map);
     const auto stored = info ? database.load_map(id.map) : std::nullopt;
-    if (!stored)
-      fail(ErrorCode::not_found, "no collection \"" + call.path.at("collection") + "\"");
+    if (!stored) fail(ErrorCode::not_found, "no collection \"" + call.path.at("collection") + "\"");
     for (const auto& [layer, title] : kLayers)
       if (layer == id.layer)
         return json_response(

@@ -151,9 +151,8 @@ Response Router::operator()(const Request& request) const {
       return response;
     }
     response = problem_response(Error(ErrorCode::method_not_allowed,
-                                      std::string(request.method_string()) +
-                                          " is not allowed on " + path + " (allowed: " + allow +
-                                          ")"),
+                                      std::string(request.method_string()) + " is not allowed on " +
+                                          path + " (allowed: " + allow + ")"),
                                 version, keep_alive);
     response.set(http::field::allow, allow);
   } catch (const Error& error) {

@@ -93,14 +93,16 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
       spec.missions = values["missions"].as<std::uint32_t>();
       const unsigned threads = values["threads"].as<unsigned>();
       if (spec.missions == 0 || threads == 0)
-        fail(ErrorCode::invalid_argument, "--missions and --threads must be at least 1", "--missions");
+        fail(ErrorCode::invalid_argument, "--missions and --threads must be at least 1",
+             "--missions");
       return bench_fleet(spec, threads, !quick, out, err);
     }
     if (values.count("city") && queries > 0)
       return bench_city(values["city"].as<std::string>(), queries, seed, out);
     const double mce = values["mce"].as<double>();
     if (!(mce > 0 && mce <= 1) || queries == 0)
-      fail(ErrorCode::invalid_argument, "--mce must be in (0, 1] and --queries at least 1", "--mce");
+      fail(ErrorCode::invalid_argument, "--mce must be in (0, 1] and --queries at least 1",
+           "--mce");
 
     const std::vector<std::string> statics{"d-dij", "w-dij", "cta", "goa-unpruned", "goa", "exact"};
     const std::vector<std::string> polynomial{"d-dij", "w-dij", "cta", "exact"};

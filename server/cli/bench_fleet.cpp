@@ -1,5 +1,5 @@
-// `sunroute bench --fleet`: the fleet-dispatch benchmark (docs/PERFORMANCE.md). Plans the synthetic day
-// (core/dispatch/synthetic.hpp: 10 stores x 10 UAVs, 300 places of capacity 2, 1,000 missions,
+// `sunroute bench --fleet`: the fleet-dispatch benchmark (docs/PERFORMANCE.md). Plans the synthetic
+// day (core/dispatch/synthetic.hpp: 10 stores x 10 UAVs, 300 places of capacity 2, 1,000 missions,
 // Kaplanis charging) with each planner, and, as the baseline of the same run, the prioritized
 // planner with the exact solver's lower-bound certificate on (what dispatch cost before it was
 // switched off). Plans must be the same with and without it; the command says so.

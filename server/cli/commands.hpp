@@ -24,8 +24,8 @@ int bench_city(const std::string& file, std::uint32_t queries, std::uint64_t see
                std::ostream& out);
 
 // `sunroute bench --fleet [--missions N] [--threads N] [--seed S] [--quick]`: the fleet-dispatch
-// day of docs/FLEET.md with both planners and, without --quick, the certified baseline (bench_fleet.cpp).
-// Exit status 1 when a plan overfills a place or the certificate changed a plan.
+// day of docs/FLEET.md with both planners and, without --quick, the certified baseline
+// (bench_fleet.cpp). Exit status 1 when a plan overfills a place or the certificate changed a plan.
 int bench_fleet(const dispatch::SyntheticDaySpec& spec, unsigned threads, bool baseline,
                 std::ostream& out, std::ostream& err);
 

@@ -460,12 +460,12 @@ int experiment_command(const std::vector<std::string>& args, std::ostream& out, 
               : std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9},
         values["out"].as<std::string>(),
         values["threads"].as<unsigned>()};
-    if (settings.maps == 0)
-      fail(ErrorCode::invalid_argument, "--maps must be >= 1", "--maps");
+    if (settings.maps == 0) fail(ErrorCode::invalid_argument, "--maps must be >= 1", "--maps");
     std::error_code error;
     std::filesystem::create_directories(settings.out, error);
     if (error)
-      fail(ErrorCode::io_error, "cannot create " + settings.out.string() + ": " + error.message(), "--out");
+      fail(ErrorCode::io_error, "cannot create " + settings.out.string() + ": " + error.message(),
+           "--out");
     if (figure == "10" || figure == "all") figure_10(settings, err);
     if (figure == "11" || figure == "all") figure_11(settings, err);
     if (figure == "12" || figure == "all") figure_12(settings, err);

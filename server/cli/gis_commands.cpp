@@ -26,12 +26,15 @@ using nlohmann::ordered_json;
 // The route request of `sunroute route`, read by the API's own reader (the same checks, codes
 // and messages as POST /routes) from the JSON its options make; the pointer names the option.
 io::RouteBody read_route_options(const po::variables_map& values, const geo::GeoMap& map) {
-  static const std::map<std::string, std::string> kOptionOf{
-      {"/from", "--from"},         {"/to", "--to"},
-      {"/depart", "--depart"},     {"/charging", "--charging"},
-      {"/charging_model", "--charging-model"}, {"/algorithm", "--algorithm"},
-      {"/reserve", "--reserve"},   {"/night_flight", "--night-flight"},
-      {"/time_step_min", "--time-step"}};
+  static const std::map<std::string, std::string> kOptionOf{{"/from", "--from"},
+                                                            {"/to", "--to"},
+                                                            {"/depart", "--depart"},
+                                                            {"/charging", "--charging"},
+                                                            {"/charging_model", "--charging-model"},
+                                                            {"/algorithm", "--algorithm"},
+                                                            {"/reserve", "--reserve"},
+                                                            {"/night_flight", "--night-flight"},
+                                                            {"/time_step_min", "--time-step"}};
   nlohmann::json body = {{"charging", values["charging"].as<std::string>()},
                          {"algorithm", values["algorithm"].as<std::string>()},
                          {"reserve", values["reserve"].as<double>()},
@@ -43,7 +46,8 @@ io::RouteBody read_route_options(const po::variables_map& values, const geo::Geo
     body["charging_model"] = values["charging-model"].as<std::string>();
   try {
     // The command line plans alone on its machine: finer and coarser steps than a server's.
-    return io::read_route_body(body, map, io::RouteLimits{.min_time_step = 0.01, .max_time_step = 60});
+    return io::read_route_body(body, map,
+                               io::RouteLimits{.min_time_step = 0.01, .max_time_step = 60});
   } catch (const Error& error) {
     const auto option = kOptionOf.find(error.pointer());
     throw Error(error.code(), error.what(),
@@ -119,9 +123,8 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
       err << ordered_json{{"status", to_string(route.plan.status)}, {"reason", route.plan.reason}}
                  .dump()
           << "\n";
-      return route.plan.status == Status::no_route
-                 ? error_info(ErrorCode::no_route).exit_status
-                 : 0;
+      return route.plan.status == Status::no_route ? error_info(ErrorCode::no_route).exit_status
+                                                   : 0;
     }
     return 0;
   });
@@ -139,7 +142,8 @@ int export_command(const std::vector<std::string>& args, std::ostream& out, std:
   return run_command(args, options, out, err, [&](const po::variables_map& values) {
     const auto format = geo::export_format(values["format"].as<std::string>());
     if (!format)
-      fail(ErrorCode::invalid_argument, "unknown format (geojson, gpkg, kml, gpx or shp)", "--format");
+      fail(ErrorCode::invalid_argument, "unknown format (geojson, gpkg, kml, gpx or shp)",
+           "--format");
     geo::ImportResult imported =
         geo::import_map(files_of(values, "map"), read_import_options(values));
     const geo::LocalFrame frame = geo::LocalFrame::for_map(imported.map, values["epsg"].as<int>());
@@ -152,13 +156,15 @@ int export_command(const std::vector<std::string>& args, std::ostream& out, std:
         auto found = std::find_if(layers.begin(), layers.end(),
                                   [&name](const auto& layer) { return layer.name == name; });
         if (found == layers.end())
-          fail(ErrorCode::invalid_argument, "no layer \"" + name + "\" (landing_places, stores, regions)", "--layer");
+          fail(ErrorCode::invalid_argument,
+               "no layer \"" + name + "\" (landing_places, stores, regions)", "--layer");
         chosen.push_back(*found);
       }
       layers = std::move(chosen);
     }
     if (*format == geo::ExportFormat::geojson && layers.size() != 1)
-      fail(ErrorCode::invalid_argument, "a GeoJSON file holds one layer: choose it with --layer", "--layer");
+      fail(ErrorCode::invalid_argument, "a GeoJSON file holds one layer: choose it with --layer",
+           "--layer");
     if (*format == geo::ExportFormat::gpx) {
       // GPX has one waypoints layer and no polygons: places and stores become waypoints.
       std::vector<geo::FeatureLayer> points;
@@ -166,7 +172,9 @@ int export_command(const std::vector<std::string>& args, std::ostream& out, std:
         if (layer.kind == geo::GeometryKind::point) {
           points.push_back(layer);
         } else if (values.count("layer")) {
-          fail(ErrorCode::invalid_argument, "GPX holds no polygons: export " + layer.name + " as geojson, gpkg, kml or shp", "--layer");
+          fail(ErrorCode::invalid_argument,
+               "GPX holds no polygons: export " + layer.name + " as geojson, gpkg, kml or shp",
+               "--layer");
         }
       }
       layers = {geo::merge_layers(points, "waypoints")};

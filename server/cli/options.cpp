@@ -89,7 +89,8 @@ void write_output(const std::string& path, const std::string& bytes, std::ostrea
 
 std::vector<std::string> files_of(const po::variables_map& values, const char* key) {
   if (!values.count(key))
-    fail(ErrorCode::invalid_argument, std::string("give at least one file with --") + key, std::string("--") + key);
+    fail(ErrorCode::invalid_argument, std::string("give at least one file with --") + key,
+         std::string("--") + key);
   return values[key].as<std::vector<std::string>>();
 }
 

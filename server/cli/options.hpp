@@ -6,9 +6,9 @@
 
 #include <boost/program_options.hpp>
 
+#include "core/error.hpp"
 #include "geo/geo_error.hpp"
 #include "geo/import.hpp"
-#include "core/error.hpp"
 #include "server/io/instance_json.hpp"
 #include "server/io/route_export.hpp"
 

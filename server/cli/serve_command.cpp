@@ -9,11 +9,11 @@
 #include "server/cli/commands.hpp"
 #include "server/cli/fleet_settings.hpp"
 #include "server/cli/options.hpp"
+#include "server/db/database.hpp"
 #include "server/http/server.hpp"
 #include "server/io/instance_json.hpp"
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
-#include "server/db/database.hpp"
 
 namespace sunroute::cli {
 namespace {
@@ -132,7 +132,8 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       if (values.count("fleet-uavs-per-store")) {
         fleet_config.uavs_per_store = values["fleet-uavs-per-store"].as<std::uint32_t>();
         if (*fleet_config.uavs_per_store < 1 || *fleet_config.uavs_per_store > 1000)
-          fail(ErrorCode::invalid_argument, "--fleet-uavs-per-store is 1..1000", "--fleet-uavs-per-store");
+          fail(ErrorCode::invalid_argument, "--fleet-uavs-per-store is 1..1000",
+               "--fleet-uavs-per-store");
       }
       fleet_config.write_time_limit_ms = values["fleet-time-limit"].as<double>() * 1000.0;
       fleet_config.simulation_time_limit_s = values["simulation-time-limit"].as<double>();

@@ -62,12 +62,15 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
       return 0;
     }
     if (!values.count("instance"))
-      fail(ErrorCode::invalid_argument, "--instance FILE (or - for standard input) is required", "--instance");
+      fail(ErrorCode::invalid_argument, "--instance FILE (or - for standard input) is required",
+           "--instance");
     Overrides overrides;
     if (values.count("algorithm")) {
       overrides.algorithm = values["algorithm"].as<std::string>();
       if (!find_algorithm(overrides.algorithm))
-        fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + overrides.algorithm + "\" (sunroute solve --help lists them)", "--algorithm");
+        fail(ErrorCode::unknown_algorithm,
+             "unknown algorithm \"" + overrides.algorithm + "\" (sunroute solve --help lists them)",
+             "--algorithm");
     }
     if (values.count("path")) overrides.path = values["path"].as<std::string>();
     const std::string file = values["instance"].as<std::string>();

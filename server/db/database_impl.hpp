@@ -32,8 +32,8 @@ inline std::string checked_path(const std::string& path) {
   // database, and a file: URI can turn off locking or journaling.
   if (path.empty() || path == ":memory:" || path.starts_with("file:"))
     throw DbError(ErrorCode::invalid_value,
-                     "database path \"" + path +
-                         "\": give a file name (not empty, \":memory:\" or a file: URI)");
+                  "database path \"" + path +
+                      "\": give a file name (not empty, \":memory:\" or a file: URI)");
   return path;
 }
 

@@ -342,14 +342,14 @@ int checked_version(Connection& db, int latest) {
     const bool empty = db.query_int("SELECT count(*) FROM sqlite_schema") == 0;
     if (application != 0 || version != 0 || !empty)
       throw DbError(ErrorCode::database_incompatible,
-                       "not a sunroute database (application_id " + std::to_string(application) +
-                           ", user_version " + std::to_string(version) + ")");
+                    "not a sunroute database (application_id " + std::to_string(application) +
+                        ", user_version " + std::to_string(version) + ")");
   }
   if (version > latest)
     throw DbError(ErrorCode::database_incompatible,
-                     "the database has schema version " + std::to_string(version) +
-                         ", newer than this build of sunroute (which knows versions up to " +
-                         std::to_string(latest) + "): use a newer sunroute or another file");
+                  "the database has schema version " + std::to_string(version) +
+                      ", newer than this build of sunroute (which knows versions up to " +
+                      std::to_string(latest) + "): use a newer sunroute or another file");
   return static_cast<int>(version);
 }
 
@@ -382,9 +382,9 @@ void migrate(Connection& db, std::span<const Migration> steps) {
     } catch (const DbError& error) {
       db.rollback_quietly();
       throw DbError(error.code(),
-                       "migrating to schema version " + std::to_string(step.version) + " (" +
-                           std::string(step.what) + "): " + error.what(),
-                       error.sqlite_code());
+                    "migrating to schema version " + std::to_string(step.version) + " (" +
+                        std::string(step.what) + "): " + error.what(),
+                    error.sqlite_code());
     } catch (...) {
       db.rollback_quietly();
       throw;

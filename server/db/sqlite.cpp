@@ -153,8 +153,8 @@ Connection::Connection(const std::string& path, Role role, int busy_timeout_ms) 
     const std::string mode = query_text("PRAGMA journal_mode = WAL");
     if (mode != "wal")
       throw DbError(ErrorCode::unavailable,
-                       path + ": cannot use write-ahead logging (journal mode \"" + mode +
-                           "\"); the file system must support shared memory");
+                    path + ": cannot use write-ahead logging (journal mode \"" + mode +
+                        "\"); the file system must support shared memory");
   } else {
     exec("PRAGMA query_only = ON");
   }

@@ -66,7 +66,7 @@ class Reader {
   }
   [[noreturn]] void fail(const std::string& why) const {
     throw DbError(ErrorCode::database_corrupt,
-                     "region geometry: invalid WKB at byte " + std::to_string(at_) + ": " + why);
+                  "region geometry: invalid WKB at byte " + std::to_string(at_) + ": " + why);
   }
 
   std::span<const unsigned char> bytes_;

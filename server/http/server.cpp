@@ -313,7 +313,8 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_header(error_code ec) {
     if (ec) return on_read_error(ec);
     const bhttp::request_header<>& header = parser_->get();
-    if (auto problem = framing_problem(header)) return answer_error(ErrorCode::bad_request, *problem, false);
+    if (auto problem = framing_problem(header))
+      return answer_error(ErrorCode::bad_request, *problem, false);
     body_limit_ = kDefaultBodyLimit;
     if (shared_.hooks.body_limit) {
       try {
@@ -366,7 +367,8 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void answer_body_too_large() {
-    answer_error(ErrorCode::too_big, "the request body exceeds " + std::to_string(body_limit_) + " bytes", false);
+    answer_error(ErrorCode::too_big,
+                 "the request body exceeds " + std::to_string(body_limit_) + " bytes", false);
   }
 
   void handle_request() {
@@ -395,7 +397,8 @@ class Session : public std::enable_shared_from_this<Session> {
     } catch (...) {
       shared_.log("the handler failed on " + std::string(request.target()));
     }
-    return shared_.error_response(ErrorCode::internal, "internal error", request.version(), request.keep_alive());
+    return shared_.error_response(ErrorCode::internal, "internal error", request.version(),
+                                  request.keep_alive());
   }
 
   // Transport errors leave the connection unsynchronised (the rest of the request is unread), so

@@ -119,7 +119,8 @@ std::vector<Record> csv_records(const std::string& text, const std::string& name
     }
   }
   if (quoted)
-    fail(ErrorCode::invalid_data, "a quoted field is not closed", name + ", line " + std::to_string(record.line));
+    fail(ErrorCode::invalid_data, "a quoted field is not closed",
+         name + ", line " + std::to_string(record.line));
   if (any) end_record();
   return records;
 }
@@ -175,15 +176,19 @@ std::vector<geo::MissionSpec> csv_missions(const std::string& text, const std::s
     const auto alias = aliases.find(key);
     const std::string at = name + ", line " + std::to_string(header.line);
     if (alias == aliases.end())
-      fail(ErrorCode::invalid_data, "unknown column \"" + key + "\" (id, to, lon, lat, release, weight, store)", at + ", field " + key);
+      fail(ErrorCode::invalid_data,
+           "unknown column \"" + key + "\" (id, to, lon, lat, release, weight, store)",
+           at + ", field " + key);
     if (!column.emplace(alias->second, c).second)
       fail(ErrorCode::invalid_data, "column \"" + key + "\" twice", at + ", field " + key);
   }
   for (const char* required : {"id", "release"})
     if (!column.count(required))
-      fail(ErrorCode::invalid_data, std::string("the header needs a column \"") + required + "\"", name + ", line 1");
+      fail(ErrorCode::invalid_data, std::string("the header needs a column \"") + required + "\"",
+           name + ", line 1");
   if (!column.count("to") && !(column.count("lon") && column.count("lat")))
-    fail(ErrorCode::invalid_data, "the header needs a column \"to\" (a place id) or \"lon\" and \"lat\"", name + ", line 1");
+    fail(ErrorCode::invalid_data,
+         "the header needs a column \"to\" (a place id) or \"lon\" and \"lat\"", name + ", line 1");
   if (column.count("lon") != column.count("lat"))
     fail(ErrorCode::invalid_data, "\"lon\" and \"lat\" go together", name + ", line 1");
 
@@ -192,8 +197,10 @@ std::vector<geo::MissionSpec> csv_missions(const std::string& text, const std::s
     const Record& record = records[r];
     const Where where{name, "line " + std::to_string(record.line)};
     if (record.fields.size() != header.fields.size())
-      fail(ErrorCode::invalid_data, "the row has " + std::to_string(record.fields.size()) + " fields, the header " +
-              std::to_string(header.fields.size()), where.here());
+      fail(ErrorCode::invalid_data,
+           "the row has " + std::to_string(record.fields.size()) + " fields, the header " +
+               std::to_string(header.fields.size()),
+           where.here());
     auto value = [&](const char* key) -> std::string {
       const auto c = column.find(key);
       return c == column.end() ? std::string() : trim(record.fields[c->second]);
@@ -206,13 +213,15 @@ std::vector<geo::MissionSpec> csv_missions(const std::string& text, const std::s
     const std::string lon = value("lon"), lat = value("lat");
     if (mission.to.empty()) {
       if (lon.empty() || lat.empty())
-        fail(ErrorCode::invalid_data, "give a destination: a place id in \"to\", or \"lon\" and \"lat\"", where.at("to"));
+        fail(ErrorCode::invalid_data,
+             "give a destination: a place id in \"to\", or \"lon\" and \"lat\"", where.at("to"));
       const auto x = number(lon), y = number(lat);
       if (!x) fail(ErrorCode::invalid_data, "lon is not a number", where.at("lon"));
       if (!y) fail(ErrorCode::invalid_data, "lat is not a number", where.at("lat"));
       mission.point = position(*x, *y, where, "lon");
     } else if (!lon.empty() || !lat.empty()) {
-      fail(ErrorCode::invalid_data, "give a place id in \"to\" or \"lon\" and \"lat\", not both", where.at("to"));
+      fail(ErrorCode::invalid_data, "give a place id in \"to\" or \"lon\" and \"lat\", not both",
+           where.at("to"));
     }
     const std::string release = value("release");
     if (release.empty()) fail(ErrorCode::invalid_data, "the release is empty", where.at("release"));
@@ -234,7 +243,9 @@ void check_unique(const std::vector<geo::MissionSpec>& missions) {
   for (const geo::MissionSpec& mission : missions) {
     const auto [at, fresh] = seen.emplace(mission.id, mission.where);
     if (!fresh)
-      fail(ErrorCode::duplicate_id, "mission id \"" + mission.id + "\" is used twice (also " + at->second + ")", mission.where + ", field id");
+      fail(ErrorCode::duplicate_id,
+           "mission id \"" + mission.id + "\" is used twice (also " + at->second + ")",
+           mission.where + ", field id");
   }
 }
 
@@ -248,14 +259,16 @@ void check_ring_syntax(const json& ring, const std::string& pointer, const Where
   for (std::size_t i = 0; i < ring.size(); ++i) {
     const json& p = ring[i];
     if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
-      fail(syntax_code(where, ErrorCode::wrong_type), "a position is [lon, lat]", pointer + "/" + std::to_string(i));
+      fail(syntax_code(where, ErrorCode::wrong_type), "a position is [lon, lat]",
+           pointer + "/" + std::to_string(i));
   }
 }
 
 void check_geometry_syntax(const json& geometry, const std::string& pointer, const Where& where) {
   if (!geometry.is_object() || !geometry.contains("type") || !geometry["type"].is_string() ||
       !geometry.contains("coordinates"))
-    fail(syntax_code(where, ErrorCode::wrong_type), "the geometry is a GeoJSON Polygon or MultiPolygon", pointer);
+    fail(syntax_code(where, ErrorCode::wrong_type),
+         "the geometry is a GeoJSON Polygon or MultiPolygon", pointer);
   const std::string type = geometry["type"];
   const json& coordinates = geometry["coordinates"];
   auto polygon = [&](const json& rings, const std::string& at) {
@@ -268,11 +281,13 @@ void check_geometry_syntax(const json& geometry, const std::string& pointer, con
     polygon(coordinates, pointer + "/coordinates");
   } else if (type == "MultiPolygon") {
     if (!coordinates.is_array() || coordinates.empty())
-      fail(syntax_code(where, ErrorCode::wrong_type), "a MultiPolygon is an array of polygons", pointer + "/coordinates");
+      fail(syntax_code(where, ErrorCode::wrong_type), "a MultiPolygon is an array of polygons",
+           pointer + "/coordinates");
     for (std::size_t k = 0; k < coordinates.size(); ++k)
       polygon(coordinates[k], pointer + "/coordinates/" + std::to_string(k));
   } else {
-    fail(meaning_code(where), "a weather area is a Polygon or MultiPolygon, not " + type, pointer + "/type");
+    fail(meaning_code(where), "a weather area is a Polygon or MultiPolygon, not " + type,
+         pointer + "/type");
   }
 }
 
@@ -325,19 +340,23 @@ void check_mission_syntax(const json& mission, const Where& where, bool id_requi
     fail(syntax_code(where, ErrorCode::wrong_type), "a mission is a JSON object", where.here());
   for (const auto& [key, value] : mission.items())
     if (!kMissionFields.count(key))
-      fail(syntax_code(where, ErrorCode::unknown_field), "unknown field \"" + key + "\" (id, to, release, weight, store)", where.at(key));
+      fail(syntax_code(where, ErrorCode::unknown_field),
+           "unknown field \"" + key + "\" (id, to, release, weight, store)", where.at(key));
   for (const char* required : {"to", "release"})
     if (!mission.contains(required))
-      fail(syntax_code(where, ErrorCode::missing_field), std::string("\"") + required + "\" is required", where.at(required));
+      fail(syntax_code(where, ErrorCode::missing_field),
+           std::string("\"") + required + "\" is required", where.at(required));
   if (id_required && !mission.contains("id"))
     fail(syntax_code(where, ErrorCode::missing_field), "\"id\" is required", where.at("id"));
   const json& to = mission["to"];
   const bool point = to.is_array() && to.size() == 2 && to[0].is_number() && to[1].is_number();
   if (!to.is_string() && !point)
-    fail(syntax_code(where, ErrorCode::wrong_type), "\"to\" is a landing place id or [lon, lat]", where.at("to"));
+    fail(syntax_code(where, ErrorCode::wrong_type), "\"to\" is a landing place id or [lon, lat]",
+         where.at("to"));
   auto expect = [&](const char* key, bool (json::*is)() const, const char* what) {
     if (mission.contains(key) && !(mission[key].*is)())
-      fail(syntax_code(where, ErrorCode::wrong_type), std::string("\"") + key + "\" must be " + what, where.at(key));
+      fail(syntax_code(where, ErrorCode::wrong_type),
+           std::string("\"") + key + "\" must be " + what, where.at(key));
   };
   expect("id", &json::is_string, "a string");
   expect("release", &json::is_string, "an ISO 8601 string");
@@ -408,7 +427,8 @@ std::vector<geo::MissionSpec> read_missions(const std::string& text, const std::
     for (std::size_t i = 0; i < list->size(); ++i)
       out.push_back(read_mission((*list)[i], {name, prefix + "/" + std::to_string(i)}, time_zone));
   } else {
-    fail(ErrorCode::invalid_argument, "a mission file is .csv, .jsonl (or .ndjson) or .json, not \"" + name + "\"", name);
+    fail(ErrorCode::invalid_argument,
+         "a mission file is .csv, .jsonl (or .ndjson) or .json, not \"" + name + "\"", name);
   }
   check_unique(out);
   return out;
@@ -455,14 +475,17 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
                                            const std::string& time_zone) {
   // Syntax: a Feature or a FeatureCollection of Features, each with a geometry and properties.
   if (!document.is_object() || !document.contains("type") || !document["type"].is_string())
-    fail(syntax_code(where, ErrorCode::wrong_type), "a weather report is a GeoJSON Feature or FeatureCollection", where.here());
+    fail(syntax_code(where, ErrorCode::wrong_type),
+         "a weather report is a GeoJSON Feature or FeatureCollection", where.here());
   const bool collection = document["type"] == "FeatureCollection";
   if (!collection && document["type"] != "Feature")
-    fail(syntax_code(where, ErrorCode::wrong_type), "a weather report is a GeoJSON Feature or FeatureCollection", where.at("type"));
+    fail(syntax_code(where, ErrorCode::wrong_type),
+         "a weather report is a GeoJSON Feature or FeatureCollection", where.at("type"));
   std::vector<std::pair<const json*, std::string>> features;  // (feature, its pointer)
   if (collection) {
     if (!document.contains("features") || !document["features"].is_array())
-      fail(syntax_code(where, ErrorCode::missing_field), "a FeatureCollection has \"features\"", where.at("features"));
+      fail(syntax_code(where, ErrorCode::missing_field), "a FeatureCollection has \"features\"",
+           where.at("features"));
     for (std::size_t i = 0; i < document["features"].size(); ++i)
       features.emplace_back(&document["features"][i], "/features/" + std::to_string(i));
     if (features.empty())
@@ -474,25 +497,33 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
     const json& feature = *features[i].first;
     const Where at = feature_where(where, features[i].second, i, collection);
     if (!feature.is_object() || feature.value("type", "") != "Feature")
-      fail(syntax_code(where, ErrorCode::wrong_type), "each feature is a GeoJSON Feature", at.here());
+      fail(syntax_code(where, ErrorCode::wrong_type), "each feature is a GeoJSON Feature",
+           at.here());
     if (!feature.contains("geometry"))
-      fail(syntax_code(where, ErrorCode::missing_field), "the feature has no geometry", at.at("geometry"));
+      fail(syntax_code(where, ErrorCode::missing_field), "the feature has no geometry",
+           at.at("geometry"));
     check_geometry_syntax(feature["geometry"], at.at("geometry"), where);
     if (!feature.contains("properties") || !feature["properties"].is_object())
-      fail(syntax_code(where, ErrorCode::missing_field), "the feature needs properties: kind, from, to", at.at("properties"));
+      fail(syntax_code(where, ErrorCode::missing_field),
+           "the feature needs properties: kind, from, to", at.at("properties"));
     const json& properties = feature["properties"];
     const Where property = where.file.empty() ? Where{"", at.pointer + "/properties"} : at;
     for (const auto& [key, value] : properties.items())
       if (!kWeatherProperties.count(key))
-        fail(syntax_code(where, ErrorCode::unknown_field), "unknown property \"" + key + "\" (id, kind, from, to, arrival, factor)", property.at(key));
+        fail(syntax_code(where, ErrorCode::unknown_field),
+             "unknown property \"" + key + "\" (id, kind, from, to, arrival, factor)",
+             property.at(key));
     for (const char* required : {"kind", "from", "to"})
       if (!properties.contains(required))
-        fail(syntax_code(where, ErrorCode::missing_field), std::string("\"") + required + "\" is required", property.at(required));
+        fail(syntax_code(where, ErrorCode::missing_field),
+             std::string("\"") + required + "\" is required", property.at(required));
     for (const char* text : {"id", "kind", "from", "to", "arrival"})
       if (properties.contains(text) && !properties[text].is_string())
-        fail(syntax_code(where, ErrorCode::wrong_type), std::string("\"") + text + "\" is a string", property.at(text));
+        fail(syntax_code(where, ErrorCode::wrong_type), std::string("\"") + text + "\" is a string",
+             property.at(text));
     if (properties.contains("factor") && !properties["factor"].is_number())
-      fail(syntax_code(where, ErrorCode::wrong_type), "\"factor\" is a number", property.at("factor"));
+      fail(syntax_code(where, ErrorCode::wrong_type), "\"factor\" is a number",
+           property.at("factor"));
   }
   // Meaning.
   std::vector<geo::WeatherArea> out;
@@ -511,7 +542,8 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
     const std::string kind = properties["kind"];
     const auto parsed = dispatch::weather_kind_from_string(kind);
     if (!parsed)
-      fail(meaning_code(where), "\"kind\" is cloud, rain or wind, not \"" + kind + "\"", property.at("kind"));
+      fail(meaning_code(where), "\"kind\" is cloud, rain or wind, not \"" + kind + "\"",
+           property.at("kind"));
     area.kind = *parsed;
     area.from = parse_time(properties["from"], time_zone, property, "from");
     area.to = parse_time(properties["to"], time_zone, property, "to");
@@ -520,16 +552,21 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
     if (properties.contains("arrival")) {
       area.arrival = parse_time(properties["arrival"], time_zone, property, "arrival");
       if (*area.arrival > area.to)
-        fail(meaning_code(where), "a report cannot arrive after its window ends", property.at("arrival"));
+        fail(meaning_code(where), "a report cannot arrive after its window ends",
+             property.at("arrival"));
     }
     if (area.kind == dispatch::WeatherKind::cloud) {
       if (!properties.contains("factor"))
-        fail(meaning_code(where), "a cloud report needs \"factor\": the charging rate's factor in [0, 1]", property.at("factor"));
+        fail(meaning_code(where),
+             "a cloud report needs \"factor\": the charging rate's factor in [0, 1]",
+             property.at("factor"));
       area.factor = properties["factor"].get<double>();
       if (!(area.factor >= 0 && area.factor <= 1))
         fail(meaning_code(where), "\"factor\" is in [0, 1]", property.at("factor"));
     } else if (properties.contains("factor")) {
-      fail(meaning_code(where), "\"factor\" is for cloud reports only (rain and wind forbid flying)", property.at("factor"));
+      fail(meaning_code(where),
+           "\"factor\" is for cloud reports only (rain and wind forbid flying)",
+           property.at("factor"));
     }
     area.polygons = polygons_of(feature["geometry"], at);
     out.push_back(std::move(area));

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/dispatch/fleet.hpp"
-#include "geo/fleet.hpp"
 #include "core/error.hpp"
+#include "geo/fleet.hpp"
 
 namespace sunroute::io {
 

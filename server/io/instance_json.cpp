@@ -34,7 +34,8 @@ class ObjectReader {
   ObjectReader(const json& value, std::string pointer, std::string_view what)
       : value_(value), pointer_(std::move(pointer)) {
     if (!value.is_object())
-      fail(ErrorCode::wrong_type, std::string(what) + " must be an object, not " + type_name(value), pointer_);
+      fail(ErrorCode::wrong_type, std::string(what) + " must be an object, not " + type_name(value),
+           pointer_);
   }
 
   std::string pointer(std::string_view key) const { return pointer_ + "/" + std::string(key); }
@@ -44,7 +45,8 @@ class ObjectReader {
   }
   const json& get(std::string_view key) {
     if (!has(key))
-      fail(ErrorCode::missing_field, "missing required field \"" + std::string(key) + "\"", pointer(key));
+      fail(ErrorCode::missing_field, "missing required field \"" + std::string(key) + "\"",
+           pointer(key));
     return value_.at(std::string(key));
   }
 
@@ -58,7 +60,9 @@ class ObjectReader {
     if (!has(key)) return fallback;
     const json& value = get(key);
     if (!value.is_boolean())
-      fail(ErrorCode::wrong_type, "\"" + std::string(key) + "\" must be true or false, not " + type_name(value), pointer(key));
+      fail(ErrorCode::wrong_type,
+           "\"" + std::string(key) + "\" must be true or false, not " + type_name(value),
+           pointer(key));
     return value.get<bool>();
   }
 
@@ -66,15 +70,16 @@ class ObjectReader {
   void finish() const {
     for (const auto& [key, value] : value_.items())
       if (!known_.contains(key))
-        fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (see docs/CLI.md for the instance format)", pointer(key));
+        fail(ErrorCode::unknown_field,
+             "unknown field \"" + key + "\" (see docs/CLI.md for the instance format)",
+             pointer(key));
   }
 
   static double as_number(const json& value, const std::string& pointer) {
     if (!value.is_number())
       fail(ErrorCode::wrong_type, "must be a number, not " + type_name(value), pointer);
     const double number = value.get<double>();
-    if (!std::isfinite(number))
-      fail(ErrorCode::invalid_value, "must be a finite number", pointer);
+    if (!std::isfinite(number)) fail(ErrorCode::invalid_value, "must be a finite number", pointer);
     return number;
   }
   static std::string as_string(const json& value, const std::string& pointer) {
@@ -92,7 +97,9 @@ class ObjectReader {
 const json& array_at(ObjectReader& reader, std::string_view key) {
   const json& value = reader.get(key);
   if (!value.is_array())
-    fail(ErrorCode::wrong_type, "\"" + std::string(key) + "\" must be an array, not " + type_name(value), reader.pointer(key));
+    fail(ErrorCode::wrong_type,
+         "\"" + std::string(key) + "\" must be an array, not " + type_name(value),
+         reader.pointer(key));
   return value;
 }
 
@@ -138,7 +145,8 @@ void read_constraints(ObjectReader& top, Syntax& syntax) {
       for (std::size_t j = 0; j < ring.size(); ++j) {
         const std::string vertex = at + "/ring/" + std::to_string(j);
         if (!ring[j].is_array() || ring[j].size() != 2)
-          fail(ErrorCode::wrong_type, "a ring vertex must be an array [x_km, y_km], not " + type_name(ring[j]), vertex);
+          fail(ErrorCode::wrong_type,
+               "a ring vertex must be an array [x_km, y_km], not " + type_name(ring[j]), vertex);
         value.ring.emplace_back(ObjectReader::as_number(ring[j][0], vertex + "/0"),
                                 ObjectReader::as_number(ring[j][1], vertex + "/1"));
       }
@@ -259,8 +267,10 @@ SolveRequest check_meaning(Syntax syntax) {
   if (site_problem)
     fail(ErrorCode::invalid_value, site_problem->message, "/site/" + site_problem->field);
   if (instance.charging_model == "solar-position" && !instance.site)
-    fail(ErrorCode::missing_field, "charging model \"solar-position\" needs \"site\": {\"latitude_deg\", "
-                     "\"longitude_deg\", \"origin_utc_min\", \"utc_offset_min\"}", "/site");
+    fail(ErrorCode::missing_field,
+         "charging model \"solar-position\" needs \"site\": {\"latitude_deg\", "
+         "\"longitude_deg\", \"origin_utc_min\", \"utc_offset_min\"}",
+         "/site");
   require(instance.time_step_min > 0 && instance.time_step_min <= 10, "/time_step_min",
           "time_step_min must be in (0, 10] minutes");
   const AlgorithmInfo* algorithm = find_algorithm(syntax.request.algorithm);
@@ -268,7 +278,8 @@ SolveRequest check_meaning(Syntax syntax) {
     std::string known;
     for (const AlgorithmInfo& info : algorithms())
       known += (known.empty() ? "" : ", ") + std::string(info.name);
-    fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + syntax.request.algorithm + "\"; known: " + known, "/algorithm");
+    fail(ErrorCode::unknown_algorithm,
+         "unknown algorithm \"" + syntax.request.algorithm + "\"; known: " + known, "/algorithm");
   }
   // Charge factors make a static rate depend on time: the algorithms of Section 4 (goa) cannot
   // use it, those of Section 5 can (make_charging_model wraps the same factors).
@@ -310,8 +321,10 @@ SolveRequest check_meaning(Syntax syntax) {
     require(place.rho > 0 && place.rho <= 1, at + "/rho",
             "rho of " + place.id + " must be in (0, 1], not " + std::to_string(place.rho));
     if (!index.emplace(place.id, static_cast<PlaceIndex>(i)).second)
-      fail(ErrorCode::duplicate_id, "duplicate id \"" + place.id + "\" (also /nodes/" +
-                           std::to_string(index.at(place.id)) + ")", at + "/id");
+      fail(ErrorCode::duplicate_id,
+           "duplicate id \"" + place.id + "\" (also /nodes/" + std::to_string(index.at(place.id)) +
+               ")",
+           at + "/id");
   }
   auto lookup = [&](const std::string& id, const std::string& pointer) {
     const auto found = index.find(id);

@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.hpp"
 #include "core/model.hpp"
 #include "core/plan.hpp"
-#include "core/error.hpp"
 
 namespace sunroute::io {
 

@@ -15,7 +15,9 @@ using nlohmann::ordered_json;
 RouteFormat route_format(std::string_view name, const std::string& option) {
   if (name == "plan") return {"plan", std::nullopt};
   if (auto gdal = geo::export_format(name)) return {std::string(name), gdal};
-  fail(ErrorCode::invalid_argument, "unknown format \"" + std::string(name) + "\" (geojson, gpkg, kml, gpx, shp or plan)", option);
+  fail(ErrorCode::invalid_argument,
+       "unknown format \"" + std::string(name) + "\" (geojson, gpkg, kml, gpx, shp or plan)",
+       option);
 }
 
 std::string_view media_type(const RouteFormat& format) {
@@ -65,8 +67,8 @@ RouteDocument route_document(const geo::PlannedRoute& route, const geo::RouteReq
   document.totals = route_totals_json(route, request);
   const std::string members =
       "\"request\":" +
-      route_request_json(request, map).dump(-1, ' ', false,
-                                            nlohmann::json::error_handler_t::replace) +
+      route_request_json(request, map)
+          .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
       ",\"totals\":" +
       document.totals.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   document.geojson =

@@ -6,11 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.hpp"
 #include "geo/export.hpp"
 #include "geo/geo_error.hpp"
 #include "geo/geo_map.hpp"
 #include "geo/route.hpp"
-#include "core/error.hpp"
 
 namespace sunroute::io {
 

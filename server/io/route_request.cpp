@@ -21,15 +21,15 @@ const std::set<std::string> kFields{"from",           "to",           "depart", 
 
 // Step one: JSON types only.
 void check_syntax(const json& body, bool compare) {
-  if (!body.is_object())
-    fail(ErrorCode::wrong_type, "the route request must be a JSON object");
+  if (!body.is_object()) fail(ErrorCode::wrong_type, "the route request must be a JSON object");
   for (const auto& [key, value] : body.items()) {
     if (!kFields.count(key) || (compare ? key == "algorithm" : key == "algorithms"))
       fail(ErrorCode::unknown_field, "unknown field \"" + key + "\"", "/" + key);
   }
   for (const char* required : {"from", "to", "depart"})
     if (!body.contains(required))
-      fail(ErrorCode::missing_field, std::string("\"") + required + "\" is required", std::string("/") + required);
+      fail(ErrorCode::missing_field, std::string("\"") + required + "\" is required",
+           std::string("/") + required);
   if (compare && !body.contains("algorithms"))
     fail(ErrorCode::missing_field, "\"algorithms\" is required", "/algorithms");
   for (const char* end : {"from", "to"}) {
@@ -37,11 +37,13 @@ void check_syntax(const json& body, bool compare) {
     const bool point =
         value.is_array() && value.size() == 2 && value[0].is_number() && value[1].is_number();
     if (!value.is_string() && !point)
-      fail(ErrorCode::wrong_type, std::string("\"") + end + "\" is an id or [lon, lat]", std::string("/") + end);
+      fail(ErrorCode::wrong_type, std::string("\"") + end + "\" is an id or [lon, lat]",
+           std::string("/") + end);
   }
   auto expect = [&body](const char* key, bool (json::*is)() const, const char* what) {
     if (body.contains(key) && !(body.at(key).*is)())
-      fail(ErrorCode::wrong_type, std::string("\"") + key + "\" must be " + what, std::string("/") + key);
+      fail(ErrorCode::wrong_type, std::string("\"") + key + "\" must be " + what,
+           std::string("/") + key);
   };
   expect("depart", &json::is_string, "an ISO 8601 string");
   expect("charging", &json::is_string, "\"static\" or \"dynamic\"");
@@ -54,7 +56,8 @@ void check_syntax(const json& body, bool compare) {
   if (body.contains("algorithms"))
     for (std::size_t i = 0; i < body.at("algorithms").size(); ++i)
       if (!body.at("algorithms")[i].is_string())
-        fail(ErrorCode::wrong_type, "an algorithm name is a string", "/algorithms/" + std::to_string(i));
+        fail(ErrorCode::wrong_type, "an algorithm name is a string",
+             "/algorithms/" + std::to_string(i));
 }
 
 std::optional<geo::LonLat> point_of(const json& value, const std::string& pointer) {
@@ -68,11 +71,12 @@ std::optional<geo::LonLat> point_of(const json& value, const std::string& pointe
 
 void check_algorithm(const std::string& name, bool dynamic, const std::string& pointer) {
   const AlgorithmInfo* algorithm = find_algorithm(name);
-  if (!algorithm)
-    fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + name + "\"", pointer);
+  if (!algorithm) fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + name + "\"", pointer);
   if (dynamic ? !algorithm->dynamic_charging : !algorithm->static_charging)
-    fail(ErrorCode::invalid_value, "algorithm \"" + name + "\" does not work with " +
-                         (dynamic ? "time-dependent" : "static") + " charging", pointer);
+    fail(ErrorCode::invalid_value,
+         "algorithm \"" + name + "\" does not work with " +
+             (dynamic ? "time-dependent" : "static") + " charging",
+         pointer);
 }
 
 // 0.05, 10, 0.01, 60: as people write them (six significant digits).
@@ -123,10 +127,11 @@ RouteBody read_route_body(const json& body, const geo::GeoMap& map, const RouteL
   for (std::string_view name : charging_model_names())
     known = known || name == request.charging_model;
   if (!known || (request.charging_model == "static") == dynamic)
-    fail(ErrorCode::invalid_value, "charging model \"" + request.charging_model + "\" does not go with \"" +
-                         charging +
-                         "\" charging (static: static; dynamic: kaplanis, "
-                         "solar-position)", "/charging_model");
+    fail(ErrorCode::invalid_value,
+         "charging model \"" + request.charging_model + "\" does not go with \"" + charging +
+             "\" charging (static: static; dynamic: kaplanis, "
+             "solar-position)",
+         "/charging_model");
   if (compare) {
     const json& names = body.at("algorithms");
     if (names.empty() || names.size() > 8)

@@ -21,7 +21,8 @@ TEST_CASE("every code has its own row of the error table", "[errors]") {
     CHECK(static_cast<std::size_t>(row.code) == i);
     CHECK(&error_info(row.code) == &row);
     // The title is the status phrase (type about:blank, RFC 9457 section 4.2.1).
-    CHECK(row.title == api::to_std(http::obsolete_reason(static_cast<http::status>(row.http_status))));
+    CHECK(row.title ==
+          api::to_std(http::obsolete_reason(static_cast<http::status>(row.http_status))));
     CHECK((row.exit_status == 1 || row.exit_status == 2 || row.exit_status == 3));
     CHECK((row.http_status >= 500) == (row.exit_status == 1));
   }
@@ -41,8 +42,9 @@ TEST_CASE("the API and the command line answer an error from its row", "[errors]
                                {"code", "NotFound"},
                                {"pointer", "/to"}});
   const auto line = io::write_error(error);
-  CHECK(line == nlohmann::json{
-                    {"code", "unknown_place"}, {"message", "no landing place \"P9\""}, {"pointer", "/to"}});
+  CHECK(line == nlohmann::json{{"code", "unknown_place"},
+                               {"message", "no landing place \"P9\""},
+                               {"pointer", "/to"}});
   // No pointer, no member.
   const auto whole = nlohmann::json::parse(
       api::problem_response(Error(ErrorCode::too_big, "too many places"), 11, false).body());

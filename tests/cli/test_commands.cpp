@@ -83,9 +83,9 @@ TEST_CASE("sunroute route writes the route file, and nothing when it fails") {
   CHECK(unknown_algorithm.status == 2);
   CHECK(nlohmann::json::parse(unknown_algorithm.err)["code"] == "unknown_algorithm");
   CHECK(nlohmann::json::parse(unknown_algorithm.err)["pointer"] == "--algorithm");
-  const Run coarse = run({"route", "--map", sample_city("phoenix.gpkg"), "--from", "S01", "--to",
-                          "P0250", "--depart", "2026-06-21T08:00:00", "--time-step", "61", "-o",
-                          missing});
+  const Run coarse =
+      run({"route", "--map", sample_city("phoenix.gpkg"), "--from", "S01", "--to", "P0250",
+           "--depart", "2026-06-21T08:00:00", "--time-step", "61", "-o", missing});
   CHECK(coarse.status == 2);
   CHECK(nlohmann::json::parse(coarse.err) ==
         nlohmann::json{{"code", "invalid_value"},

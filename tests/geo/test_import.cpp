@@ -284,8 +284,7 @@ TEST_CASE("bad features are refused with the file, layer, feature and field") {
 
 TEST_CASE("imports open local files only, with the listed drivers") {
   const TempDir dir;
-  CHECK(import_error({"/vsicurl/http://127.0.0.1:9/places.geojson"}).code() ==
-        ErrorCode::io_error);
+  CHECK(import_error({"/vsicurl/http://127.0.0.1:9/places.geojson"}).code() == ErrorCode::io_error);
   CHECK(import_error({"http://127.0.0.1:9/places.geojson"}).code() == ErrorCode::io_error);
   CHECK(import_error({dir.path("missing.geojson")}).code() == ErrorCode::io_error);
   // A GML file renamed .txt is not tried with any driver; one named .geojson is not GeoJSON.
