@@ -1,7 +1,6 @@
 #include "geo/missions.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -10,6 +9,7 @@
 #include "geo/clock.hpp"
 #include "geo/frame.hpp"
 #include "geo/geo_error.hpp"
+#include "geo/text.hpp"
 
 namespace sunroute::geo {
 namespace {
@@ -33,12 +33,10 @@ class Random {
 // Orders per day by kind of place: a rooftop serves a block of flats or offices, a garden one
 // house, a park corner passers-by.
 double kind_factor(const std::string& name) {
-  std::string lower;
-  for (char c : name)
-    lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (lower.starts_with("rooftop")) return 3.0;
-  if (lower.starts_with("garden")) return 1.5;
-  if (lower.starts_with("park")) return 0.5;
+  const std::string kind = lower(name);
+  if (kind.starts_with("rooftop")) return 3.0;
+  if (kind.starts_with("garden")) return 1.5;
+  if (kind.starts_with("park")) return 0.5;
   return 1.0;
 }
 

@@ -12,7 +12,11 @@ add_library(sunroute_io STATIC
   io/route_export.cpp
   io/solve.cpp
   io/map_json.cpp
+  io/fleet_support.cpp
   io/fleet_json.cpp
+  io/fleet_weather.cpp
+  io/fleet_results.cpp
+  io/fleet_snapshot.cpp
 )
 target_link_libraries(sunroute_io PUBLIC sunroute_core sunroute_geo nlohmann_json::nlohmann_json
                       PRIVATE sunroute_warnings)

@@ -10,7 +10,8 @@
 
 #include "geo/geo_error.hpp"
 #include "server/api/problem.hpp"
-#include "server/io/fleet_json.hpp"
+#include "server/io/fleet_results.hpp"
+#include "server/io/fleet_snapshot.hpp"
 
 namespace sunroute::api {
 namespace {

@@ -13,6 +13,7 @@
 #include "geo/missions.hpp"
 #include "server/api/problem.hpp"
 #include "server/io/fleet_json.hpp"
+#include "server/io/fleet_results.hpp"
 #include "server/io/route_export.hpp"
 
 namespace sunroute::api {
@@ -36,8 +37,10 @@ void check_syntax(const json& body) {
     if (!kFields.count(key))
       fail(ErrorCode::unknown_field, "unknown field \"" + key + "\"", "/" + key);
   if (body.contains("missions") == body.contains("generate"))
-    fail(ErrorCode::missing_field, "give the day's missions in \"missions\" or ask for them with \"generate\" (one of the "
-        "two)", "/missions");
+    fail(ErrorCode::missing_field,
+         "give the day's missions in \"missions\" or ask for them with \"generate\" (one of the "
+         "two)",
+         "/missions");
   auto expect = [&body](const json& object, const std::string& at, const char* key,
                         bool (json::*is)() const, const char* what) {
     (void)body;
@@ -78,7 +81,9 @@ std::int64_t whole(const json& body, const char* key, std::int64_t fallback, std
                    std::int64_t hi, const std::string& at = "") {
   const std::int64_t value = body.value(key, fallback);
   if (value < lo || value > hi)
-    fail(ErrorCode::invalid_value, std::string("\"") + key + "\" is " + std::to_string(lo) + ".." + std::to_string(hi), at + "/" + key);
+    fail(ErrorCode::invalid_value,
+         std::string("\"") + key + "\" is " + std::to_string(lo) + ".." + std::to_string(hi),
+         at + "/" + key);
   return value;
 }
 
@@ -106,18 +111,24 @@ ordered_json read_settings(const json& body, dispatch::RoutingSettings& s,
   for (std::string_view model : charging_model_names())
     known = known || model == s.charging_model;
   if (!known || (s.charging_model == "static") == dynamic)
-    fail(ErrorCode::invalid_value, "charging model \"" + s.charging_model + "\" does not go with " + charging + " charging", "/charging_model");
+    fail(ErrorCode::invalid_value,
+         "charging model \"" + s.charging_model + "\" does not go with " + charging + " charging",
+         "/charging_model");
   s.algorithm = body.value("algorithm", "exact");
   const AlgorithmInfo* algorithm = find_algorithm(s.algorithm);
   if (!algorithm)
     fail(ErrorCode::unknown_algorithm, "unknown algorithm \"" + s.algorithm + "\"", "/algorithm");
   if (dynamic ? !algorithm->dynamic_charging : !algorithm->static_charging)
-    fail(ErrorCode::invalid_value, "algorithm \"" + s.algorithm + "\" does not work with " + charging + " charging", "/algorithm");
+    fail(ErrorCode::invalid_value,
+         "algorithm \"" + s.algorithm + "\" does not work with " + charging + " charging",
+         "/algorithm");
   s.emergency_algorithm = body.value("emergency_algorithm", dynamic ? "heuristic" : "exact");
   if (s.emergency_algorithm != "heuristic" && s.emergency_algorithm != "exact")
-    fail(ErrorCode::invalid_value, "\"emergency_algorithm\" is heuristic or exact", "/emergency_algorithm");
+    fail(ErrorCode::invalid_value, "\"emergency_algorithm\" is heuristic or exact",
+         "/emergency_algorithm");
   if (!dynamic && s.emergency_algorithm == "heuristic")
-    fail(ErrorCode::invalid_value, "the heuristic works with dynamic charging only", "/emergency_algorithm");
+    fail(ErrorCode::invalid_value, "the heuristic works with dynamic charging only",
+         "/emergency_algorithm");
   s.emergency_nop_max = static_cast<std::uint32_t>(whole(body, "emergency_nop_max", 5, 1, 1000));
   const std::string ahead = body.value("lookahead", "day");
   if (ahead == "day")
@@ -162,8 +173,10 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
     const json& list = body["missions"];
     if (list.empty()) fail(ErrorCode::invalid_value, "no missions", "/missions");
     if (list.size() > config.max_simulation_missions)
-      fail(ErrorCode::too_big, std::to_string(list.size()) + " missions; this server simulates at most " +
-               std::to_string(config.max_simulation_missions), "/missions");
+      fail(ErrorCode::too_big,
+           std::to_string(list.size()) + " missions; this server simulates at most " +
+               std::to_string(config.max_simulation_missions),
+           "/missions");
     for (std::size_t i = 0; i < list.size(); ++i) {
       geo::MissionSpec spec =
           io::read_mission(list[i], {"", "/missions/" + std::to_string(i)}, zone);
@@ -174,8 +187,10 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
     const json& generate = body["generate"];
     const std::int64_t count = generate["count"].get<std::int64_t>();
     if (count > static_cast<std::int64_t>(config.max_simulation_missions))
-      fail(ErrorCode::too_big, std::to_string(count) + " missions; this server simulates at most " +
-               std::to_string(config.max_simulation_missions), "/generate/count");
+      fail(ErrorCode::too_big,
+           std::to_string(count) + " missions; this server simulates at most " +
+               std::to_string(config.max_simulation_missions),
+           "/generate/count");
     geo::MissionGenerator spec;
     spec.count = static_cast<std::uint32_t>(whole(generate, "count", 1, 1, 1'000'000, "/generate"));
     spec.seed = generate.value("seed", std::uint64_t{1});
@@ -193,7 +208,8 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
   std::set<std::string> ids;
   for (std::size_t i = 0; i < specs.size(); ++i)
     if (!ids.insert(specs[i].id).second)
-      fail(ErrorCode::duplicate_id, "mission id \"" + specs[i].id + "\" twice", "/missions/" + std::to_string(i) + "/id");
+      fail(ErrorCode::duplicate_id, "mission id \"" + specs[i].id + "\" twice",
+           "/missions/" + std::to_string(i) + "/id");
 
   geo::UtcSeconds day = std::numeric_limits<double>::infinity();
   for (const geo::MissionSpec& spec : specs)
@@ -230,7 +246,9 @@ PreparedSimulation prepare_simulation(const json& body, const geo::RoutingMap& r
       } catch (const geo::GeoError& error) {
         const std::string message = error.what();
         const auto colon = message.find(": ");
-        fail(ErrorCode::invalid_value, colon == std::string::npos ? message : message.substr(colon + 2), (area.where == "the report" ? "/weather" : area.where) + "/" + error.where().field);
+        fail(ErrorCode::invalid_value,
+             colon == std::string::npos ? message : message.substr(colon + 2),
+             (area.where == "the report" ? "/weather" : area.where) + "/" + error.where().field);
       }
     }
   }
@@ -265,7 +283,8 @@ std::int64_t SimulationRunner::submit(std::int64_t map_id, const json& body) {
   {
     std::lock_guard lock(mutex_);
     if (queue_.size() >= config_.max_queued_simulations)
-      fail(ErrorCode::unavailable, std::to_string(queue_.size()) + " simulations are waiting already; try again later");
+      fail(ErrorCode::unavailable,
+           std::to_string(queue_.size()) + " simulations are waiting already; try again later");
   }
   const std::int64_t id = database_.insert_simulation(map_id, body.dump());
   {

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "geo/text.hpp"
+
 namespace sunroute::api {
 namespace {
 
@@ -184,9 +186,7 @@ std::string_view StaticFiles::content_type(const fs::path& file) {
       {".txt", "text/plain; charset=utf-8"},
       {".md", "text/markdown; charset=utf-8"},
   }};
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = geo::lower(file.extension().string());
   for (const auto& [ending, type] : types)
     if (extension == ending) return type;
   return "application/octet-stream";

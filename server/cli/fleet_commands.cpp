@@ -15,6 +15,7 @@
 #include "server/cli/fleet_settings.hpp"
 #include "server/cli/options.hpp"
 #include "server/io/fleet_json.hpp"
+#include "server/io/fleet_results.hpp"
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
 
@@ -237,7 +238,8 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out, st
       std::error_code error;
       std::filesystem::create_directories(dir, error);
       if (error)
-        fail(ErrorCode::io_error, "cannot create \"" + dir.string() + "\": " + error.message(), "--out");
+        fail(ErrorCode::io_error, "cannot create \"" + dir.string() + "\": " + error.message(),
+             "--out");
       ordered_json rows = ordered_json::array();
       for (const dispatch::MissionResult& row : result.missions)
         rows.push_back(io::mission_row_json(map, row, uav_ids));

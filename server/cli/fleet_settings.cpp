@@ -3,7 +3,7 @@
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
 #include "core/error.hpp"
-#include "server/io/fleet_json.hpp"
+#include "server/io/fleet_results.hpp"
 
 namespace sunroute::cli {
 namespace {

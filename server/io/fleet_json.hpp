@@ -1,17 +1,16 @@
 #pragma once
-// Fleet dispatch in files and JSON (docs/FLEET.md): mission files (CSV, JSON Lines), weather
-// reports (GeoJSON), the per-mission rows and totals of a day, and the fleet's own snapshot that
-// the server persists. Reading checks syntax (fields, types) before meaning (times, ranges), and
-// every error names where it is: "missions.csv, line 4, field release" in a file, a JSON pointer
-// ("/missions/3/release") in a request body.
+// Fleet dispatch's inputs in files and JSON (docs/FLEET.md): mission files (CSV, JSON Lines) and
+// mission objects in request bodies, weather reports (GeoJSON). Reading checks syntax (fields,
+// types) before meaning (times, ranges), and every error names where it is: "missions.csv,
+// line 4, field release" in a file, a JSON pointer ("/missions/3/release") in a request body.
+// The results of a day are fleet_results.hpp's; the state the server persists fleet_snapshot.hpp's.
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "core/dispatch/fleet.hpp"
-#include "geo/fleet.hpp"
 #include "core/error.hpp"
+#include "geo/fleet.hpp"
 
 namespace sunroute::io {
 
@@ -62,35 +61,5 @@ std::vector<geo::WeatherArea> read_weather(const nlohmann::json& document, const
 std::vector<geo::WeatherArea> read_weather_file(const std::string& path,
                                                 const std::string& time_zone);
 nlohmann::ordered_json weather_json(const geo::WeatherArea& area);  // a GeoJSON Feature
-
-// ---- Results --------------------------------------------------------------------------------
-// One mission's row: its times in UTC, durations in minutes, the reroutes and the stops of the
-// outbound and return flights (place, position, arrive, depart, charge, wait, battery; arrive_min
-// and depart_min on the fleet's clock, exact). `uav_ids[u]` names UAV u.
-nlohmann::ordered_json mission_row_json(const geo::FleetGeoMap& map,
-                                        const dispatch::MissionResult& row,
-                                        const std::vector<std::string>& uav_ids);
-// Every row as CSV, one line per mission (docs/FLEET.md lists the columns).
-std::string mission_rows_csv(const geo::FleetGeoMap& map,
-                             const std::vector<dispatch::MissionResult>& rows,
-                             const std::vector<std::string>& uav_ids);
-// The totals of a day: Equation 7's total mission time, mean and 95th percentile delivery time,
-// missions delayed, the most UAVs at once per place (places that held any), UAV utilisation.
-nlohmann::ordered_json totals_json(const geo::FleetGeoMap& map, const dispatch::Totals& totals);
-// What a simulation's settings were, for its totals (`sunroute simulate` and the server's).
-nlohmann::ordered_json settings_summary_json(const dispatch::RoutingSettings& settings,
-                                             dispatch::Lookahead lookahead);
-
-// ---- The fleet's own state (what the server persists to replay it) -------------------------
-nlohmann::ordered_json settings_json(const dispatch::RoutingSettings& settings);
-dispatch::RoutingSettings read_settings_json(const nlohmann::json& json);
-nlohmann::ordered_json fleet_map_json(const geo::FleetGeoMap& map);
-geo::FleetGeoMap read_fleet_map_json(const nlohmann::json& json);
-nlohmann::ordered_json core_mission_json(const dispatch::Mission& mission);
-dispatch::Mission read_core_mission_json(const nlohmann::json& json);
-nlohmann::ordered_json core_weather_json(const dispatch::WeatherReport& report);
-dispatch::WeatherReport read_core_weather_json(const nlohmann::json& json);
-nlohmann::ordered_json core_closure_json(const dispatch::ClosureReport& report);
-dispatch::ClosureReport read_core_closure_json(const nlohmann::json& json);
 
 }  // namespace sunroute::io
