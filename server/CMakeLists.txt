@@ -31,7 +31,9 @@ add_library(sunroute_api STATIC
   api/openapi.cpp
   api/static_files.cpp
   api/json_body.cpp
+  api/fleet_changes.cpp
   api/fleet_service.cpp
+  api/fleet_writes.cpp
   api/simulations.cpp
   api/fleet_api.cpp
 )

@@ -102,9 +102,21 @@ class FleetService {
 
  private:
   struct Fleet;
+  struct Access;  // how a write meets the map's fleet: may it create one, how many missions it adds
+  struct Draft;   // the fleet as a write sees it while it checks its request (a new one's, maybe)
   std::shared_ptr<Fleet> fleet_of(std::int64_t map_id);
   void load(Fleet& fleet);
   void replay(Fleet& fleet) const;
+  // What every write does first: the map's fleet under the fleet's lock, loaded from the store
+  // (and replayed) if it is not in memory, the bound on its missions checked, and its draft made,
+  // a new fleet's if the map has none and `access` may create one (422 when the map cannot have
+  // a fleet; 409 when the write may not create one). `write` then checks the request against the
+  // draft, adopts it, runs the dispatcher and commits; nothing is changed unless it returns.
+  FleetOutcome with_fleet(std::int64_t map_id, const Access& access,
+                          const std::function<FleetOutcome(Fleet&, Draft&)>& write);
+  // The request is checked: the draft becomes the fleet (a new one gets its dispatcher), which runs
+  // ahead of the store until the commit, and is replayed from the store if anything fails before.
+  void adopt(Fleet& fleet, Draft& draft) const;
   // Runs `work` (dispatcher calls) under the write time limit; past it, answers 413
   // "<doing> took longer than N s; nothing was changed<advice>".
   void within_time_limit(Fleet& fleet, const std::string& doing, const std::string& advice,
@@ -113,8 +125,13 @@ class FleetService {
   // (the server's); 422 when the map cannot have a fleet.
   std::pair<geo::FleetGeoMap, dispatch::RoutingSettings> new_fleet(const geo::RoutingMap& routing,
                                                                    double day_utc_s) const;
-  // A write of the fleet's changes; a new fleet's also records its map version and UAVs.
-  db::FleetWrite write_for(const Fleet& fleet, bool creating) const;
+  // The store's write of the call `kind` the fleet's dispatcher made at `at_min` (`payload_json`
+  // for its input log): the rows it changed, the missions it added from `fresh`; a new fleet's
+  // also records its snapshot, map version and UAVs.
+  db::FleetWrite write_for(const Fleet& fleet, const Draft& draft, const std::string& kind,
+                           Minutes at_min, const std::string& payload_json,
+                           const std::vector<db::MissionRecord>& fresh) const;
+  // Stores the write; the fleet's clock is then the call's.
   FleetOutcome commit(Fleet& fleet, const db::FleetWrite& write);
 
   db::Database& database_;
