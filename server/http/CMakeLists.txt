@@ -5,6 +5,8 @@ find_package(Threads REQUIRED)
 
 add_library(sunroute_http STATIC
   server.cpp
+  session.cpp
+  framing.cpp
   metrics.cpp
 )
 target_include_directories(sunroute_http PUBLIC ${PROJECT_SOURCE_DIR})
