@@ -9,6 +9,8 @@ add_library(sunroute_geo STATIC
   geo_error.cpp
   gdal_support.cpp
   clock.cpp
+  field_mapping.cpp
+  layer_reader.cpp
   import.cpp
   frame.cpp
   map_instance.cpp
