@@ -20,13 +20,6 @@
 namespace sunroute::db {
 namespace {
 
-// GeoMap's "" (not partitioned) is SQL NULL, so that the foreign key to stores applies only to a
-// real store id.
-std::optional<std::string_view> null_if_empty(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  return text;
-}
-
 // The columns of MapInfo, in its order; the counts use the (map_id, ...) primary keys.
 constexpr const char* kSelectMapInfo =
     "SELECT id, name, time_zone, created_utc_s, version, summary_json,"

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -21,6 +22,13 @@
 #include "server/db/sqlite.hpp"
 
 namespace sunroute::db {
+
+// "" is SQL NULL: GeoMap's "" (not partitioned) and a mission's "" (no store yet), so that the
+// foreign keys to stores apply only to a real store id; also the optional texts (a plan, an error).
+inline std::optional<std::string_view> null_if_empty(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  return text;
+}
 
 inline std::int64_t now_utc_s() {
   using namespace std::chrono;
@@ -32,8 +40,8 @@ inline std::string checked_path(const std::string& path) {
   // database, and a file: URI can turn off locking or journaling.
   if (path.empty() || path == ":memory:" || path.starts_with("file:"))
     throw DbError(ErrorCode::invalid_value,
-                     "database path \"" + path +
-                         "\": give a file name (not empty, \":memory:\" or a file: URI)");
+                  "database path \"" + path +
+                      "\": give a file name (not empty, \":memory:\" or a file: URI)");
   return path;
 }
 

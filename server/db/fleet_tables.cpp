@@ -9,11 +9,6 @@
 namespace sunroute::db {
 namespace {
 
-std::optional<std::string_view> null_if_empty(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  return text;
-}
-
 std::optional<double> real_or_null(const Statement& row, int column) {
   if (row.is_null(column)) return std::nullopt;
   return row.real(column);
@@ -105,8 +100,8 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
       count.bind(1, map).step();
       if (count.int64(0) != write.expected_inputs)
         throw DbError(ErrorCode::conflict,
-                         "the fleet of map " + std::to_string(map) +
-                             " changed meanwhile (another writer on this database?)");
+                      "the fleet of map " + std::to_string(map) +
+                          " changed meanwhile (another writer on this database?)");
     }
     c.prepare(
          "INSERT INTO fleet_inputs (map_id, seq, kind, now_min, payload_json, received_utc_s)"
@@ -131,9 +126,8 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
                       m.delivery_utc_s, m.return_utc_s, m.plan_json, now, m.mission_index)
             .run();
         if (c.changes() == 0)
-          throw DbError(
-              ErrorCode::not_found,
-              "no mission " + std::to_string(id) + " at that index in map " + std::to_string(map));
+          throw DbError(ErrorCode::not_found, "no mission " + std::to_string(id) +
+                                                  " at that index in map " + std::to_string(map));
       } else {
         if (m.client_ref.empty())
           throw DbError(ErrorCode::invalid_value, "a mission needs a client_ref");
@@ -161,7 +155,7 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
           c.prepare("SELECT id FROM missions WHERE map_id = ?1 AND mission_index = ?2");
       if (!find.bind_all(map, index).step())
         throw DbError(ErrorCode::invalid_value,
-                         "no mission with index " + std::to_string(index) + " in the fleet");
+                      "no mission with index " + std::to_string(index) + " in the fleet");
       return id_of_index[index] = find.int64(0);
     };
     {
