@@ -13,7 +13,11 @@ add_library(sunroute_io STATIC
   io/route_request.cpp
   io/solve.cpp
   io/map_json.cpp
+  io/fleet_support.cpp
   io/fleet_json.cpp
+  io/fleet_weather.cpp
+  io/fleet_results.cpp
+  io/fleet_snapshot.cpp
 )
 target_link_libraries(sunroute_io PUBLIC sunroute_core sunroute_geo nlohmann_json::nlohmann_json
                       PRIVATE sunroute_warnings)
@@ -27,7 +31,9 @@ add_library(sunroute_api STATIC
   api/openapi.cpp
   api/static_files.cpp
   api/json_body.cpp
+  api/fleet_changes.cpp
   api/fleet_service.cpp
+  api/fleet_writes.cpp
   api/simulations.cpp
   api/fleet_api.cpp
 )

@@ -13,6 +13,7 @@
 #include "geo/missions.hpp"
 #include "server/api/problem.hpp"
 #include "server/io/fleet_json.hpp"
+#include "server/io/fleet_results.hpp"
 #include "server/io/route_export.hpp"
 
 namespace sunroute::api {

@@ -15,6 +15,7 @@
 #include "server/cli/fleet_settings.hpp"
 #include "server/cli/options.hpp"
 #include "server/io/fleet_json.hpp"
+#include "server/io/fleet_results.hpp"
 #include "server/io/map_json.hpp"
 #include "server/io/route_export.hpp"
 

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -21,6 +22,13 @@
 #include "server/db/sqlite.hpp"
 
 namespace sunroute::db {
+
+// "" is SQL NULL: GeoMap's "" (not partitioned) and a mission's "" (no store yet), so that the
+// foreign keys to stores apply only to a real store id; also the optional texts (a plan, an error).
+inline std::optional<std::string_view> null_if_empty(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  return text;
+}
 
 inline std::int64_t now_utc_s() {
   using namespace std::chrono;

@@ -9,11 +9,6 @@
 namespace sunroute::db {
 namespace {
 
-std::optional<std::string_view> null_if_empty(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  return text;
-}
-
 std::optional<double> real_or_null(const Statement& row, int column) {
   if (row.is_null(column)) return std::nullopt;
   return row.real(column);
