@@ -119,4 +119,17 @@ Minutes brute_force_two_stops(const Instance& instance);
 // landing at exact time l waits, charging, until the next grid time. +inf if none.
 Minutes brute_force_grid(const Instance& instance, Minutes step, Minutes horizon_min);
 
+// Place ids, for paths written out in tests.
+using Ids = std::vector<std::string>;
+
+// An axis-aligned rectangle as a no-fly ring, (x_km, y_km) corners counter-clockwise.
+inline std::vector<std::pair<Km, Km>> box(Km x0, Km y0, Km x1, Km y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+// S(0,0) -- A(1.2,0) -- D(2.4,0): S-D is out of range, so the UAV must charge at A.
+inline Instance two_legs(Efficiency rho_s = 1.0) {
+  return ascii_map({"S.....A.....D"}, 0.2, {{'S', rho_s}, {'A', 1.0}, {'D', 1.0}}, 'S', 'D');
+}
+
 }  // namespace sunroute::test

@@ -16,8 +16,6 @@
 namespace sunroute::test {
 namespace {
 
-using Ids = std::vector<std::string>;
-
 // The showcase map, 0.08 km cells, monotone (west to east):
 //
 //                  M             rho: S 0.1, P 0.1, M 0.5, Q 1, D 0.1

@@ -27,8 +27,6 @@
 namespace sunroute::test {
 namespace {
 
-using Ids = std::vector<std::string>;
-
 constexpr double kPi = std::numbers::pi;
 
 Instance dynamic(Instance instance, Minutes start = 0) {

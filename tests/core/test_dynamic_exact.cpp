@@ -17,8 +17,6 @@
 namespace sunroute::test {
 namespace {
 
-using Ids = std::vector<std::string>;
-
 Instance one_place(Efficiency rho) {
   Instance instance;
   instance.places = {{"A", 0, 0, rho}, {"B", 1, 0, rho}};

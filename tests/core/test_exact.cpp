@@ -23,8 +23,6 @@
 namespace sunroute::test {
 namespace {
 
-using Ids = std::vector<std::string>;
-
 bool same_total(double a, double b) {
   return std::abs(a - b) <= 1e-6 * std::max(1.0, b);
 }
