@@ -82,11 +82,29 @@ struct Server::Impl {
     });
     std::vector<std::thread> threads;
     for (std::size_t i = 1; i < shared.config.io_threads; ++i) {
-      threads.emplace_back([this] { shared.ioc.run(); });
+      threads.emplace_back([this] { run_io(); });
     }
-    shared.ioc.run();
+    run_io();
     for (std::thread& thread : threads)
       thread.join();
+  }
+
+  // One thread's share of the I/O loop, until the loop stops. An exception out of a handler
+  // (Beast's parser throws std::length_error for a chunked trailer field over 64 KiB, before
+  // any handler of ours sees the request) ends only the operation it came from: that session
+  // is destroyed with it, which closes its connection, and the loop goes on. No error in one
+  // connection ends the process.
+  void run_io() {
+    for (;;) {
+      try {
+        shared.ioc.run();
+        return;
+      } catch (const std::exception& error) {
+        shared.log(std::string("a connection failed and was closed: ") + error.what());
+      } catch (...) {
+        shared.log("a connection failed and was closed");
+      }
+    }
   }
 
   void stop() {

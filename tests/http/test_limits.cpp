@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <utility>
@@ -121,6 +122,32 @@ TEST_CASE("malformed requests and ambiguous framing are answered 400 and closed"
   Client after(server.port());
   after.send(request_text("GET", "/still-here"));
   CHECK(after.read_response().body() == "GET /still-here ");
+}
+
+TEST_CASE("a request that makes Beast throw closes its connection only, never the server") {
+  std::vector<std::string> logged;
+  std::mutex logged_mutex;
+  Hooks hooks;
+  hooks.error_log = [&](std::string_view message) {
+    const std::lock_guard lock(logged_mutex);
+    logged.emplace_back(message);
+  };
+  RunningServer server(test_config(), echo, hooks);
+  // A chunked body whose trailer field is over 64 KiB: Beast's fields throw std::length_error
+  // ("field value too large") from inside its read operation, before any answer.
+  Client hostile(server.port());
+  hostile.send("POST /echo HTTP/1.1\r\nHost: a\r\nTransfer-Encoding: chunked\r\n\r\n0\r\nX: " +
+               std::string(65600, 'a') + "\r\n\r\n");
+  CHECK(hostile.wait_for_close().closed);
+  // The server still serves, on a new connection and on one opened before.
+  Client next(server.port());
+  next.send(request_text("GET", "/after"));
+  const Response after = next.read_response();
+  CHECK(after.result_int() == 200);
+  CHECK(after.body() == "GET /after ");
+  const std::lock_guard lock(logged_mutex);
+  REQUIRE(logged.size() == 1);
+  CHECK_THAT(logged[0], Catch::Contains("field value too large"));
 }
 
 TEST_CASE("a client slower than the request deadline is cut off") {
