@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <memory>
 
+#include <cpl_string.h>
+
 #include "geo/field_names.hpp"
 #include "geo/text.hpp"
 
@@ -56,6 +58,11 @@ std::optional<std::string> LayerReader::text(const OGRFeature& feature,
   if (index < 0 || !feature.IsFieldSetAndNotNull(index)) return std::nullopt;
   std::string value = feature.GetFieldAsString(index);
   if (value.empty()) return std::nullopt;
+  // Ids and names go into JSON answers and the database: text that is not UTF-8 (a file saved
+  // in Latin-1, say) is refused here, where its feature and field can still be named.
+  if (!CPLIsUTF8(value.c_str(), -1))
+    throw GeoError(ErrorCode::invalid_data, at(feature, key),
+                   "is not UTF-8 text (save the file as UTF-8)");
   return value;
 }
 

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "server/io/json_text.hpp"
+
 namespace sunroute::api {
 
 Response problem_response(const Error& error, unsigned version, bool keep_alive) {
@@ -17,9 +19,8 @@ Response problem_response(const Error& error, unsigned version, bool keep_alive)
   Response response{static_cast<http::status>(row.http_status), version};
   response.set(http::field::content_type, "application/problem+json");
   response.keep_alive(keep_alive);
-  // The detail may quote the request's own bytes (a path, a field): invalid UTF-8 there is
-  // replaced rather than thrown about, so a bad request never becomes a 500.
-  response.body() = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  // The detail may quote the request's own bytes (a path, a field): see json_text.
+  response.body() = io::json_text(body) + "\n";
   response.prepare_payload();
   return response;
 }

@@ -10,6 +10,7 @@
 #include "geo/geo_error.hpp"
 #include "geo/import.hpp"
 #include "server/io/instance_json.hpp"
+#include "server/io/json_text.hpp"
 #include "server/io/route_export.hpp"
 
 namespace sunroute::cli {
@@ -40,7 +41,7 @@ int guarded(std::ostream& err, Body body) {
   try {
     return body();
   } catch (const Error& error) {
-    err << io::write_error(error).dump() << "\n";
+    err << io::json_text(io::write_error(error)) << "\n";
     return error.info().exit_status;
   }
 }

@@ -7,6 +7,7 @@
 #include "server/cli/commands.hpp"
 #include "server/cli/options.hpp"
 #include "server/io/instance_json.hpp"
+#include "server/io/json_text.hpp"
 #include "server/io/solve.hpp"
 
 namespace sunroute::cli {
@@ -84,7 +85,7 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
     const int pretty = values.count("pretty") ? 2 : indent;
 
     if (!values.count("batch")) {
-      out << solve_text(read_all(input), overrides).dump(pretty) << "\n";
+      out << io::json_text(solve_text(read_all(input), overrides), pretty) << "\n";
       return 0;
     }
     // Batch: a bad line answers with an error object on its own line, and the run goes on.
@@ -93,19 +94,17 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
     for (std::string line; std::getline(input, line);) {
       ++number;
       try {
-        out << solve_text(line, overrides).dump() << "\n";
+        out << io::json_text(solve_text(line, overrides)) << "\n";
       } catch (const Error& error) {
         status = 2;
-        out << nlohmann::ordered_json{{"status", "error"},
-                                      {"line", number},
-                                      {"error", io::write_error(error)}}
-                   .dump()
+        out << io::json_text(nlohmann::ordered_json{
+                   {"status", "error"}, {"line", number}, {"error", io::write_error(error)}})
             << "\n";
       }
     }
     return status;
   } catch (const Error& error) {
-    err << io::write_error(error).dump() << "\n";
+    err << io::json_text(io::write_error(error)) << "\n";
     return error.info().exit_status;
   }
 }

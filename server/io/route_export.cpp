@@ -1,4 +1,5 @@
 #include "server/io/route_export.hpp"
+#include "server/io/json_text.hpp"
 
 #include <algorithm>
 #include <array>
@@ -65,12 +66,8 @@ RouteDocument route_document(const geo::PlannedRoute& route, const geo::RouteReq
                              const geo::GeoMap& map) {
   RouteDocument document;
   document.totals = route_totals_json(route, request);
-  const std::string members =
-      "\"request\":" +
-      route_request_json(request, map)
-          .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-      ",\"totals\":" +
-      document.totals.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  const std::string members = "\"request\":" + json_text(route_request_json(request, map)) +
+                              ",\"totals\":" + json_text(document.totals);
   document.geojson =
       geo::write_geojson(geo::merge_layers(geo::route_layers(route), "route"), members);
   return document;

@@ -207,6 +207,15 @@ TEST_CASE("bad features are refused with the file, layer, feature and field") {
     CHECK(error.code() == ErrorCode::duplicate_id);
     CHECK_THAT(error.what(), Catch::Contains("\"X\""));
   }
+  SECTION("text that is not UTF-8 is refused with its feature and field") {
+    const auto latin1 = dir.file("latin1.geojson",
+                                 point_collection({{"\"id\":\"P\xff" "1\",\"rho\":0.5", a}}));
+    const GeoError error = import_error({latin1});
+    CHECK(error.code() == ErrorCode::invalid_data);
+    CHECK(error.where().field == "id");
+    CHECK(error.where().feature == 0);
+    CHECK_THAT(error.what(), Catch::Contains("is not UTF-8 text"));
+  }
   SECTION("NaN and out-of-range coordinates") {
     const auto nan = dir.file("nan.csv", "id,lon,lat,rho\nA,nan,33.4,0.5\n");
     const GeoError error = import_error({nan});
