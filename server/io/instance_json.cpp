@@ -361,9 +361,84 @@ SolveRequest check_meaning(Syntax syntax) {
 
 }  // namespace
 
+namespace {
+
+// A JSON pointer token (RFC 6901): '~' and '/' escaped.
+std::string pointer_token(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
+  }
+  return out;
+}
+
+// Where the parser is, for the pointer of a duplicate key: one frame per open object or array.
+class KeyChecker {
+ public:
+  bool operator()(int, json::parse_event_t event, json& parsed) {
+    using Event = json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        frames_.push_back({event == Event::array_start, 0, child_token(), "", {}});
+        break;
+      case Event::key: {
+        Frame& frame = frames_.back();
+        frame.key = parsed.get<std::string>();
+        // RFC 8259 leaves duplicate names to the reader; taking the last silently would plan
+        // from another place than the one a client thinks it sent.
+        if (!frame.keys.insert(frame.key).second)
+          fail(ErrorCode::invalid_json, "duplicate key \"" + frame.key + "\"",
+               path() + "/" + pointer_token(frame.key));
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        next_element();
+        break;
+      case Event::value:
+        next_element();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index;  // of the next element, in an array
+    std::string token;  // how the parent reaches this one
+    std::string key;    // the last key, in an object
+    std::set<std::string> keys;
+  };
+  std::string child_token() const {
+    if (frames_.empty()) return "";
+    const Frame& parent = frames_.back();
+    return parent.array ? std::to_string(parent.index) : pointer_token(parent.key);
+  }
+  void next_element() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string out;
+    for (std::size_t i = 1; i < frames_.size(); ++i)
+      out += "/" + frames_[i].token;
+    return out;
+  }
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
 json parse_json(std::string_view text) {
   try {
-    return json::parse(text);
+    return json::parse(text, KeyChecker{});
   } catch (const json::exception& error) {
     // nlohmann's messages carry the byte offset ("at line 1, column 7").
     std::string message = error.what();

@@ -114,6 +114,20 @@ TEST_CASE("text that is not JSON is rejected as invalid_json", "[json][errors]")
   CHECK(error_of_text(overflow) == Failure{"invalid_json", ""});
 }
 
+TEST_CASE("a duplicate key is refused with its pointer, at any depth", "[json][errors]") {
+  // The last one silently winning would plan from another place than the client meant.
+  CHECK(error_of_text(R"({"source": "S", "target": "D", "source": "L1"})") ==
+        Failure{"invalid_json", "/source"});
+  std::string nested = valid_instance().dump();
+  nested.replace(nested.find("\"rho\":0.5"), 9, "\"rho\":0.5,\"rho\":0.9");
+  CHECK(error_of_text(nested) == Failure{"invalid_json", "/nodes/2/rho"});
+  CHECK(error_of_text(R"({"a/b~": {"x": [1, {"k": 1, "k": 2}]}})") ==
+        Failure{"invalid_json", "/a~1b~0/x/1/k"});
+  // The same key in sibling objects is no duplicate, and valid input still reads.
+  CHECK(error_of_text(R"([{"k": 1}, {"k": 2}])").first != "invalid_json");
+  CHECK(error_of_text(valid_instance().dump()) == Failure{"no error", ""});
+}
+
 TEST_CASE("each bad field gives its code and pointer", "[json][errors]") {
   json document = valid_instance();
   SECTION("missing fields") {
