@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <regex>
 #include <sstream>
 
 // date.h's parse() leaves a local uninitialised on paths GCC 12 cannot rule out, and the
@@ -44,6 +45,17 @@ bool parse_exactly(const std::string& text, const char* format, Time& time,
   return !in.fail() && in.peek() == std::char_traits<char>::eof();
 }
 
+// The offset at the end of `text` is an RFC 3339 one: hours 00 to 23, minutes 00 to 59.
+// date::parse takes "+99:99" or "-24:00" as so many minutes.
+bool offset_in_range(const std::string& text) {
+  static const std::regex kOffset(R"(([+-])(\d{1,2})(?::?(\d{2}))?$)");
+  std::smatch match;
+  if (!std::regex_search(text, match, kOffset)) return false;
+  const int hours = std::stoi(match[2].str());
+  const int minutes = match[3].matched ? std::stoi(match[3].str()) : 0;
+  return hours <= 23 && minutes <= 59;
+}
+
 }  // namespace
 
 void check_time_zone(const std::string& time_zone) {
@@ -62,10 +74,11 @@ UtcSeconds parse_iso8601(std::string_view text_view, const std::string& time_zon
   if (!text.empty() && (text.back() == 'Z' || text.back() == 'z')) {
     const std::string body = text.substr(0, text.size() - 1);
     if (parse_exactly(body, "%FT%T", utc) || parse_exactly(body, "%FT%R", utc)) return seconds(utc);
-  } else if (parse_exactly(text, "%FT%T%Ez", utc, &offset) ||
-             parse_exactly(text, "%FT%R%Ez", utc, &offset) ||
-             parse_exactly(text, "%FT%T%z", utc, &offset) ||
-             parse_exactly(text, "%FT%R%z", utc, &offset)) {
+  } else if ((parse_exactly(text, "%FT%T%Ez", utc, &offset) ||
+              parse_exactly(text, "%FT%R%Ez", utc, &offset) ||
+              parse_exactly(text, "%FT%T%z", utc, &offset) ||
+              parse_exactly(text, "%FT%R%z", utc, &offset)) &&
+             offset_in_range(text)) {
     return seconds(utc);  // date::parse already subtracted the offset
   } else {
     date::local_time<Millis> local;

@@ -71,6 +71,14 @@ TEST_CASE("ISO 8601 times convert to UTC with their offset or the map's zone") {
   CHECK(geo::format_iso8601_utc(utc) == "2026-06-21T16:30:00Z");
   CHECK_THROWS_AS(geo::parse_iso8601("21/06/2026 09:30", "UTC"), geo::GeoError);
   CHECK_THROWS_AS(geo::parse_iso8601("2026-06-21T25:00:00Z", "UTC"), geo::GeoError);
+  // Offsets are RFC 3339's: hours to 23, minutes to 59 (date::parse alone takes any digits).
+  for (const char* bad : {"2026-06-21T09:30:00+99:99", "2026-06-21T09:30:00-24:00",
+                          "2026-06-21T09:30:00+05:60", "2026-06-21T09:30+2400"}) {
+    CAPTURE(bad);
+    CHECK_THROWS_AS(geo::parse_iso8601(bad, "UTC"), geo::GeoError);
+  }
+  CHECK(geo::parse_iso8601("2026-06-22T16:29:00+23:59", "UTC") == utc);
+  CHECK(geo::parse_iso8601("2026-06-21T04:30:00-12:00", "UTC") == utc);
   CHECK_THROWS_AS(geo::check_time_zone("Mars/Olympus_Mons"), geo::GeoError);
 }
 
