@@ -181,6 +181,16 @@ TEST_CASE("route requests are checked field by field") {
   // A point near the city is routed to.
   const auto to_point = post(R"({"from":"S01","to":[-112.05, 33.47],"depart":"2026-06-21T08:00"})");
   CHECK(to_point.result_int() == 201);
+  // A key twice: refused, not the last one taken.
+  require_problem(post(R"({"from":"S01","from":"P0001","to":"P0250","depart":"2026-06-21T08:00"})"),
+                  400, "InvalidInput", "/from");
+  // JSON is UTF-8: another charset is refused, utf-8 in any spelling is taken.
+  const std::string body = R"({"from":"S01","to":"P0250","depart":"2026-06-21T08:00"})";
+  require_problem(
+      f.call(http::verb::post, f.maps("/routes"), body, "application/json; charset=utf-16"), 415,
+      "Unsupported");
+  CHECK(f.call(http::verb::post, f.maps("/routes"), body, "application/json; charset=\"UTF-8\"")
+            .result_int() == 201);
 }
 
 TEST_CASE("PATCH a landing place: routes avoid it while it is closed") {
