@@ -121,6 +121,13 @@ struct Importer {
       throw GeoError(
           ErrorCode::invalid_data, where,
           "refers to a remote resource, and network access is off: " + capture.last_error());
+    // A CRS that GDAL refused to resolve (a GeoJSON "crs" that names a file or a /vsi path:
+    // "Cannot import /etc/passwd due to ALLOW_FILE_ACCESS=NO") leaves the layer in WGS 84 with
+    // only a logged error: refused too, since the coordinates may be in something else.
+    if (capture.last_error().rfind("Cannot import ", 0) == 0)
+      throw GeoError(ErrorCode::invalid_data, Location{where.file, "", -1, "crs"},
+                     "names a CRS that cannot be used (" + capture.last_error() +
+                         "): give it as EPSG:code, or leave it out for WGS 84");
     if (dataset->GetLayerCount() == 0)
       throw GeoError(ErrorCode::invalid_data, where, "holds no vector layer");
     for (OGRLayer* layer : dataset->GetLayers())

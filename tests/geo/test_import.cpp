@@ -208,8 +208,9 @@ TEST_CASE("bad features are refused with the file, layer, feature and field") {
     CHECK_THAT(error.what(), Catch::Contains("\"X\""));
   }
   SECTION("text that is not UTF-8 is refused with its feature and field") {
-    const auto latin1 = dir.file("latin1.geojson",
-                                 point_collection({{"\"id\":\"P\xff" "1\",\"rho\":0.5", a}}));
+    const auto latin1 = dir.file("latin1.geojson", point_collection({{"\"id\":\"P\xff"
+                                                                      "1\",\"rho\":0.5",
+                                                                      a}}));
     const GeoError error = import_error({latin1});
     CHECK(error.code() == ErrorCode::invalid_data);
     CHECK(error.where().field == "id");
@@ -306,6 +307,20 @@ TEST_CASE("imports open local files only, with the listed drivers") {
     "features":[{"type":"Feature","properties":{"id":"P1","rho":0.5},
     "geometry":{"type":"Point","coordinates":[-112.07,33.45]}}]})");
   CHECK_THAT(import_error({linked}).what(), Catch::Contains("network access is off"));
+  // A "crs" that names a file or a /vsi path: GDAL refuses to read it and falls back to WGS 84
+  // with only a logged error; sunroute refuses the file, naming the crs.
+  for (const char* name : {"/etc/passwd", "/vsicurl/http://127.0.0.1:9/crs.wkt"}) {
+    CAPTURE(name);
+    const auto named = dir.file("named_places.geojson", std::string(R"({"type":"FeatureCollection",
+      "crs":{"type":"name","properties":{"name":")") + name +
+                                                            R"("}},
+      "features":[{"type":"Feature","properties":{"id":"P1","rho":0.5},
+      "geometry":{"type":"Point","coordinates":[-112.07,33.45]}}]})");
+    const GeoError error = import_error({named});
+    CHECK(error.code() == ErrorCode::invalid_data);
+    CHECK(error.where().field == "crs");
+    CHECK_THAT(error.what(), Catch::Contains("names a CRS that cannot be used"));
+  }
   const auto fake = dir.file("places.geojson", "<gml:FeatureCollection/>");
   CHECK_THAT(import_error({fake}).what(), Catch::Contains("cannot be read as GeoJSON"));
 }
