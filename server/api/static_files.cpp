@@ -196,13 +196,19 @@ Response StaticFiles::operator()(const Request& request) const {
   const std::string_view target = to_std(request.target());
   const std::string path(path_of(target));
   try {
+    if (request.method() == http::verb::options) {  // what may be done here (RFC 9110 9.3.7)
+      Response response{http::status::no_content, request.version()};
+      response.keep_alive(request.keep_alive());
+      response.set(http::field::allow, "GET, HEAD, OPTIONS");
+      return response;
+    }
     if (request.method() != http::verb::get && request.method() != http::verb::head) {
       Response response =
           problem_response(Error(ErrorCode::method_not_allowed,
                                  std::string(request.method_string()) + " is not allowed on " +
-                                     path + " (allowed: GET, HEAD)"),
+                                     path + " (allowed: GET, HEAD, OPTIONS)"),
                            request.version(), request.keep_alive());
-      response.set(http::field::allow, "GET, HEAD");
+      response.set(http::field::allow, "GET, HEAD, OPTIONS");
       return response;
     }
     const auto file = resolve(target);

@@ -17,6 +17,7 @@ namespace bhttp = boost::beast::http;
 std::optional<std::string_view> framing_problem(const bhttp::request_header<>& header) {
   std::size_t content_lengths = 0;
   std::size_t transfer_encodings = 0;
+  std::size_t hosts = 0;
   bool content_length_is_list = false;
   beast::string_view transfer_encoding;
   for (const auto& field : header) {
@@ -27,8 +28,13 @@ std::optional<std::string_view> framing_problem(const bhttp::request_header<>& h
     } else if (field.name() == bhttp::field::transfer_encoding) {
       ++transfer_encodings;
       transfer_encoding = field.value();
+    } else if (field.name() == bhttp::field::host) {
+      ++hosts;
     }
   }
+  // RFC 9112 section 3.2: an HTTP/1.1 request has exactly one Host (HTTP/1.0 may have none).
+  if (hosts > 1) return "more than one Host";
+  if (hosts == 0 && header.version() >= 11) return "no Host in an HTTP/1.1 request";
   if (content_lengths > 1 || content_length_is_list) return "more than one Content-Length";
   if (transfer_encodings == 0) return std::nullopt;
   if (transfer_encodings > 1) return "more than one Transfer-Encoding";

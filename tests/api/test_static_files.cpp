@@ -161,10 +161,15 @@ TEST_CASE("static files: HEAD, conditional GET, other methods") {
   for (const http::verb method : {http::verb::post, http::verb::put, http::verb::delete_}) {
     const auto answer = site.call(method, "/web/js/main.js");
     REQUIRE(answer.result_int() == 405);
-    CHECK(answer[http::field::allow] == "GET, HEAD");
+    CHECK(answer[http::field::allow] == "GET, HEAD, OPTIONS");
     CHECK(answer[http::field::content_type] == "application/problem+json");
     CHECK(body_of(answer)["code"] == "MethodNotAllowed");
   }
+  // OPTIONS says what may be done, as it does on the API's paths.
+  const auto options = site.call(http::verb::options, "/web/js/main.js");
+  CHECK(options.result_int() == 204);
+  CHECK(options[http::field::allow] == "GET, HEAD, OPTIONS");
+  CHECK(options.body().empty());
 }
 
 TEST_CASE("static files: the API serves the page when it has a web root, and only then") {

@@ -109,6 +109,8 @@ TEST_CASE("malformed requests and ambiguous framing are answered 400 and closed"
       {"a chunk size that is not hex", start + "Transfer-Encoding: chunked\r\n\r\nzz\r\nhello\r\n"},
       {"garbage", "this is not http\r\n\r\n"},
       {"a space in the target", "GET /a b HTTP/1.1\r\nHost: test\r\n\r\n"},
+      {"no Host in HTTP/1.1", "GET / HTTP/1.1\r\n\r\n"},
+      {"two Host fields", "GET / HTTP/1.1\r\nHost: a\r\nHost: b\r\n\r\n"},
   };
   for (const auto& [name, text] : cases) {
     INFO(name);
@@ -122,6 +124,10 @@ TEST_CASE("malformed requests and ambiguous framing are answered 400 and closed"
   Client after(server.port());
   after.send(request_text("GET", "/still-here"));
   CHECK(after.read_response().body() == "GET /still-here ");
+  // HTTP/1.0 may leave the Host out.
+  Client old(server.port());
+  old.send("GET /old HTTP/1.0\r\n\r\n");
+  CHECK(old.read_response().result_int() == 200);
 }
 
 TEST_CASE("a request that makes Beast throw closes its connection only, never the server") {
