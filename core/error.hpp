@@ -36,10 +36,11 @@ enum class ErrorCode {
   unsupported_media_type,  // an upload in a format the server does not read
   method_not_allowed,      // the path exists, the method does not
   no_route,                // the request is valid but no schedule can deliver it
-  unavailable,             // busy or down for now (the database, a full queue): try again later
-  database_corrupt,        // the database file is damaged or not a database
-  database_incompatible,   // not a sunroute database, or its schema is newer than this build
-  internal,                // a bug
+  unavailable,             // down for now (the database, too many connections): try again later
+  busy,              // every worker is taken: the request could not start in time (Retry-After)
+  database_corrupt,  // the database file is damaged or not a database
+  database_incompatible,  // not a sunroute database, or its schema is newer than this build
+  internal,               // a bug
 };
 
 struct ErrorInfo {
@@ -80,6 +81,7 @@ inline constexpr std::array kErrorTable{
               "Method Not Allowed", 2},
     ErrorInfo{ErrorCode::no_route, "no_route", "NoRoute", 422, "Unprocessable Entity", 3},
     ErrorInfo{ErrorCode::unavailable, "unavailable", "Unavailable", 503, "Service Unavailable", 1},
+    ErrorInfo{ErrorCode::busy, "busy", "Busy", 503, "Service Unavailable", 1},
     ErrorInfo{ErrorCode::database_corrupt, "database_corrupt", "Internal", 500,
               "Internal Server Error", 1},
     ErrorInfo{ErrorCode::database_incompatible, "database_incompatible", "Internal", 500,

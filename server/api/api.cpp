@@ -192,6 +192,17 @@ std::uint64_t Api::body_limit(const http::request_header<>& header) const {
                                                                        : config_.json_body_limit;
 }
 
+::sunroute::http::Lane Api::lane(const http::request_header<>& header) const {
+  switch (header.method()) {
+    case http::verb::get:
+    case http::verb::head:
+    case http::verb::options:
+      return ::sunroute::http::Lane::quick;
+    default:
+      return ::sunroute::http::Lane::work;
+  }
+}
+
 Response Api::transport_error(ErrorCode code, std::string_view detail, unsigned version,
                               bool keep_alive) const {
   Response response = problem_response(Error(code, std::string(detail)), version, keep_alive);

@@ -17,6 +17,7 @@
 #include "server/api/router.hpp"
 #include "server/db/database.hpp"
 #include "server/http/metrics.hpp"
+#include "server/http/server.hpp"
 
 namespace sunroute::api {
 
@@ -39,9 +40,12 @@ class Api {
   Api(db::Database& database, ApiConfig config);
   Response operator()(const Request& request) const;
 
-  // For the transport: the body limit of a request (from its header), problem+json for the
+  // For the transport: the body limit and lane of a request (from its header), problem+json for the
   // transport's own errors, and the access log and metrics of every answer.
   std::uint64_t body_limit(const http::request_header<>& header) const;
+  // Reads (GET, HEAD, OPTIONS: no read runs a search) on the quick lane; searches, uploads and
+  // writes on the work lane.
+  ::sunroute::http::Lane lane(const http::request_header<>& header) const;
   Response transport_error(ErrorCode code, std::string_view detail, unsigned version,
                            bool keep_alive) const;
   void observe(const Request& request, const Response& response,

@@ -83,26 +83,32 @@ void check_parameters(const Call& call, const std::set<std::string>& allowed) {
     fail(ErrorCode::bad_request, "f is json (GeoJSON) only", "f");
 }
 
-// The features of a collection as GeoJSON Feature objects, each with an "id".
+// "12-3": route 12's feature with seq 3, exactly as features' ids are written (no "012-3").
+std::optional<std::pair<std::int64_t, std::int64_t>> route_feature_key(const std::string& text) {
+  const std::size_t dash = text.find('-', 1);
+  if (dash == std::string::npos) return std::nullopt;
+  std::int64_t route = 0, seq = 0;
+  const char* end = text.data() + text.size();
+  const auto [route_end, route_error] = std::from_chars(text.data(), text.data() + dash, route);
+  const auto [seq_end, seq_error] = std::from_chars(text.data() + dash + 1, end, seq);
+  if (route_error != std::errc() || seq_error != std::errc() || route_end != text.data() + dash ||
+      seq_end != end || std::to_string(route) + "-" + std::to_string(seq) != text)
+    return std::nullopt;
+  return std::pair{route, seq};
+}
+
+bool is_route_layer(const CollectionId& id) {
+  return id.layer == "route-legs" || id.layer == "route-stops";
+}
+
+std::string route_kind(const CollectionId& id) {
+  return id.layer == "route-legs" ? "leg" : "stop";
+}
+
+// The features of a map layer (landing places, stores, regions) as GeoJSON Feature objects,
+// each with an "id". (The route layers are paged in SQL: Database::route_features.)
 json features_of(const db::Database& database, const CollectionId& id) {
   json features = json::array();
-  if (id.layer == "route-legs" || id.layer == "route-stops") {
-    const std::string kind = id.layer == "route-legs" ? "leg" : "stop";
-    for (const auto& info : database.list_routes(id.map)) {
-      const auto route = database.load_route(info.id);
-      if (!route) continue;
-      // (a named document: a range-for over a temporary's member would dangle)
-      const json collection = json::parse(route->geojson);
-      for (json feature : collection.at("features")) {
-        json& properties = feature["properties"];
-        if (properties.value("kind", "") != kind) continue;
-        properties["route_id"] = info.id;
-        feature["id"] = std::to_string(info.id) + "-" + std::to_string(properties.value("seq", 0));
-        features.push_back(std::move(feature));
-      }
-    }
-    return features;
-  }
   const auto stored = database.load_map(id.map);
   if (!stored) fail(ErrorCode::not_found, "no map " + std::to_string(id.map));
   const std::string name = id.layer == "landing-places" ? "landing_places" : id.layer;
@@ -287,18 +293,27 @@ void add_ogcapi_routes(Router& router, const db::Database& database) {
         const std::array<double, 4> bbox = by_box ? parse_bbox(bbox_text) : std::array<double, 4>{};
         const std::pair<double, double> when =
             by_time ? parse_datetime(datetime_text) : std::pair<double, double>{0, 0};
-        json matched = json::array();
-        for (json& feature : features_of(database, id)) {
-          if (by_box && !intersects(feature, bbox)) continue;
-          if (by_time) {
-            const auto span = time_span(feature);
-            if (span && (span->second < when.first || span->first > when.second)) continue;
-          }
-          matched.push_back(std::move(feature));
-        }
         json page = json::array();
-        for (std::size_t i = offset; i < matched.size() && page.size() < limit; ++i)
-          page.push_back(matched[i]);
+        std::size_t matched = 0;
+        if (is_route_layer(id)) {
+          // Routes pile up: filtered, counted and paged by the database.
+          db::RouteFeatureFilter filter{id.map, route_kind(id), std::nullopt, std::nullopt};
+          if (by_box) filter.bbox = bbox;
+          if (by_time) filter.span = when;
+          const db::FeaturePage stored = database.route_features(filter, limit, offset);
+          matched = static_cast<std::size_t>(stored.matched);
+          for (const std::string& feature : stored.features)
+            page.push_back(json::parse(feature));
+        } else {
+          for (json& feature : features_of(database, id)) {
+            if (by_box && !intersects(feature, bbox)) continue;
+            if (by_time) {
+              const auto span = time_span(feature);
+              if (span && (span->second < when.first || span->first > when.second)) continue;
+            }
+            if (matched++ >= offset && page.size() < limit) page.push_back(std::move(feature));
+          }
+        }
         const std::string self = root + "/collections/" + call.path.at("collection") + "/items";
         auto query = [&](std::size_t at) {
           std::string q = "?limit=" + std::to_string(limit) + "&offset=" + std::to_string(at);
@@ -307,12 +322,12 @@ void add_ogcapi_routes(Router& router, const db::Database& database) {
           return q;
         };
         json links = {link(self + query(offset), "self", "application/geo+json")};
-        if (offset + page.size() < matched.size())
+        if (offset + page.size() < matched)
           links.push_back(link(self + query(offset + page.size()), "next", "application/geo+json"));
         const json body = {
             {"type", "FeatureCollection"},
             {"features", page},
-            {"numberMatched", matched.size()},
+            {"numberMatched", matched},
             {"numberReturned", page.size()},
             {"timeStamp", geo::format_iso8601_utc(static_cast<double>(std::time(nullptr)))},
             {"links", links}};
@@ -324,15 +339,24 @@ void add_ogcapi_routes(Router& router, const db::Database& database) {
                check_parameters(call, {"f"});
                const CollectionId id = parse_collection(call.path.at("collection"));
                if (!database.map_info(id.map)) fail(ErrorCode::not_found, "no collection");
-               for (json& feature : features_of(database, id)) {
-                 if (feature["id"] != call.path.at("feature")) continue;
-                 const std::string collection = root + "/collections/" + call.path.at("collection");
-                 feature["links"] = {link(collection + "/items/" + call.path.at("feature"), "self",
-                                          "application/geo+json"),
-                                     link(collection, "collection", "application/json")};
+               const std::string& wanted = call.path.at("feature");
+               const std::string collection = root + "/collections/" + call.path.at("collection");
+               auto answer = [&](json feature) {
+                 feature["links"] = {
+                     link(collection + "/items/" + wanted, "self", "application/geo+json"),
+                     link(collection, "collection", "application/json")};
                  return geojson_response(call, feature);
+               };
+               if (is_route_layer(id)) {
+                 if (const auto key = route_feature_key(wanted))
+                   if (const auto stored =
+                           database.route_feature(id.map, route_kind(id), key->first, key->second))
+                     return answer(json::parse(*stored));
+               } else {
+                 for (json& feature : features_of(database, id))
+                   if (feature["id"] == wanted) return answer(std::move(feature));
                }
-               fail(ErrorCode::not_found, "no feature \"" + call.path.at("feature") + "\"");
+               fail(ErrorCode::not_found, "no feature \"" + wanted + "\"");
              });
 }
 

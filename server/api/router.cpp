@@ -156,8 +156,9 @@ Response Router::operator()(const Request& request) const {
                                 version, keep_alive);
     response.set(http::field::allow, allow);
   } catch (const Error& error) {
-    // A 5xx of the table (a corrupt database, a bug) shows no detail: it goes to the log.
-    if (error.info().http_status >= 500 && error.code() != ErrorCode::unavailable) {
+    // A 5xx of the table (a corrupt database, a bug) shows no detail: it goes to the log. A 503
+    // (unavailable, busy) is no fault of ours to hide: its detail tells the client what to do.
+    if (error.info().http_status >= 500 && error.info().http_status != 503) {
       if (internal_errors) internal_errors(error.what());
       response = problem_response(Error(error.code(), "internal error"), version, keep_alive);
     } else {

@@ -65,7 +65,12 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       "host", po::value<std::string>()->default_value("127.0.0.1"), "address to listen on")(
       "port", po::value<std::uint16_t>()->default_value(8080), "TCP port (0: any free one)")(
       "threads", po::value<std::size_t>()->default_value(0),
-      "worker threads for routing and database writes (0: four per core)")(
+      "worker threads for searches, uploads and writes (0: four per core); reads, health, "
+      "metrics and the page's files have their own and never wait behind these")(
+      "queue-timeout", po::value<double>()->default_value(2),
+      "seconds a search, upload or write may wait for a worker (then: 503 Busy, Retry-After)")(
+      "queue-limit", po::value<std::size_t>()->default_value(1024),
+      "searches, uploads and writes waiting for a worker at most (over it: 503 Busy)")(
       "seed-map",
       po::value<std::string>()->default_value(SUNROUTE_DATA_DIR "/phoenix/phoenix.gpkg"),
       "map loaded into a new database (\"\": none)")(
@@ -154,10 +159,15 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       config.request_timeout = seconds(values["request-timeout"].as<double>());
       config.keep_alive_timeout = seconds(values["keep-alive-timeout"].as<double>());
       config.drain_timeout = seconds(values["drain-timeout"].as<double>());
+      if (!(values["queue-timeout"].as<double>() > 0))
+        fail(ErrorCode::invalid_argument, "--queue-timeout must be positive", "--queue-timeout");
+      config.queue_timeout = seconds(values["queue-timeout"].as<double>());
+      config.queue_limit = values["queue-limit"].as<std::size_t>();
       config.header_limit = values["header-limit"].as<std::uint32_t>();
       config.handle_signals = true;
       http::Hooks hooks;
       hooks.body_limit = [&api](const auto& header) { return api.body_limit(header); };
+      hooks.lane = [&api](const auto& header) { return api.lane(header); };
       hooks.error_responder = [&api](ErrorCode code, std::string_view detail, unsigned version,
                                      bool keep_alive) {
         return api.transport_error(code, detail, version, keep_alive);

@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <type_traits>
@@ -269,7 +270,11 @@ std::int64_t Database::insert_route(std::int64_t map_id, const std::string& requ
          " totals_json) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
         .bind_all(map_id, version, now_utc_s(), request_json, geojson, totals_json)
         .run();
-    return c.last_insert_rowid();
+    const std::int64_t id = c.last_insert_rowid();
+    c.prepare("INSERT INTO route_features SELECT * FROM route_feature_rows WHERE route_id = ?1")
+        .bind(1, id)
+        .run();
+    return id;
   });
 }
 
@@ -290,6 +295,67 @@ std::vector<RouteInfo> Database::list_routes(std::int64_t map_id) const {
     while (rows.step())
       routes.push_back(route_info_of(rows));
     return routes;
+  });
+}
+
+namespace {
+
+// The rows of a route layer that `filter` keeps; ?1 map, ?2 kind, ?3..?6 the box, ?7 ?8 the span.
+constexpr const char* kRouteLayerWhere =
+    " FROM route_features WHERE map_id = ?1 AND kind = ?2"
+    " AND (?3 IS NULL OR (west <= ?5 AND east >= ?3 AND south <= ?6 AND north >= ?4))"
+    " AND (?7 IS NULL OR start_utc_s IS NULL OR end_utc_s IS NULL"
+    "      OR NOT (end_utc_s < ?7 OR start_utc_s > ?8))";
+
+void bind_filter(Statement& statement, const RouteFeatureFilter& filter) {
+  statement.bind(1, filter.map_id).bind(2, filter.kind);
+  for (int i = 0; i < 4; ++i) {
+    if (filter.bbox) {
+      statement.bind(3 + i, (*filter.bbox)[static_cast<std::size_t>(i)]);
+    } else {
+      statement.bind(3 + i, std::nullopt);
+    }
+  }
+  if (filter.span) {
+    statement.bind(7, filter.span->first).bind(8, filter.span->second);
+  } else {
+    statement.bind(7, std::nullopt).bind(8, std::nullopt);
+  }
+}
+
+}  // namespace
+
+FeaturePage Database::route_features(const RouteFeatureFilter& filter, std::size_t limit,
+                                     std::size_t offset) const {
+  return impl_->read([&](Connection& c) {
+    FeaturePage page;
+    {
+      Statement count = c.prepare(std::string("SELECT count(*)") + kRouteLayerWhere);
+      bind_filter(count, filter);
+      count.step();
+      page.matched = count.int64(0);
+    }
+    Statement rows = c.prepare(std::string("SELECT feature_json") + kRouteLayerWhere +
+                               " ORDER BY route_id, position LIMIT ?9 OFFSET ?10");
+    bind_filter(rows, filter);
+    // SQLite's integers are signed: an offset past every row is as good as the largest one.
+    constexpr auto kMax = static_cast<std::size_t>(std::numeric_limits<std::int64_t>::max());
+    rows.bind(9, static_cast<std::int64_t>(std::min(limit, kMax)))
+        .bind(10, static_cast<std::int64_t>(std::min(offset, kMax)));
+    while (rows.step())
+      page.features.push_back(rows.text(0));
+    return page;
+  });
+}
+
+std::optional<std::string> Database::route_feature(std::int64_t map_id, const std::string& kind,
+                                                   std::int64_t route_id, std::int64_t seq) const {
+  return impl_->read([&](Connection& c) -> std::optional<std::string> {
+    Statement row = c.prepare(
+        "SELECT feature_json FROM route_features WHERE route_id = ?1 AND map_id = ?2"
+        " AND kind = ?3 AND seq = ?4 ORDER BY position LIMIT 1");
+    if (!row.bind_all(route_id, map_id, kind, seq).step()) return std::nullopt;
+    return row.text(0);
   });
 }
 

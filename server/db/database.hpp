@@ -7,11 +7,13 @@
 // one at a time (BEGIN IMMEDIATE); reads run on connections of their own, concurrently with each
 // other and with the writer, each on one consistent snapshot. A write either commits entirely
 // before it returns or throws DbError and changes nothing.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geo/geo_map.hpp"
@@ -194,6 +196,20 @@ struct ConnectionSettings {
   int busy_timeout_ms = 0;
 };
 
+// What a page of a route layer (the OGC API's map-N-route-legs and -route-stops) keeps.
+struct RouteFeatureFilter {
+  std::int64_t map_id = 0;
+  std::string kind;                               // "leg" or "stop"
+  std::optional<std::array<double, 4>> bbox;      // west, south, east, north (degrees): meets it
+  std::optional<std::pair<double, double>> span;  // UTC seconds: a time span that meets it (a
+                                                  // feature without one always does)
+};
+
+struct FeaturePage {
+  std::int64_t matched = 0;           // every feature the filter keeps
+  std::vector<std::string> features;  // this page's GeoJSON Features (with id and route_id)
+};
+
 class Database {
  public:
   // Opens `path` (created if missing), checks it (PRAGMA quick_check) and brings its schema up
@@ -224,6 +240,13 @@ class Database {
                             const std::string& geojson, const std::string& totals_json);
   std::optional<StoredRoute> load_route(std::int64_t id) const;
   std::vector<RouteInfo> list_routes(std::int64_t map_id) const;  // by id; empty if no map
+  // A page of a map's route layer, by route id and then in each route's order; counted and
+  // filtered in SQL.
+  FeaturePage route_features(const RouteFeatureFilter& filter, std::size_t limit,
+                             std::size_t offset) const;
+  // One feature of it: the route's feature of `kind` with properties.seq `seq`.
+  std::optional<std::string> route_feature(std::int64_t map_id, const std::string& kind,
+                                           std::int64_t route_id, std::int64_t seq) const;
 
   // Fleets. write_fleet throws DbError(not_found) for an unknown map, conflict when the
   // fleet's log is not `expected_inputs` long (another writer got there first) or a

@@ -326,11 +326,63 @@ CREATE TABLE simulations (
 CREATE INDEX simulations_by_state ON simulations (state, id);
 )sql";
 
+// Issue 14: the OGC API's route layers are paged, filtered and counted in SQL instead of by
+// parsing every stored route per request (4.0 s a page once routes piled up). One row per
+// feature of a route's FeatureCollection, with its bounding box and time span; the view says
+// how a route's rows are derived, once, for this backfill and for every insert_route.
+constexpr const char* kRouteFeatures = R"sql(
+CREATE VIEW route_feature_rows AS
+SELECT r.id AS route_id,
+       CAST(f.key AS INTEGER) AS position,
+       r.map_id AS map_id,
+       coalesce(json_extract(f.value, '$.properties.kind'), '') AS kind,
+       coalesce(json_extract(f.value, '$.properties.seq'), 0) AS seq,
+       (SELECT min(c.value) FROM json_tree(f.value, '$.geometry.coordinates') AS c
+         WHERE c.key = 0 AND c.type IN ('integer', 'real')) AS west,
+       (SELECT min(c.value) FROM json_tree(f.value, '$.geometry.coordinates') AS c
+         WHERE c.key = 1 AND c.type IN ('integer', 'real')) AS south,
+       (SELECT max(c.value) FROM json_tree(f.value, '$.geometry.coordinates') AS c
+         WHERE c.key = 0 AND c.type IN ('integer', 'real')) AS east,
+       (SELECT max(c.value) FROM json_tree(f.value, '$.geometry.coordinates') AS c
+         WHERE c.key = 1 AND c.type IN ('integer', 'real')) AS north,
+       -- UTC seconds of start_time and end_time (ISO 8601; no offset is UTC), when both are text
+       CASE WHEN json_type(f.value, '$.properties.start_time') = 'text'
+             AND json_type(f.value, '$.properties.end_time') = 'text'
+            THEN (julianday(json_extract(f.value, '$.properties.start_time')) - 2440587.5) * 86400.0
+       END AS start_utc_s,
+       CASE WHEN json_type(f.value, '$.properties.start_time') = 'text'
+             AND json_type(f.value, '$.properties.end_time') = 'text'
+            THEN (julianday(json_extract(f.value, '$.properties.end_time')) - 2440587.5) * 86400.0
+       END AS end_utc_s,
+       -- the feature as the OGC API serves it: its id "route-seq", and the route's id
+       json_set(f.value,
+                '$.id', r.id || '-' || coalesce(json_extract(f.value, '$.properties.seq'), 0),
+                '$.properties.route_id', r.id) AS feature_json
+  FROM routes AS r, json_each(r.geojson, '$.features') AS f
+ WHERE json_valid(r.geojson);  -- (always, as the server writes it; a bad row must not stop this)
+
+CREATE TABLE route_features (
+  route_id     INTEGER NOT NULL REFERENCES routes (id) ON DELETE CASCADE,
+  position     INTEGER NOT NULL,  -- in the route's FeatureCollection
+  map_id       INTEGER NOT NULL,  -- the route's, so that a layer's page is one index range
+  kind         TEXT    NOT NULL,  -- leg, stop
+  seq          INTEGER NOT NULL,
+  west REAL, south REAL, east REAL, north REAL,  -- degrees; NULL without coordinates
+  start_utc_s  REAL,              -- NULL: no time span (then every datetime filter matches)
+  end_utc_s    REAL,
+  feature_json TEXT    NOT NULL,
+  PRIMARY KEY (route_id, position)
+) STRICT;
+CREATE INDEX route_features_by_layer ON route_features (map_id, kind, route_id, position);
+INSERT INTO route_features SELECT * FROM route_feature_rows;
+)sql";
+
 constexpr std::array kMigrations{
     Migration{1, "maps, places, closures, stores, regions, routes", kMapsAndRoutes},
     Migration{2, "fleet: UAVs, missions, reservations, weather reports", kFleet},
     Migration{3, "dispatch: fleets and their input logs, missions, reservations, simulations",
               kDispatch},
+    Migration{4, "route features: the OGC API's route layers paged in SQL", kRouteFeatures},
 };
 
 // The version of `db`, after checking that it is a sunroute database this build can use.

@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 add_library(sunroute_http STATIC
   server.cpp
   session.cpp
+  work_queue.cpp
   framing.cpp
   metrics.cpp
 )

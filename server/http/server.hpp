@@ -20,7 +20,7 @@ namespace sunroute::http {
 using Request = boost::beast::http::request<boost::beast::http::string_body>;
 using Response = boost::beast::http::response<boost::beast::http::string_body>;
 
-// The application: no I/O of its own. Called on a worker thread, several at once.
+// The application: no I/O of its own. Called on a worker thread of a lane, several at once.
 using Handler = std::function<Response(const Request&)>;
 
 // The largest body, in bytes, accepted for a request, decided from its header alone before any of
@@ -28,9 +28,9 @@ using Handler = std::function<Response(const Request&)>;
 using BodyLimit = std::function<std::uint64_t(const boost::beast::http::request_header<>&)>;
 
 // Builds the answers the transport gives by itself (bad_request, too_big, headers_too_large,
-// internal, unavailable: codes of the one table, core/error.hpp), so that the API layer can make
-// them application/problem+json. `version` is the request's HTTP version (11 when
-// it is unknown); the transport frames the response (Content-Length, Connection) afterwards.
+// internal, unavailable, busy: codes of the one table, core/error.hpp), so that the API layer can
+// make them application/problem+json. `version` is the request's HTTP version (11 when it is
+// unknown); the transport frames the response (Content-Length, Connection) afterwards.
 using ErrorResponder = std::function<Response(ErrorCode code, std::string_view detail,
                                               unsigned version, bool keep_alive)>;
 
@@ -44,6 +44,12 @@ using Observer =
 // Problems no client is told about: accept errors, exceptions from the handler or the hooks.
 using ErrorLog = std::function<void(std::string_view message)>;
 
+// Which of the two worker lanes runs a request, decided from its header alone. The quick lane
+// is for what answers in milliseconds (health, metrics, files, reads): it never waits behind the
+// work lane, where searches and uploads may run for seconds and queue up.
+enum class Lane { quick, work };
+using LaneOf = std::function<Lane(const boost::beast::http::request_header<>&)>;
+
 inline constexpr std::uint64_t kDefaultBodyLimit = 1024 * 1024;  // bytes
 
 // Default worker threads per hardware thread: handlers also wait on the database's commits.
@@ -53,7 +59,13 @@ struct Config {
   std::string address = "127.0.0.1";  // an IPv4 or IPv6 literal
   std::uint16_t port = 8080;          // 0: the system picks a free one; see Server::port()
   std::size_t io_threads = 1;         // run the sockets; one serves thousands of connections
-  std::size_t worker_threads = 0;     // run the handler; 0: kWorkersPerCore per hardware thread
+  std::size_t worker_threads = 0;     // run the work lane; 0: kWorkersPerCore per hardware thread
+  std::size_t quick_threads = 0;      // run the quick lane; 0: two per hardware thread
+  // A work-lane request that no worker has started within this is answered 503 Busy with
+  // Retry-After (instead of waiting until its client gives up); so is one that finds
+  // `queue_limit` requests waiting already (0: no bound but the timeout).
+  std::chrono::milliseconds queue_timeout = std::chrono::seconds(2);
+  std::size_t queue_limit = 1024;
   // Connections being served at once. One over it is answered 503 and closed; when as many again
   // are already being turned away, further ones are closed without an answer.
   std::size_t max_connections = 1024;
@@ -79,6 +91,7 @@ struct Config {
 // Every hook is optional. Hooks are called from several threads at once.
 struct Hooks {
   BodyLimit body_limit;            // empty: kDefaultBodyLimit for every request
+  LaneOf lane;                     // empty: every request on the work lane
   ErrorResponder error_responder;  // empty: plain_error_response
   Observer observer;
   ErrorLog error_log;

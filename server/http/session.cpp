@@ -23,12 +23,27 @@ namespace {
 // before a close. The parser reads more as it needs it.
 constexpr std::size_t kReadChunk = 4096;
 
+unsigned cores() {
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
 std::size_t worker_count(const Config& config) {
   if (config.worker_threads > 0) return config.worker_threads;
   // More workers than cores: a handler that writes waits for its group commit's fsync, off the
   // CPU. On 2 cores, 2 workers gave 2,200 static routes/s (p99 57 ms at 64 connections), 8 gave
   // 3,600/s (p99 29 ms), 16 and 32 no more (docs/PERFORMANCE.md).
-  return kWorkersPerCore * std::max(1u, std::thread::hardware_concurrency());
+  return kWorkersPerCore * cores();
+}
+
+std::size_t quick_count(const Config& config) {
+  // Reads wait on little but a pooled reader connection: two per core keep one busy while the
+  // other waits.
+  return config.quick_threads > 0 ? config.quick_threads : 2 * cores();
+}
+
+// Whole seconds, at least one: what Retry-After says after a queue timeout.
+std::string retry_after(std::chrono::milliseconds timeout) {
+  return std::to_string(std::max<std::int64_t>(1, (timeout.count() + 999) / 1000));
 }
 
 }  // namespace
@@ -70,7 +85,8 @@ Shared::Shared(Config config_in, Handler handler_in, Hooks hooks_in)
       handler(std::move(handler_in)),
       hooks(std::move(hooks_in)),
       ioc(static_cast<int>(config.io_threads)),
-      workers(worker_count(config)) {}
+      quick_lane(quick_count(config), 0),
+      work_lane(worker_count(config), config.queue_limit) {}
 
 void Shared::log(std::string_view message) const noexcept {
   if (!hooks.error_log) return;
@@ -105,6 +121,18 @@ void Shared::observe(const Request& request, const Response& response,
   } catch (...) {
     log("the observer failed");
   }
+}
+
+Lane Shared::lane_of(const Request& request) const noexcept {
+  if (!hooks.lane) return Lane::work;
+  try {
+    return hooks.lane(request.base());
+  } catch (const std::exception& error) {
+    log(std::string("the lane hook failed: ") + error.what());
+  } catch (...) {
+    log("the lane hook failed");
+  }
+  return Lane::work;
 }
 
 Session::~Session() {
@@ -221,16 +249,47 @@ void Session::handle_request() {
   phase_ = Phase::handling;
   request_ = std::make_shared<Request>(parser_->release());
   parser_.reset();
-  // The work guard keeps run() from returning while the handler runs, so that its answer is
-  // still written (or, after the drain time, dropped) on the io_context.
-  net::post(shared_.workers,
-            [self = shared_from_this(), request = request_, strand = stream_.get_executor(),
-             work = net::make_work_guard(shared_.ioc)]() mutable {
-              Response response = self->call_handler(*request);
-              net::post(strand, [self, response = std::move(response)]() mutable {
-                self->send(std::move(response), true);
-              });
-            });
+  // The work guard keeps run() from returning while the handler runs (or waits to), so that its
+  // answer is still written (or, after the drain time, dropped) on the io_context.
+  auto job = [self = shared_from_this(), request = request_, strand = stream_.get_executor(),
+              work = net::make_work_guard(shared_.ioc)]() mutable {
+    Response response = self->call_handler(*request);
+    net::post(strand, [self, response = std::move(response)]() mutable {
+      self->send(std::move(response), true);
+    });
+  };
+  if (shared_.lane_of(*request_) == Lane::quick) {
+    if (shared_.quick_lane.submit(std::move(job))) return;
+    return answer_error(ErrorCode::unavailable, "the server is stopping", false);
+  }
+  queued_ = shared_.work_lane.submit(std::move(job));
+  if (!queued_) {
+    return answer_busy("all " + std::to_string(shared_.work_lane.threads()) +
+                       " workers are taken and " + std::to_string(shared_.config.queue_limit) +
+                       " requests are waiting already");
+  }
+  queue_timer_.expires_after(shared_.config.queue_timeout);
+  queue_timer_.async_wait([self = shared_from_this(), ticket = *queued_](error_code ec) {
+    if (!ec) self->on_queue_timeout(ticket);
+  });
+}
+
+void Session::on_queue_timeout(WorkQueue::Ticket ticket) {
+  // A worker may have taken the request just now: then its answer is on the way.
+  if (phase_ != Phase::handling || queued_ != ticket || !shared_.work_lane.withdraw(ticket)) return;
+  queued_.reset();
+  answer_busy("all " + std::to_string(shared_.work_lane.threads()) +
+              " workers were taken for the queue timeout of " +
+              std::to_string(shared_.config.queue_timeout.count()) + " ms");
+}
+
+void Session::answer_busy(const std::string& detail) {
+  // The request was read whole, so the connection can go on: the client may retry on it.
+  Response response =
+      shared_.error_response(ErrorCode::busy, detail + "; nothing was done: try again later",
+                             request_->version(), request_->keep_alive());
+  response.set(bhttp::field::retry_after, retry_after(shared_.config.queue_timeout));
+  send(std::move(response), true);
 }
 
 Response Session::call_handler(const Request& request) const {
@@ -255,6 +314,8 @@ void Session::answer_error(ErrorCode code, std::string_view detail, bool keep_al
 void Session::send(Response response, bool may_keep_alive) {
   if (phase_ == Phase::closed) return;  // the drain time ran out while the handler ran
   phase_ = Phase::writing;
+  queued_.reset();
+  queue_timer_.cancel();
   const Request& request = *request_;
   response.version(request.version());
   keep_alive_ =
@@ -307,6 +368,10 @@ void Session::discard_input() {
 void Session::close_now() {
   if (phase_ == Phase::closed) return;
   phase_ = Phase::closed;
+  // A request still waiting for a worker is not worth running for nobody.
+  if (queued_) shared_.work_lane.withdraw(*queued_);
+  queued_.reset();
+  queue_timer_.cancel();
   error_code ignored;
   stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
   stream_.close();

@@ -1,12 +1,12 @@
 #pragma once
 // The server's connections (internal to server/http; server.cpp has the listener): a Session
-// reads requests under the limits and deadlines, hands each to the handler on the worker pool
+// reads requests under the limits and deadlines, hands each to the handler on its lane's workers
 // and writes the answer; Connections counts and reaches the open ones; Shared is what the
 // sessions share with the listener.
 #include <boost/asio/any_io_executor.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
-#include <boost/asio/thread_pool.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core/error.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "server/http/server.hpp"
+#include "server/http/work_queue.hpp"
 
 namespace sunroute::http::detail {
 
@@ -66,7 +67,7 @@ class Connections {
 
 // What the sessions share with the listener. Declaration order is destruction order reversed:
 // the io_context goes before `connections` (destroying it destroys the sessions still queued in
-// it, which remove themselves), and the workers before the io_context (their queued tasks hold
+// it, which remove themselves), and the lanes before the io_context (their queued jobs hold
 // work on it).
 struct Shared {
   Shared(Config config_in, Handler handler_in, Hooks hooks_in);
@@ -78,7 +79,8 @@ struct Shared {
   Connections connections;
   std::function<void()> on_drained;  // the last connection closed after stop()
   net::io_context ioc;
-  net::thread_pool workers;
+  WorkQueue quick_lane;
+  WorkQueue work_lane;
 
   // The hooks are application code called from the transport's threads, where an exception
   // would end the process: they are the edge, so their exceptions stop here.
@@ -87,6 +89,7 @@ struct Shared {
                           bool keep_alive) const;
   void observe(const Request& request, const Response& response,
                std::chrono::microseconds duration) const;
+  Lane lane_of(const Request& request) const noexcept;
 };
 
 // One connection. Everything but the handler call runs on the connection's strand; the session
@@ -94,7 +97,10 @@ struct Shared {
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(Shared& shared, tcp::socket socket, bool rejecting)
-      : shared_(shared), stream_(std::move(socket)), rejecting_(rejecting) {}
+      : shared_(shared),
+        stream_(std::move(socket)),
+        queue_timer_(stream_.get_executor()),
+        rejecting_(rejecting) {}
 
   ~Session();
 
@@ -119,6 +125,10 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_read_error(error_code ec);
   void answer_body_too_large();
   void handle_request();
+  // On the strand: the queue timeout passed before a worker took the request.
+  void on_queue_timeout(WorkQueue::Ticket ticket);
+  // 503 Busy with Retry-After; the connection stays open.
+  void answer_busy(const std::string& detail);
 
   // On a worker thread. The session is the edge: a handler's exception becomes a 500.
   Response call_handler(const Request& request) const;
@@ -138,6 +148,8 @@ class Session : public std::enable_shared_from_this<Session> {
 
   Shared& shared_;
   beast::tcp_stream stream_;
+  net::steady_timer queue_timer_;            // a queued work-lane request's wait
+  std::optional<WorkQueue::Ticket> queued_;  // that request, until a worker takes it
   beast::flat_buffer buffer_;  // input read ahead of the parser (a pipelined request, say)
   const bool rejecting_;
   Phase phase_ = Phase::idle;

@@ -41,6 +41,24 @@ TEST_CASE("health, info and metrics") {
                           R"(sunroute_http_requests_total{route="/api/v1/info",status="200"} 1)"));
 }
 
+TEST_CASE("reads go on the quick lane, searches, uploads and writes on the work lane") {
+  const Fixture f;
+  using ::sunroute::http::Lane;
+  auto lane = [&f](http::verb method, const std::string& target) {
+    return f.api.lane(api::Request{method, target, 11}.base());
+  };
+  for (const char* read : {"/health", "/metrics", "/", "/web/app.js", "/api/v1/maps",
+                           "/ogcapi/collections/map-1-route-stops/items"})
+    CHECK(lane(http::verb::get, read) == Lane::quick);
+  CHECK(lane(http::verb::head, "/health") == Lane::quick);
+  CHECK(lane(http::verb::options, "/api/v1/solve") == Lane::quick);
+  CHECK(lane(http::verb::post, "/api/v1/solve") == Lane::work);
+  CHECK(lane(http::verb::post, f.maps("/routes")) == Lane::work);
+  CHECK(lane(http::verb::post, "/api/v1/maps") == Lane::work);
+  CHECK(lane(http::verb::patch, f.maps("/landing-places/P0001")) == Lane::work);
+  CHECK(lane(http::verb::delete_, f.maps()) == Lane::work);
+}
+
 TEST_CASE("unknown paths, wrong methods and preflights, and CORS on every answer") {
   const Fixture f;
   require_problem(f.call(http::verb::get, "/api/v1/nothing"), 404, "NotFound");

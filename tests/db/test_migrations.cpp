@@ -47,9 +47,10 @@ TEST_CASE("a new file gets every step: user_version, application_id and every ta
   test::RawDb raw(path);
   CHECK(raw.scalar("PRAGMA user_version") == db::schema_version());
   CHECK(raw.scalar("PRAGMA application_id") == db::kApplicationId);
-  for (const char* table : {"maps", "map_warnings", "stores", "landing_places", "place_closures",
-                            "regions", "routes", "fleets", "fleet_inputs", "uavs", "missions",
-                            "mission_events", "reservations", "weather_reports", "simulations"}) {
+  for (const char* table :
+       {"maps", "map_warnings", "stores", "landing_places", "place_closures", "regions", "routes",
+        "fleets", "fleet_inputs", "uavs", "missions", "mission_events", "reservations",
+        "weather_reports", "simulations", "route_features"}) {
     INFO(table);
     CHECK(tables(raw, table) == 1);
   }
@@ -95,7 +96,9 @@ TEST_CASE("a database at version 1 is upgraded to the latest and keeps its data"
   CHECK(tables(raw, "weather_reports") == 1);
 }
 
-TEST_CASE("a database at version 2 gets the dispatch tables of version 3 and keeps its maps") {
+TEST_CASE(
+    "a database at version 2 gets the dispatch tables of version 3 and the rest, and keeps its "
+    "maps") {
   test::TempDir dir;
   const std::string path = dir.path("v2.db");
   {
@@ -108,7 +111,7 @@ TEST_CASE("a database at version 2 gets the dispatch tables of version 3 and kee
   Database db(path);
   CHECK(db.list_maps().size() == 1);
   test::RawDb raw(path);
-  CHECK(raw.scalar("PRAGMA user_version") == 3);
+  CHECK(raw.scalar("PRAGMA user_version") == db::schema_version());
   for (const char* table : {"fleets", "fleet_inputs", "missions", "reservations", "simulations"})
     CHECK(tables(raw, table) == 1);
   CHECK(raw.text("PRAGMA foreign_key_check") == "");

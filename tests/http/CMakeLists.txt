@@ -5,6 +5,7 @@ add_executable(http_tests
   test_server.cpp
   test_limits.cpp
   test_shutdown.cpp
+  test_lanes.cpp
   test_metrics.cpp
 )
 target_link_libraries(http_tests PRIVATE sunroute_http sunroute_test_main sunroute_warnings)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SIGKILL in the middle of a stream of writes loses no write that was answered 2xx. Repeated
-# ROUNDS times (default 20) on one database: start the server, run three writers at once
+# ROUNDS times (default 20; scripts/crash.sh runs 1,000) on one database: start the server, run three writers at once
 # (PATCHes of one place's rho to increasing values, routes, small map uploads), each recording
 # what got a 2xx; kill -9 the server mid-stream; PRAGMA integrity_check must be ok; start it
 # again and every acknowledged write must be there.
@@ -15,12 +15,14 @@ jq -c '.features |= .[:12]' "$DATA/phoenix/geojson/landing_places.geojson" >"$WO
 
 # Each writer stops at its first request without a 2xx answer (the server is gone) or at its
 # bound. Lines in its log: "VALUE STATUS".
-# rho_writer FIRST LAST LOG: PATCH rho = v / 100000 for v = FIRST..LAST, in order.
+# rho_writer FIRST LAST LOG: PATCH rho = (v + RHO_OFFSET) / RHO_SCALE for v = FIRST..LAST, in
+# order: increasing, from 0.01, and within (0, 1] for 4,000 rounds of PER_ROUND.
+RHO_SCALE=10000000 RHO_OFFSET=100000
 rho_writer() {
   local v code
   for ((v = $1; v <= $2; v++)); do
     code=$(curl -s -o /dev/null -w '%{http_code}' --max-time 20 -X PATCH \
-      -H 'Content-Type: application/json' --data-binary "{\"rho\":$(awk "BEGIN{printf \"%.5f\", $v / 100000}")}" \
+      -H 'Content-Type: application/json' --data-binary "{\"rho\":$(awk "BEGIN{printf \"%.7f\", ($v + $RHO_OFFSET) / $RHO_SCALE}")}" \
       "$BASE$PLACE" 2>/dev/null) || true
     echo "$v ${code:-000}" >>"$3"
     case "$code" in 2??) ;; *) return 0 ;; esac
@@ -47,9 +49,9 @@ check_acknowledged() {
     expect_status 200 "$1: GET the landing places"
     local rho v
     rho=$(json '[.features[] | select(.properties.id == "P0001")][0].properties.rho')
-    v=$(awk "BEGIN{printf \"%d\", $rho * 100000 + 0.5}")
+    v=$(awk "BEGIN{printf \"%d\", $rho * $RHO_SCALE - $RHO_OFFSET + 0.5}")
     [ "$v" -ge "$RHO_ACKED" ] && [ "$v" -le "$RHO_TRIED" ] ||
-      fail "$1: P0001's rho is $rho; the last acknowledged PATCH set $RHO_ACKED/100000 (last tried $RHO_TRIED/100000)"
+      fail "$1: P0001's rho is $rho; the last acknowledged PATCH was value $RHO_ACKED (last tried $RHO_TRIED)"
   fi
   # routes and maps: every acknowledged id is there.
   http GET /api/v1/maps/1/routes
@@ -75,7 +77,7 @@ check_acknowledged() {
 : >"$WORK/routes.acked"
 : >"$WORK/maps.acked"
 RHO_ACKED="" RHO_TRIED=""
-PER_ROUND=2000  # rho values per round: 20 rounds stay within (0, 1]
+PER_ROUND=2000  # rho values per round
 total_rho=0 total_routes=0 total_maps=0
 for ((round = 1; round <= ROUNDS; round++)); do
   start_server "$DB"
