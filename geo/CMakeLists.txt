@@ -4,6 +4,8 @@ find_package(GDAL 3.6 REQUIRED)
 find_package(PROJ REQUIRED CONFIG)
 find_package(GEOS REQUIRED CONFIG)
 find_package(date REQUIRED CONFIG)
+# A GeoPackage's metadata are checked with SQLite before GDAL opens it (import_watchdog.cpp).
+find_package(SQLite3 3.37 REQUIRED)
 
 add_library(sunroute_geo STATIC
   geo_error.cpp
@@ -12,6 +14,7 @@ add_library(sunroute_geo STATIC
   field_mapping.cpp
   layer_reader.cpp
   import.cpp
+  import_watchdog.cpp
   frame.cpp
   map_instance.cpp
   route.cpp
@@ -24,4 +27,5 @@ add_library(sunroute_geo STATIC
 )
 target_include_directories(sunroute_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sunroute_geo PUBLIC sunroute_core
-                      PRIVATE GDAL::GDAL PROJ::proj GEOS::geos_c date::date-tz sunroute_warnings)
+                      PRIVATE GDAL::GDAL PROJ::proj GEOS::geos_c date::date-tz SQLite::SQLite3
+                              sunroute_warnings)

@@ -6,6 +6,7 @@
 #include "geo/clock.hpp"
 #include "geo/field_names.hpp"
 #include "geo/gdal_support.hpp"
+#include "geo/import_watchdog.hpp"
 #include "geo/layer_reader.hpp"
 #include "geo/text.hpp"
 
@@ -14,6 +15,7 @@ namespace {
 
 using detail::default_names;
 using detail::ErrorCapture;
+using detail::ImportWatchdog;
 using detail::LayerReader;
 
 // The vector drivers an import may use, chosen by file name: nothing else is ever tried.
@@ -65,11 +67,26 @@ std::optional<LayerRole> role_of(OGRLayer& layer, const FieldMapping& mapping) {
 
 struct Importer {
   const ImportOptions& options;
+  ImportWatchdog& watchdog;
   ImportResult result;
   std::size_t features = 0;
   std::set<std::string> data_time_zones;
+  Location reading;  // the file and layer being read, for the deadline's error
 
+  // Whatever GDAL or a check said once the deadline passed (or the import was cancelled), the
+  // answer is the deadline's, naming the file and layer being read.
   void read_file(const std::string& path, const std::string& shown) {
+    reading = {shown, "", -1, ""};
+    try {
+      read_file_checked(path, shown);
+    } catch (const GeoError&) {
+      watchdog.check(reading);
+      throw;
+    }
+    watchdog.check(reading);
+  }
+
+  void read_file_checked(const std::string& path, const std::string& shown) {
     Location where{shown, "", -1, ""};
     check_local_path(path, where);
     std::error_code error;
@@ -105,6 +122,11 @@ struct Importer {
       option_pointers.push_back(option.c_str());
     option_pointers.push_back(nullptr);
 
+    // GDAL's open cannot be interrupted (there is no dataset yet): a GeoPackage whose metadata
+    // are views that never end is refused before it.
+    if (std::string(format->driver) == "GPKG")
+      detail::check_geopackage_tables(path, where, watchdog);
+    watchdog.check(where);
     ErrorCapture capture;
     GDALDatasetUniquePtr dataset(GDALDataset::Open(open_path.c_str(),
                                                    GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers,
@@ -115,6 +137,8 @@ struct Importer {
           ErrorCode::io_error, where,
           std::string("cannot be read as ") + format->driver + (why.empty() ? "" : ": " + why));
     }
+    // From here on the deadline interrupts the dataset's SQL (destroyed before the dataset).
+    const ImportWatchdog::Watch watch(watchdog, dataset.get());
     // A file that names a remote resource (a GeoJSON "crs" link, say) was not fetched: it is
     // refused rather than read without what it asked for.
     if (capture.last_error().find("network access is off") != std::string::npos)
@@ -168,6 +192,7 @@ struct Importer {
                   GDALDataset& dataset) {
     Location where = file;
     where.layer = layer.GetName();
+    reading = where;
     const auto role = role_of(layer, options.mapping);
     if (!role)
       throw GeoError(ErrorCode::invalid_data, where,
@@ -195,12 +220,14 @@ struct Importer {
     layer.ResetReading();
     ErrorCapture capture;
     for (auto& feature : layer) {
+      watchdog.check(where);
       count_feature(where);
       ++summary.features;
       if (*role == LayerRole::places) read_place(reader, *feature);
       if (*role == LayerRole::stores) read_store(reader, *feature);
       if (*role == LayerRole::regions) read_region(reader, *feature);
     }
+    watchdog.check(where);  // an interrupted read ends like the layer's end, with an error
     if (!capture.last_error().empty())
       throw GeoError(ErrorCode::invalid_data, where, "reading failed: " + capture.last_error());
     result.layers.push_back(summary);
@@ -347,7 +374,10 @@ ImportResult import_map(const std::vector<std::string>& paths, const ImportOptio
                         const std::vector<std::string>& names) {
   detail::ensure_gdal();
   if (paths.empty()) throw GeoError(ErrorCode::invalid_argument, {}, "no files to import");
-  Importer importer{options, {}, 0, {}, {}, {}, {}};
+  if (options.timeout.count() <= 0)
+    throw GeoError(ErrorCode::invalid_argument, {}, "the import's time limit must be positive");
+  ImportWatchdog watchdog(options.timeout, options.cancel);
+  Importer importer{options, watchdog, {}, 0, {}, {}, {}, {}, {}};
   for (std::size_t i = 0; i < paths.size(); ++i)
     importer.read_file(paths[i], i < names.size() ? names[i] : paths[i]);
   importer.finish();

@@ -3,8 +3,11 @@
 // Shapefile (plain or zipped), GeoPackage, CSV with lon/lat columns and KML. An import reads
 // every file into memory and checks everything before it returns: it succeeds whole or throws a
 // GeoError that names the file, layer, feature and field, and nothing is half-imported.
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -40,6 +43,13 @@ struct ImportOptions {
   std::size_t max_features = 200'000;  // over all files: a bound on memory and work
   std::uintmax_t max_file_bytes = 100 * 1024 * 1024;  // per file, before GDAL opens it
   std::size_t max_polygon_points = 20'000;            // per region (validity checks are O(n^2))
+  // The whole import's deadline. A file can make GDAL work for ever in one call (a GeoPackage
+  // layer that is a view over an endless recursive CTE): past the deadline its SQL is
+  // interrupted (GDALDatasetAbortSQL) and the import fails with too_big, naming the file and
+  // layer. Must be positive.
+  std::chrono::milliseconds timeout = std::chrono::seconds(60);
+  // Set (from any thread) to stop the import in flight the same way: it fails with unavailable.
+  std::shared_ptr<const std::atomic<bool>> cancel;
 };
 
 // One layer that was read, for the import summary.

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -34,6 +35,8 @@ po::options_description import_options() {
       "time-zone", po::value<std::string>(), "IANA time zone of the map (else the data's)")(
       "source-crs", po::value<std::string>(), "CRS for files that have none, e.g. EPSG:26912")(
       "reject-invalid", "refuse invalid region polygons instead of repairing them")(
+      "import-timeout", po::value<double>()->default_value(60),
+      "seconds the import may take (then GDAL's reading is interrupted: too_big)")(
       "epsg", po::value<int>()->default_value(0),
       "projected CRS for the core's km (0 = UTM zone of the map's centroid)");
   return options;
@@ -52,6 +55,13 @@ geo::ImportOptions read_import_options(const po::variables_map& values) {
   if (values.count("time-zone")) options.time_zone = values["time-zone"].as<std::string>();
   if (values.count("source-crs")) options.source_crs = values["source-crs"].as<std::string>();
   options.repair_polygons = !values.count("reject-invalid");
+  if (values.count("import-timeout")) {
+    const double seconds = values["import-timeout"].as<double>();
+    if (!(seconds >= 0.001 && seconds <= 86400))
+      fail(ErrorCode::invalid_argument, "--import-timeout is 0.001..86400 seconds",
+           "--import-timeout");
+    options.timeout = std::chrono::milliseconds(static_cast<std::int64_t>(seconds * 1000));
+  }
   return options;
 }
 

@@ -9,10 +9,12 @@ target_compile_definitions(sunroute_test_geo PUBLIC SUNROUTE_DATA_DIR="${PROJECT
 
 add_executable(geo_tests
   test_import.cpp
+  test_import_deadline.cpp
   test_frame_clock.cpp
   test_regions.cpp
   test_export.cpp
   test_fleet.cpp
 )
-target_link_libraries(geo_tests PRIVATE sunroute_test_geo sunroute_warnings)
+find_package(SQLite3 3.37 REQUIRED)  # test_import_deadline.cpp builds GeoPackages with views
+target_link_libraries(geo_tests PRIVATE sunroute_test_geo SQLite::SQLite3 sunroute_warnings)
 catch_discover_tests(geo_tests TEST_PREFIX "geo: ")
