@@ -313,6 +313,8 @@ Response Api::upload_map(const Call& call) const {
   options.time_zone = call.param("time_zone");
   options.source_crs = call.param("source_crs");
   options.repair_polygons = call.param("invalid_polygons", "repair") != "reject";
+  options.timeout = config_.import_timeout;
+  options.cancel = cancelled_;
   const UploadDirectory directory;
   const std::string file = directory.write(name + extension, call.request.body());
   geo::ImportResult imported = geo::import_map({file}, options, {name + extension});

@@ -2,6 +2,7 @@
 // The REST API v1 (and /health, /metrics) as one pure function from request to response: no
 // sockets here, so tests call it directly. It owns the router, the metrics and a cache of maps
 // loaded from the store; every method is thread-safe (the server calls from a worker pool).
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -29,7 +30,9 @@ struct ApiConfig {
   double max_time_limit_ms = 20'000;  // caps a solve's params.time_limit_ms
   std::string static_dir;             // the web page (web/static); "" = none
   std::string leaflet_dir;            // Leaflet's files, served at /web/vendor/leaflet/
-  FleetConfig fleet;                  // fleet dispatch: settings of new fleets, bounds
+  // An upload's import (GDAL's reading) must finish within this; past it: 413, nothing stored.
+  std::chrono::milliseconds import_timeout = std::chrono::seconds(60);
+  FleetConfig fleet;  // fleet dispatch: settings of new fleets, bounds
 };
 
 class FleetApi;
@@ -47,6 +50,10 @@ class Api {
   void observe(const Request& request, const Response& response,
                std::chrono::microseconds duration) const;
   const Router& router() const { return router_; }
+
+  // Makes long work in flight give up soon (the server's drain time is over): every import
+  // under way is interrupted and answers 503, and so does every import started after it.
+  void cancel() const { cancelled_->store(true); }
   FleetApi& fleet() const { return *fleet_; }
   ~Api();
 
@@ -73,6 +80,7 @@ class Api {
 
   db::Database& database_;
   ApiConfig config_;
+  std::shared_ptr<std::atomic<bool>> cancelled_ = std::make_shared<std::atomic<bool>>(false);
   Router router_;
   std::shared_ptr<const StaticFiles> static_files_;  // the web page at /, if static_dir is set
   mutable ::sunroute::http::Metrics metrics_;        // (api::http is Beast's namespace)

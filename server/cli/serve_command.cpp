@@ -84,7 +84,10 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       "time-limit", po::value<double>()->default_value(20),
       "seconds of search per routing request (a compare shares them)")(
       "drain-timeout", po::value<double>()->default_value(10),
-      "seconds requests in flight get after SIGINT/SIGTERM")(
+      "seconds requests in flight get after SIGINT/SIGTERM (then imports are interrupted, and "
+      "the server exits at most 1 s later)")("import-timeout",
+                                             po::value<double>()->default_value(60),
+                                             "seconds an upload's import may take (over it: 413)")(
       "web-root", po::value<std::string>()->default_value(default_web_root()),
       "the map page's files, served at / (\"\": no page)")(
       "leaflet-dir", po::value<std::string>()->default_value("/usr/share/javascript/leaflet"),
@@ -126,6 +129,12 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
           err << "warning: no " << file << " in " << dir << ": the map page will not work\n";
       if (!(api_config.max_time_limit_ms > 0))
         fail(ErrorCode::invalid_argument, "--time-limit must be positive", "--time-limit");
+      const double import_timeout = values["import-timeout"].as<double>();
+      if (!(import_timeout >= 0.001 && import_timeout <= 86400))
+        fail(ErrorCode::invalid_argument, "--import-timeout is 0.001..86400 seconds",
+             "--import-timeout");
+      api_config.import_timeout =
+          std::chrono::milliseconds(static_cast<std::int64_t>(import_timeout * 1000));
       api::FleetConfig& fleet_config = api_config.fleet;
       const FleetSettings fleet_settings = read_fleet_settings(values, "fleet-");
       fleet_config.settings = fleet_settings.routing;
@@ -166,6 +175,7 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
         api.observe(request, response, duration);
       };
       hooks.error_log = [&err](std::string_view message) { err << message << "\n"; };
+      hooks.cancel = [&api] { api.cancel(); };
       http::Server server(
           config, [&api](const http::Request& request) { return api(request); }, hooks);
       const std::string url = "http://" + config.address + ":" + std::to_string(server.port());
@@ -173,6 +183,15 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
           << "/ogcapi; database " << path << ")\n"
           << std::flush;
       server.run();
+      if (const std::size_t left = server.abandoned(); left > 0) {
+        // Their handlers still use the API and the database: nothing may be destroyed under
+        // them, so the process ends here (SQLite rolls back what they had not committed).
+        err << "sunroute stopped without waiting for " << left << " request"
+            << (left == 1 ? "" : "s") << " still running\n"
+            << std::flush;
+        std::cout.flush();
+        std::_Exit(1);
+      }
       err << "sunroute stopped\n";
       return 0;
     } catch (const db::DbError& error) {

@@ -10,7 +10,9 @@
 #include <boost/beast/http/status.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -47,15 +49,30 @@ Response plain_error_response(ErrorCode code, std::string_view detail, unsigned 
   return response;
 }
 
+// The handler, counting the calls that are running (so that the drain knows what it waits for).
+Handler counted(Handler handler, std::shared_ptr<std::atomic<std::size_t>> running) {
+  return [handler = std::move(handler), running = std::move(running)](const Request& request) {
+    struct Count {
+      std::atomic<std::size_t>& running;
+      explicit Count(std::atomic<std::size_t>& r) : running(r) { ++running; }
+      ~Count() { --running; }
+    } count(*running);
+    return handler(request);
+  };
+}
+
 // The listener. Its own work (accepting, backing off, signals, the drain deadline) runs on
 // `strand`; members after `shared` are destroyed before its io_context.
 struct Server::Impl {
   Impl(Config config, Handler handler, Hooks hooks)
-      : shared(std::move(config), std::move(handler), std::move(hooks)),
+      : owned(std::make_unique<Shared>(std::move(config), counted(std::move(handler), running),
+                                       std::move(hooks))),
+        shared(*owned),
         strand(net::make_strand(shared.ioc)),
         acceptor(strand),
         backoff_timer(strand),
         drain_timer(strand),
+        grace_timer(strand),
         signals(strand),
         backoff(shared.config.accept_backoff_initial) {
     const tcp::endpoint endpoint{net::ip::make_address(shared.config.address), shared.config.port};
@@ -66,6 +83,12 @@ struct Server::Impl {
     acceptor.listen(net::socket_base::max_listen_connections);
     port = acceptor.local_endpoint().port();
     shared.on_drained = [this] { net::post(strand, [this] { drain_timer.cancel(); }); };
+  }
+
+  // Handler calls still running cannot be joined (the worker pool's destructor would wait for
+  // them for ever): the shared state is left alive for them.
+  ~Impl() {
+    if (abandoned > 0) static_cast<void>(owned.release());
   }
 
   void run() {
@@ -166,17 +189,53 @@ struct Server::Impl {
       for (const auto& session : left) {
         net::post(session->executor(), [session] { session->force_close(); });
       }
+      if (running->load() == 0) return;
+      // A handler call still running keeps the io_context busy (its work guard): it is asked to
+      // give up, and after the grace left behind, so that shutdown always ends.
+      if (shared.hooks.cancel) {
+        try {
+          shared.hooks.cancel();
+        } catch (const std::exception& error) {
+          shared.log(std::string("the cancel hook failed: ") + error.what());
+        } catch (...) {
+          shared.log("the cancel hook failed");
+        }
+      }
+      wait_for_handlers(std::chrono::steady_clock::now() + shared.config.cancel_grace);
     });
     for (const auto& session : sessions) {
       net::post(session->executor(), [session] { session->on_stopping(); });
     }
   }
 
-  Shared shared;
+  // After the drain time and the cancel: polls until the handler calls have returned (then the
+  // io_context runs out of work and run() returns) or the grace is over (then they are left).
+  void wait_for_handlers(std::chrono::steady_clock::time_point until) {
+    const std::size_t left = running->load();
+    if (left == 0) return;
+    if (std::chrono::steady_clock::now() >= until) {
+      abandoned = left;
+      shared.log(std::to_string(left) + " handler call" + (left == 1 ? " was" : "s were") +
+                 " still running after the drain time and the cancel: not waiting for them");
+      shared.ioc.stop();
+      return;
+    }
+    grace_timer.expires_after(std::chrono::milliseconds(10));
+    grace_timer.async_wait([this, until](error_code ec) {
+      if (!ec) wait_for_handlers(until);
+    });
+  }
+
+  std::shared_ptr<std::atomic<std::size_t>> running =
+      std::make_shared<std::atomic<std::size_t>>(0);  // handler calls under way
+  std::atomic<std::size_t> abandoned{0};              // set before the io_context stops
+  std::unique_ptr<Shared> owned;
+  Shared& shared;
   net::strand<net::io_context::executor_type> strand;
   tcp::acceptor acceptor;
   net::steady_timer backoff_timer;
   net::steady_timer drain_timer;
+  net::steady_timer grace_timer;
   net::signal_set signals;
   std::chrono::milliseconds backoff;  // the wait after the next accept error
   std::uint16_t port = 0;
@@ -208,6 +267,10 @@ void Server::stop() {
 
 std::uint16_t Server::port() const {
   return impl_->port;
+}
+
+std::size_t Server::abandoned() const {
+  return impl_->abandoned.load();
 }
 
 }  // namespace sunroute::http

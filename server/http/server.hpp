@@ -44,6 +44,10 @@ using Observer =
 // Problems no client is told about: accept errors, exceptions from the handler or the hooks.
 using ErrorLog = std::function<void(std::string_view message)>;
 
+// Called once, on the listener's thread, when the drain time is over and handler calls are still
+// running: the application makes them return soon (the API interrupts imports in flight).
+using Cancel = std::function<void()>;
+
 inline constexpr std::uint64_t kDefaultBodyLimit = 1024 * 1024;  // bytes
 
 // Default worker threads per hardware thread: handlers also wait on the database's commits.
@@ -67,8 +71,12 @@ struct Config {
   // Before closing after an answer, the server stops sending and reads for up to this long what
   // the client still sends, so that the client is not reset before it reads the answer.
   std::chrono::milliseconds linger_timeout = std::chrono::seconds(2);
-  // After stop(), requests in flight have this long to be answered; then every connection closes.
+  // After stop(), requests in flight have this long to be answered; then every connection closes
+  // and Hooks::cancel asks the handler calls still running to give up.
   std::chrono::milliseconds drain_timeout = std::chrono::seconds(10);
+  // How long after the drain time handler calls still running get to return (after
+  // Hooks::cancel); then run() returns without them and they are abandoned (Server::abandoned).
+  std::chrono::milliseconds cancel_grace = std::chrono::seconds(1);
   // After an accept error (for example out of file descriptors) the listener waits this long,
   // doubling up to the maximum, instead of retrying at once in a busy loop.
   std::chrono::milliseconds accept_backoff_initial = std::chrono::milliseconds(50);
@@ -82,6 +90,7 @@ struct Hooks {
   ErrorResponder error_responder;  // empty: plain_error_response
   Observer observer;
   ErrorLog error_log;
+  Cancel cancel;
 };
 
 // The default ErrorResponder: text/plain, "413 Payload Too Large: <detail>".
@@ -98,9 +107,15 @@ class Server {
   Server& operator=(const Server&) = delete;
 
   // Serves until stop() (or a signal), then drains: returns when every connection has closed and
-  // every handler call has returned. A handler cannot be interrupted, so one that never returns
-  // keeps run() from returning.
+  // every handler call has returned, and at the latest drain_timeout + cancel_grace after stop():
+  // handler calls still running then are abandoned (see abandoned()).
   void run();
+
+  // Handler calls that were still running when run() returned. When there are any, the destructor
+  // does not wait for them: it leaves the worker threads and what they use (the io_context, the
+  // handler and hooks) alive, so the caller must keep what the handler uses alive too, or end the
+  // process (sunroute serve exits at once).
+  std::size_t abandoned() const;
 
   // Stops accepting, closes idle connections, lets requests in flight finish within
   // Config::drain_timeout. Returns at once; from any thread, any number of times, even before

@@ -46,6 +46,7 @@ class RunningServer {
 
   std::uint16_t port() const { return server_.port(); }
   void stop() { server_.stop(); }
+  std::size_t abandoned() const { return server_.abandoned(); }
   // True when run() returned within `limit`.
   bool wait_until_stopped(std::chrono::milliseconds limit = kPatience);
 

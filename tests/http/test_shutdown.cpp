@@ -4,9 +4,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <future>
 #include <memory>
+#include <thread>
 
 using namespace sunroute::http;
 using namespace sunroute::test;
@@ -47,9 +50,10 @@ TEST_CASE("stop() lets a request in flight finish, closes idle connections, and 
   CHECK(server.wait_until_stopped());
 }
 
-TEST_CASE("after the drain time connections close, but run() still waits for the handler") {
+TEST_CASE("after the drain time connections close, and a handler has the cancel grace to return") {
   Config config = test_config();
   config.drain_timeout = 100ms;
+  config.cancel_grace = 10s;
   auto gate = std::make_shared<Gate>();
   RunningServer server(config, held_at(gate));
   Client busy(server.port());
@@ -64,6 +68,67 @@ TEST_CASE("after the drain time connections close, but run() still waits for the
 
   gate->open();
   CHECK(server.wait_until_stopped());
+  CHECK(server.abandoned() == 0);
+}
+
+TEST_CASE("the drain time over, the cancel hook asks handlers to return, and they answer nobody") {
+  Config config = test_config();
+  config.drain_timeout = 200ms;
+  config.cancel_grace = 10s;
+  auto cancelled = std::make_shared<std::atomic<bool>>(false);
+  auto gate = std::make_shared<Gate>();
+  gate->open();  // it only says when the handler has begun
+  Hooks hooks;
+  hooks.cancel = [cancelled] { cancelled->store(true); };
+  // A long handler that gives up when cancelled (as an import does).
+  RunningServer server(
+      config,
+      [cancelled, gate](const Request& request) {
+        if (request.target() == "/long") {
+          gate->pass();
+          while (!cancelled->load())
+            std::this_thread::sleep_for(5ms);
+        }
+        return echo(request);
+      },
+      hooks);
+  Client busy(server.port());
+  busy.send(request_text("GET", "/long"));
+  REQUIRE(gate->wait_for_arrivals());
+  const auto stopping = std::chrono::steady_clock::now();
+  server.stop();
+  CHECK(server.wait_until_stopped(5s));
+  CHECK(std::chrono::steady_clock::now() - stopping < 3s);  // not the grace: the handler returned
+  CHECK(cancelled->load());
+  CHECK(server.abandoned() == 0);
+  CHECK(busy.wait_for_close().closed);
+}
+
+TEST_CASE("a handler that never returns is abandoned after the drain time and the grace") {
+  Config config = test_config();
+  config.drain_timeout = 200ms;
+  config.cancel_grace = 300ms;
+  auto gate = std::make_shared<Gate>();
+  auto log = std::make_shared<Recorder>();
+  Hooks hooks;
+  hooks.error_log = [log](std::string_view line) { log->add(std::string(line)); };
+  {
+    RunningServer server(config, held_at(gate), hooks);
+    Client busy(server.port());
+    busy.send(request_text("GET", "/slow"));
+    REQUIRE(gate->wait_for_arrivals());
+    const auto stopping = std::chrono::steady_clock::now();
+    server.stop();
+    // run() returns although the handler still runs: shutdown always ends.
+    CHECK(server.wait_until_stopped(5s));
+    CHECK(std::chrono::steady_clock::now() - stopping < 3s);
+    CHECK(server.abandoned() == 1);
+    bool said = false;
+    for (const std::string& line : log->lines())
+      said = said || line.find("1 handler call was still running") != std::string::npos;
+    CHECK(said);
+  }              // the server's destructor does not wait for it either
+  gate->open();  // lets the abandoned handler end; its answer goes nowhere
 }
 
 TEST_CASE("stop() before run(): run() returns at once") {

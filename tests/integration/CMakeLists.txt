@@ -21,3 +21,5 @@ sunroute_integration_test("SIGKILL during writes loses no acknowledged write (20
                           test_sigkill.sh 180)
 sunroute_integration_test("fleet: missions, rain rerouting, capacity, a restart that resumes"
                           test_fleet.sh 180)
+sunroute_integration_test("an endless GeoPackage view: refused at the import deadline, SIGTERM still stops"
+                          test_shutdown_import.sh 120)
