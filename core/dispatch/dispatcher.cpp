@@ -107,7 +107,7 @@ std::vector<MissionIndex> Dispatcher::add_missions(std::span<const Mission> miss
   for (MissionIndex m : added) {
     Slot& slot = s.slots[m];
     const PlaceIndex dest = slot.mission.destination;
-    s.estimate(m);
+    s.estimate(m, now_min);
     bool at_store = false;
     for (const FleetStore& store : s.map.stores)
       at_store = at_store || store.place == dest;

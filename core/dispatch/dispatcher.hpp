@@ -12,7 +12,9 @@
 //  - local map updating (Section 6.2): update_regions, and closures as PlaceBlocks;
 //  - weather (Section 6.3): every affected mission re-planned from where it will be.
 #include <memory>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/dispatch/fleet.hpp"
@@ -41,6 +43,13 @@ struct RegionChange {
   Minutes mission_min = 0;  // the new store's mission time to the place at the reference time
 };
 
+// A report the route searches could not carry (Dispatcher::weather_problem, closure_problem).
+struct ReportProblem {
+  std::size_t index = 0;  // the report, of those checked together, that goes over a bound
+  std::string field;      // what is over: "area" (the polygon) or "window" (what is in force)
+  std::string message;    // what is over, with the count and the bound
+};
+
 // Problems with a map or settings, in words; empty when the dispatcher can use them.
 std::vector<std::string> fleet_problems(const FleetMap& map, const RoutingSettings& settings);
 
@@ -65,6 +74,19 @@ class Dispatcher {
   // changed (those affected, and those whose UAV then came back too late for them).
   std::vector<MissionIndex> report_weather(const WeatherReport& report);
   std::vector<MissionIndex> report_closure(const ClosureReport& report);
+
+  // Whether reports would take the route searches over the core's bounds (core/constraints.hpp),
+  // which would make every search from then on fail. A search from time t gives the core every
+  // no-fly zone and cloud factor, and every closure of its places, whose window is not over at
+  // t: not only those active at one moment, those still to come too. No search starts before the
+  // clock, and a report arrives at or after it, so `reports`, taken in order after everything
+  // reported so far, are each checked with everything not over at its arrival: at most kMaxZones
+  // zones with kMaxZoneVertices vertices (kMaxRingVertices per ring), kMaxChargeFactors factors
+  // over the landing places (a search sees its own delivery point's too), and kMaxBlocks / 2
+  // closures (the other half is left to the reservations that fill places). Changes nothing;
+  // nothing when they fit.
+  std::optional<ReportProblem> weather_problem(std::span<const WeatherReport> reports) const;
+  std::optional<ReportProblem> closure_problem(std::span<const ClosureReport> reports) const;
 
   // Section 6.2: every place moves to the store (its own or a neighbouring region's) that
   // serves it in the shortest mission time, leaving at `at_min` with a full battery on an empty

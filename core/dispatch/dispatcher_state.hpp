@@ -173,7 +173,7 @@ struct Dispatcher::State {
   bool before_in_rank(MissionIndex a, MissionIndex b) const;
   Mode planning_mode(bool honour) const;
   Mode emergency_mode() const;
-  void estimate(MissionIndex m);
+  void estimate(MissionIndex m, Minutes now);
   void report_progress(std::string_view phase, std::size_t done, std::size_t total,
                        Minutes clock) const;
   void plan_prioritized(std::vector<MissionIndex> order, Minutes now);

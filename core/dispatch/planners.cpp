@@ -39,9 +39,11 @@ Mode Dispatcher::State::emergency_mode() const {
   return mode;
 }
 
-// T_MP(initial): the mission from its region's (or fixed) store leaving at its release, on
-// the map as it is but without other UAVs, by W-Dij (fast, and an upper bound of the optimum).
-void Dispatcher::State::estimate(MissionIndex m) {
+// T_MP(initial): release to delivery from its region's (or fixed) store leaving at its release,
+// or at `now` when it becomes known later (it cannot leave before: and no search starts before
+// the clock, which weather_problem counts on), on the map as it is but without other UAVs, by
+// W-Dij (fast, and an upper bound of the optimum).
+void Dispatcher::State::estimate(MissionIndex m, Minutes now) {
   Slot& slot = slots[m];
   const StoreIndex s =
       slot.mission.store ? *slot.mission.store : map.region[slot.mission.destination];
@@ -51,11 +53,12 @@ void Dispatcher::State::estimate(MissionIndex m) {
   LegRequest request;
   request.source = from;
   request.target = to;
-  request.start_min = slot.mission.release_min;
+  request.start_min = std::max(slot.mission.release_min, now);
   request.algorithm = "w-dij";
   request.fallback_to_exact = false;
   const Plan plan = legs.route(request, world);
-  if (plan.status == Status::ok) slot.t_initial = plan.stops.back().arrive_min - request.start_min;
+  if (plan.status == Status::ok)
+    slot.t_initial = plan.stops.back().arrive_min - slot.mission.release_min;
 }
 
 void Dispatcher::State::report_progress(std::string_view phase, std::size_t done, std::size_t total,

@@ -3,6 +3,9 @@
 #include "core/dispatch/dispatcher_state.hpp"
 
 #include <algorithm>
+#include <string>
+
+#include "core/constraints.hpp"
 
 namespace sunroute::dispatch {
 
@@ -98,6 +101,170 @@ std::vector<MissionIndex> Dispatcher::State::closure(const ClosureReport& c) {
   }
   return replan_all(affected, now, RerouteReason::closure,
                     "closure " + c.id + " of " + map.places[c.place].id);
+}
+
+namespace {
+
+std::string over(std::size_t count, const std::string& what, std::size_t bound,
+                 const std::string& why) {
+  return std::to_string(count) + " " + what + " would be in force at once" + why +
+         "; the route searches take at most " + std::to_string(bound);
+}
+
+// A cloud report's factor window as State::weather records it: from its arrival on.
+TimeWindow factor_window(const WeatherReport& w) {
+  return {std::max(w.window.from_min, w.arrival_min), w.window.to_min};
+}
+
+// Things reported so far, by the end of their window: sorted ends, so that "not over at t" is
+// a count from a binary search.
+struct Ends {
+  std::vector<std::pair<Minutes, std::size_t>> items;  // (end, weight), sorted by end
+  std::vector<std::size_t> after;                      // weight of items[i..]
+  void add(Minutes end, std::size_t weight) { items.emplace_back(end, weight); }
+  void sort() {
+    std::sort(items.begin(), items.end());
+    after.assign(items.size() + 1, 0);
+    for (std::size_t i = items.size(); i-- > 0;)
+      after[i] = after[i + 1] + items[i].second;
+  }
+  std::size_t over(Minutes t) const {  // the weight of the items that end after t
+    const auto first =
+        std::upper_bound(items.begin(), items.end(), t,
+                         [](Minutes value, const std::pair<Minutes, std::size_t>& item) {
+                           return value < item.first;
+                         });
+    return after[static_cast<std::size_t>(first - items.begin())];
+  }
+};
+
+// The same for things added one by one (the reports being checked), each known in advance by its
+// end: a Fenwick tree over the sorted ends.
+class Added {
+ public:
+  explicit Added(std::vector<Minutes> ends) : ends_(std::move(ends)) {
+    std::sort(ends_.begin(), ends_.end());
+    ends_.erase(std::unique(ends_.begin(), ends_.end()), ends_.end());
+    tree_.assign(ends_.size() + 1, 0);
+  }
+  void add(Minutes end, std::size_t weight) {
+    total_ += weight;
+    for (std::size_t i = rank(end) + 1; i < tree_.size(); i += i & (~i + 1))
+      tree_[i] += weight;
+  }
+  std::size_t over(Minutes t) const {  // the weight of those added that end after t
+    std::size_t at_or_before = 0;      // ends <= t: the first `count` keys
+    const auto count =
+        static_cast<std::size_t>(std::upper_bound(ends_.begin(), ends_.end(), t) - ends_.begin());
+    for (std::size_t i = count; i > 0; i -= i & (~i + 1))
+      at_or_before += tree_[i];
+    return total_ - at_or_before;
+  }
+
+ private:
+  std::size_t rank(Minutes end) const {
+    return static_cast<std::size_t>(std::lower_bound(ends_.begin(), ends_.end(), end) -
+                                    ends_.begin());
+  }
+  std::vector<Minutes> ends_;
+  std::vector<std::size_t> tree_;
+  std::size_t total_ = 0;
+};
+
+}  // namespace
+
+std::optional<ReportProblem> Dispatcher::weather_problem(
+    std::span<const WeatherReport> reports) const {
+  const State& s = *state_;
+  // What is reported so far, by the end of its window. A delivery point is in a search only as
+  // its end, with at most one factor per cloud, so the factors counted are the landing places'
+  // and one per cloud.
+  Ends zones, vertices, factors;
+  for (const NoFlyZone& z : s.world.no_fly) {
+    zones.add(z.window.to_min, 1);
+    vertices.add(z.window.to_min, z.ring.size());
+  }
+  for (PlaceIndex p = 0; p < s.map.places.size(); ++p)
+    if (!s.map.places[p].destination_only)
+      for (const auto& [window, factor] : s.world.factors[p])
+        if (window.from_min < window.to_min) factors.add(window.to_min, 1);
+  for (const State::Cloud& cloud : s.clouds)
+    factors.add(cloud.window.to_min, 1);
+  zones.sort();
+  vertices.sort();
+  factors.sort();
+  // The reports' own, in order: what each adds (a cloud's factors: the landing places inside).
+  std::vector<std::size_t> adds(reports.size(), 0);
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    const WeatherReport& r = reports[k];
+    if (r.ring.size() < 3 || r.ring.size() > kMaxRingVertices)
+      return ReportProblem{k, "area",
+                           "the polygon has " + std::to_string(r.ring.size()) +
+                               " vertices; the route searches take 3 to " +
+                               std::to_string(kMaxRingVertices) + " per polygon"};
+    if (r.kind != WeatherKind::cloud) continue;
+    adds[k] = 1;  // its delivery-point factor
+    for (PlaceIndex p = 0; p < s.map.places.size(); ++p)
+      if (!s.map.places[p].destination_only &&
+          inside_or_on(r.ring, s.map.places[p].x_km, s.map.places[p].y_km))
+        ++adds[k];
+  }
+  const std::string why = " from the report's arrival on (every one not over yet counts)";
+  std::vector<Minutes> ends;
+  for (const WeatherReport& r : reports)
+    ends.push_back(r.window.to_min);
+  Added new_zones(ends), new_vertices(ends), new_factors(ends);
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    const WeatherReport& r = reports[k];
+    if (r.kind != WeatherKind::cloud) {
+      new_zones.add(r.window.to_min, 1);
+      new_vertices.add(r.window.to_min, r.ring.size());
+    } else if (const TimeWindow window = factor_window(r); window.from_min < window.to_min) {
+      new_factors.add(r.window.to_min, adds[k]);
+    }
+    const Minutes t = r.arrival_min;
+    const std::size_t zone_count = zones.over(t) + new_zones.over(t);
+    const std::size_t vertex_count = vertices.over(t) + new_vertices.over(t);
+    const std::size_t factor_count = factors.over(t) + new_factors.over(t);
+    if (zone_count > kMaxZones)
+      return ReportProblem{k, "window", over(zone_count, "no-fly zones", kMaxZones, why)};
+    if (vertex_count > kMaxZoneVertices)
+      return ReportProblem{k, "window",
+                           over(vertex_count, "vertices of no-fly zones", kMaxZoneVertices, why)};
+    if (factor_count > kMaxChargeFactors)
+      return ReportProblem{k, "window",
+                           over(factor_count, "cloud factors (landing places under a cloud)",
+                                kMaxChargeFactors, why)};
+  }
+  return std::nullopt;
+}
+
+std::optional<ReportProblem> Dispatcher::closure_problem(
+    std::span<const ClosureReport> reports) const {
+  const State& s = *state_;
+  constexpr std::size_t kMaxClosures = kMaxBlocks / 2;
+  Ends closures;
+  for (const std::vector<TimeWindow>& windows : s.world.closed)
+    for (const TimeWindow& window : windows)
+      if (window.from_min < window.to_min) closures.add(window.to_min, 1);
+  closures.sort();
+  std::vector<Minutes> ends;
+  for (const ClosureReport& r : reports)
+    ends.push_back(r.window.to_min);
+  Added added(ends);
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    added.add(reports[k].window.to_min, 1);
+    const Minutes t = reports[k].arrival_min;
+    const std::size_t count = closures.over(t) + added.over(t);
+    if (count > kMaxClosures)
+      return ReportProblem{
+          k, "window",
+          over(count, "closures", kMaxClosures,
+               " from the closure's arrival on (every closure not over yet counts; the other "
+               "half of the searches' " +
+                   std::to_string(kMaxBlocks) + " blocks is left to the places UAVs fill)")};
+  }
+  return std::nullopt;
 }
 
 }  // namespace sunroute::dispatch

@@ -67,13 +67,47 @@ void FleetService::replay(Fleet& fleet) const {
         missions.push_back(io::read_core_mission_json(m));
       fleet.dispatcher->add_missions(missions, input.now_min);
     } else if (input.kind == "weather") {
+      std::vector<dispatch::WeatherReport> reports;
       for (const json& r : payload.at("reports"))
-        fleet.dispatcher->report_weather(io::read_core_weather_json(r));
+        reports.push_back(io::read_core_weather_json(r));
+      if (const auto problem = fleet.dispatcher->weather_problem(reports)) {
+        skip_input(fleet, input, reports.at(problem->index).id, problem->message);
+        continue;
+      }
+      for (const dispatch::WeatherReport& report : reports)
+        fleet.dispatcher->report_weather(report);
     } else if (input.kind == "closure") {
+      std::vector<dispatch::ClosureReport> reports;
       for (const json& r : payload.at("closures"))
-        fleet.dispatcher->report_closure(io::read_core_closure_json(r));
+        reports.push_back(io::read_core_closure_json(r));
+      if (const auto problem = fleet.dispatcher->closure_problem(reports)) {
+        skip_input(fleet, input, reports.at(problem->index).id, problem->message);
+        continue;
+      }
+      for (const dispatch::ClosureReport& report : reports)
+        fleet.dispatcher->report_closure(report);
     }
   }
+}
+
+// A logged call the door refuses now (stored by an older build, which let every later search of
+// the fleet fail): the replay leaves it out, says so, and the fleet plans on without it. Its
+// report stays in the store and is listed as it was; its log entry stays too (the log's length
+// is the store's check against a second writer), and every replay leaves it out again.
+void FleetService::skip_input(Fleet& fleet, const db::FleetInput& input, const std::string& id,
+                              const std::string& why) const {
+  ++replay_skips_;
+  std::cerr << ordered_json{{"level", "warning"},
+                            {"message",
+                             "a stored " + input.kind +
+                                 " input is left out of the fleet's replay: the core cannot plan "
+                                 "with it"},
+                            {"map", fleet.map_id},
+                            {"input", input.seq},
+                            {"report", id},
+                            {"reason", why}}
+                   .dump()
+            << "\n";
 }
 
 void FleetService::load(Fleet& fleet) {

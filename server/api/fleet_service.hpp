@@ -36,6 +36,9 @@ struct FleetConfig {
   std::size_t max_simulation_missions = 5'000;  // a simulation's missions: 413 beyond
   double simulation_time_limit_s = 600;         // a simulation running longer fails
   std::size_t max_queued_simulations = 16;      // more waiting: 503
+  // How far after the fleet's clock a write may reach: a release, a batch's `now`, a report's or
+  // closure's arrival (each of which moves the clock there for good). Beyond it: 422.
+  double days_ahead = 3;
 };
 
 using MapLoader = std::function<std::shared_ptr<const geo::RoutingMap>(std::int64_t)>;
@@ -94,6 +97,9 @@ class FleetService {
 
   // Problems the last replays found (stored plans the replay did not give), for tests and logs.
   std::size_t replay_mismatches() const { return replay_mismatches_; }
+  // Logged inputs the replays left out (reports the core cannot plan with, stored by an older
+  // build), for tests and logs.
+  std::size_t replay_skips() const { return replay_skips_; }
   // Forgets every in-memory fleet (the next write replays from the store): a restart in tests.
   void forget();
   // Forgets one map's fleet (its map was deleted; the store dropped its rows with it).
@@ -107,6 +113,8 @@ class FleetService {
   std::shared_ptr<Fleet> fleet_of(std::int64_t map_id);
   void load(Fleet& fleet);
   void replay(Fleet& fleet) const;
+  void skip_input(Fleet& fleet, const db::FleetInput& input, const std::string& id,
+                  const std::string& why) const;
   // What every write does first: the map's fleet under the fleet's lock, loaded from the store
   // (and replayed) if it is not in memory, the bound on its missions checked, and its draft made,
   // a new fleet's if the map has none and `access` may create one (422 when the map cannot have
@@ -140,6 +148,7 @@ class FleetService {
   mutable std::mutex fleets_mutex_;
   std::map<std::int64_t, std::shared_ptr<Fleet>> fleets_;
   std::atomic<std::size_t> replay_mismatches_{0};
+  mutable std::atomic<std::size_t> replay_skips_{0};
 };
 
 }  // namespace sunroute::api

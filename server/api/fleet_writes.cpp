@@ -3,8 +3,10 @@
 #include "server/api/fleet_service.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -21,12 +23,23 @@ using nlohmann::ordered_json;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The day of the fleet's clock a time is on (as the dispatcher counts delays).
+long dispatch_day(Minutes t) {
+  return static_cast<long>(std::floor(t / dispatch::kDayMin));
+}
+
 std::string ref_for(std::size_t index) {
   return "#" + std::to_string(index + 1);
 }
 
 std::string at(const std::string& where, const std::string& field) {
   return where + "/" + field;
+}
+
+std::string days_text(double days) {
+  std::ostringstream text;
+  text << days << (days == 1 ? " day" : " days");
+  return text.str();
 }
 
 }  // namespace
@@ -52,6 +65,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     geo::FleetGeoMap& map = draft.map;
 
     // Meaning: ids, stores, times (JSON pointers into the request).
+    const Minutes horizon = draft.clock_min + config_.days_ahead * dispatch::kDayMin;
     std::set<std::string> batch_refs;
     std::vector<dispatch::Mission> missions;
     std::vector<db::MissionRecord> fresh;
@@ -79,6 +93,15 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
         fail(ErrorCode::invalid_value,
              "the release is before the fleet's first day (" +
                  geo::format_iso8601_utc(map.clock.origin) + ", 06:00 local time)",
+             at(where, "release"));
+      // A batch is planned at its earliest release at the latest, which moves the clock there.
+      if (map.to_core(spec.release) > horizon)
+        fail(ErrorCode::invalid_value,
+             "the release is more than " + days_text(config_.days_ahead) +
+                 " after the fleet's clock (" +
+                 geo::format_iso8601_utc(map.to_utc(draft.clock_min)) +
+                 "; sunroute serve "
+                 "--fleet-days-ahead): post it nearer the time",
              at(where, "release"));
       const std::string ref = spec.id.empty() ? ref_for(first_index + i) : spec.id;
       if (fleet.refs.count(ref))
@@ -112,6 +135,27 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
              "/now");
       if (now < 0)
         fail(ErrorCode::invalid_value, "\"now\" is before the fleet's first day", "/now");
+      if (now > horizon)
+        fail(ErrorCode::invalid_value,
+             "\"now\" is more than " + days_text(config_.days_ahead) +
+                 " after the fleet's clock (" +
+                 geo::format_iso8601_utc(map.to_utc(draft.clock_min)) +
+                 "; sunroute serve "
+                 "--fleet-days-ahead)",
+             "/now");
+    }
+    // A mission released more days before `now` than it may wait could only be undeliverable.
+    for (std::size_t i = 0; i < missions.size(); ++i) {
+      const auto late = static_cast<double>(dispatch_day(now)) -
+                        static_cast<double>(dispatch_day(missions[i].release_min));
+      if (late > draft.settings.max_delay_days)
+        fail(ErrorCode::invalid_value,
+             "the release is " + days_text(late) + " before the day the fleet plans it on (" +
+                 geo::format_iso8601_utc(map.to_utc(now)) + "), and a mission waits at most " +
+                 days_text(draft.settings.max_delay_days) + ": it could only be undeliverable",
+             at(request.pointer_prefix.empty() ? std::string()
+                                               : request.pointer_prefix + "/" + std::to_string(i),
+                "release"));
     }
 
     // Plan. The live state runs ahead of the store until the commit; any failure on the way
@@ -165,6 +209,12 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
                "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
                    " already: a report cannot arrive before it",
                properties + "/arrival");
+        if (map.to_core(*area.arrival) > clock_min + config_.days_ahead * dispatch::kDayMin)
+          fail(ErrorCode::invalid_value,
+               "the report arrives more than " + days_text(config_.days_ahead) +
+                   " after the fleet's clock (" + geo::format_iso8601_utc(map.to_utc(clock_min)) +
+                   "; sunroute serve --fleet-days-ahead): it would move the clock there",
+               properties + "/arrival");
       } else {
         area.arrival = map.to_utc(clock_min);
       }
@@ -189,7 +239,33 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
       latest = std::max(latest, map.to_core(*area.arrival));
     }
 
+    // What the core can plan with: every zone and cloud factor still in force at each report's
+    // arrival, these reports' parts included (a fleet's own before it is adopted; a new one has
+    // nothing reported yet, so its check waits for its dispatcher).
+    std::vector<dispatch::WeatherReport> parts;
+    std::vector<std::pair<std::size_t, std::size_t>> part_of;  // (area, part)
+    for (std::size_t a = 0; a < reports.size(); ++a)
+      for (std::size_t k = 0; k < reports[a].size(); ++k) {
+        parts.push_back(reports[a][k]);
+        part_of.emplace_back(a, k);
+      }
+    auto check_parts = [&](const dispatch::Dispatcher& dispatcher) {
+      const auto problem = dispatcher.weather_problem(parts);
+      if (!problem) return;
+      const auto [a, k] = part_of.at(problem->index);
+      const std::string where = areas[a].where == "the report" ? "" : areas[a].where;
+      const bool multi = reports[a].size() > 1;
+      const std::string part = multi ? " (part " + std::to_string(k + 1) + " of " +
+                                           std::to_string(reports[a].size()) + ")"
+                                     : "";
+      fail(ErrorCode::invalid_value, "report " + areas[a].id + part + ": " + problem->message,
+           problem->field == "area"
+               ? where + "/geometry/coordinates" + (multi ? "/" + std::to_string(k) : "")
+               : where + "/geometry");
+    };
+    if (!draft.creating) check_parts(*fleet.dispatcher);
     adopt(fleet, draft);
+    if (draft.creating) check_parts(*fleet.dispatcher);
     std::vector<std::set<dispatch::MissionIndex>> changed(areas.size());
     ordered_json payload{{"reports", ordered_json::array()}};
     within_time_limit(fleet, "re-planning after this report", "", [&] {
@@ -274,6 +350,12 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
         if (!batch_ids.insert(c.id).second)
           fail(ErrorCode::duplicate_id, "closure id \"" + c.id + "\" twice", at(c.where, "id"));
       }
+      if (map.to_core(*c.arrival_utc_s) > draft.clock_min + config_.days_ahead * dispatch::kDayMin)
+        fail(ErrorCode::invalid_value,
+             "the closure arrives more than " + days_text(config_.days_ahead) +
+                 " after the fleet's clock (" + clock +
+                 "; sunroute serve --fleet-days-ahead): it would move the clock there",
+             at(c.where, "arrival"));
       dispatch::ClosureReport report;
       report.place = *place;
       report.window = {map.to_core(c.from_utc_s), map.to_core(c.to_utc_s)};
@@ -301,6 +383,15 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
       }
       reports[i].id = closures[i].id;
     }
+
+    // What the core can plan with: every closure still in force at each one's arrival.
+    std::vector<dispatch::ClosureReport> in_order;
+    for (const std::size_t i : order)
+      in_order.push_back(reports[i]);
+    if (const auto problem = fleet.dispatcher->closure_problem(in_order))
+      fail(ErrorCode::invalid_value,
+           "closure " + in_order[problem->index].id + ": " + problem->message,
+           at(closures[order[problem->index]].where, "to"));
 
     adopt(fleet, draft);
     std::vector<std::set<dispatch::MissionIndex>> changed(reports.size());

@@ -103,10 +103,12 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       "missions in one POST (over it: 413)")("max-fleet-missions",
                                              po::value<std::size_t>()->default_value(20'000),
                                              "missions one map's fleet holds (over it: 413)")(
-      "max-simulation-missions", po::value<std::size_t>()->default_value(5'000),
-      "missions of one simulation (over it: 413)")("simulation-time-limit",
-                                                   po::value<double>()->default_value(600),
-                                                   "seconds a simulation may run (then it fails)");
+      "fleet-days-ahead", po::value<double>()->default_value(3),
+      "days after the fleet's clock a release, a batch's now or a report's arrival may be "
+      "(further: 422)")("max-simulation-missions", po::value<std::size_t>()->default_value(5'000),
+                        "missions of one simulation (over it: 413)")(
+      "simulation-time-limit", po::value<double>()->default_value(600),
+      "seconds a simulation may run (then it fails)");
   fleet.add(fleet_settings_options("fleet-"));
   options.add(fleet);
   return run_command(args, options, out, err, [&](const po::variables_map& values) -> int {
@@ -148,6 +150,10 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       fleet_config.simulation_time_limit_s = values["simulation-time-limit"].as<double>();
       if (!(fleet_config.write_time_limit_ms > 0) || !(fleet_config.simulation_time_limit_s > 0))
         fail(ErrorCode::invalid_argument, "time limits must be positive", "--fleet-time-limit");
+      fleet_config.days_ahead = values["fleet-days-ahead"].as<double>();
+      if (!(fleet_config.days_ahead > 0 && fleet_config.days_ahead <= 366))
+        fail(ErrorCode::invalid_argument, "--fleet-days-ahead is more than 0 and at most 366 days",
+             "--fleet-days-ahead");
       fleet_config.max_missions_per_request = values["max-request-missions"].as<std::size_t>();
       fleet_config.max_fleet_missions = values["max-fleet-missions"].as<std::size_t>();
       fleet_config.max_simulation_missions = values["max-simulation-missions"].as<std::size_t>();

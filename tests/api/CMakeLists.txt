@@ -5,6 +5,7 @@ add_executable(api_tests
   test_openapi.cpp
   test_static_files.cpp
   test_fleet_api.cpp
+  test_fleet_door.cpp
   test_errors.cpp
 )
 target_link_libraries(api_tests PRIVATE sunroute_api sunroute_test_geo sunroute_warnings)

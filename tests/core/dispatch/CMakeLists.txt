@@ -3,6 +3,7 @@ add_executable(dispatch_tests
   fleet_fixtures.cpp
   test_dispatch.cpp
   test_fleet_days.cpp
+  test_report_bounds.cpp
 )
 target_link_libraries(dispatch_tests PRIVATE sunroute_test_core sunroute_warnings)
 catch_discover_tests(dispatch_tests TEST_PREFIX "dispatch: ")
