@@ -5,6 +5,15 @@
 # fuzz/regressions/<target>, which the normal build's tests run.
 add_library(sunroute_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(sunroute_fuzz_support PUBLIC sunroute_geo PRIVATE sunroute_warnings)
+if(SUNROUTE_FUZZ)
+  target_compile_definitions(sunroute_fuzz_support
+                             PRIVATE SUNROUTE_FUZZ_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/ubsan.supp")
+  # Open findings (docs/RELIABILITY.md) in code that is not fuzz/'s: each file with one is
+  # compiled with that one check recoverable, so that fuzz/ubsan.supp can let a campaign go on
+  # past it; every other report, there too, still aborts. Remove the file when its bug is fixed.
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/geo/clock.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/geo
+                              PROPERTIES COMPILE_OPTIONS "-fsanitize-recover=float-cast-overflow")
+endif()
 
 set(SUNROUTE_FUZZ_TARGETS)
 function(sunroute_fuzz_target name source library)

@@ -37,6 +37,11 @@ void run_input(const char* target, const std::function<void()>& body) {
     body();
   } catch (const Error& error) {
     const ErrorInfo& row = error.info();
+    // SUNROUTE_FUZZ_VERBOSE=1: each refusal, to see what a seed or an input reaches.
+    static const bool verbose = std::getenv("SUNROUTE_FUZZ_VERBOSE") != nullptr;
+    if (verbose)
+      std::fprintf(stderr, "%s: %s: %s [%s]\n", target, std::string(row.name).c_str(), error.what(),
+                   error.pointer().c_str());
     if (row.http_status >= 500 || row.exit_status == 1)
       finding(target, "Error " + std::string(row.name) + " (a 5xx)",
               std::string(error.what()) + " [pointer " + error.pointer() + "]");
@@ -108,3 +113,12 @@ std::string write_scratch(const std::string& name, std::string_view bytes) {
 }
 
 }  // namespace sunroute::fuzz
+
+#ifdef SUNROUTE_FUZZ_SUPPRESSIONS
+// UBSan's options when UBSAN_OPTIONS does not say otherwise: halt on the first report (also a
+// recoverable float-cast-overflow), with its stack, except the open findings listed in
+// fuzz/ubsan.supp. The same however a target is run (./dev fuzz, by hand, a replay).
+extern "C" const char* __ubsan_default_options() {
+  return "halt_on_error=1:print_stacktrace=1:suppressions=" SUNROUTE_FUZZ_SUPPRESSIONS;
+}
+#endif

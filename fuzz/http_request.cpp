@@ -120,6 +120,7 @@ bool feed(bhttp::request_parser<bhttp::string_body>& parser, boost::beast::flat_
 }
 
 void one_connection(std::string_view bytes) {
+  if (bytes.empty()) return;  // the client connected and left
   boost::beast::flat_buffer buffer;
   auto space = buffer.prepare(bytes.size());
   std::memcpy(space.data(), bytes.data(), bytes.size());

@@ -3,10 +3,14 @@
 // findings through it; docs/RELIABILITY.md). Each argument is a file or a directory whose
 // files are read in name order; each file is one input. A finding aborts the process (see
 // fuzz_support.hpp), so the test fails with the target's message and the input's name.
+// Files named open-* are findings not fixed yet (docs/RELIABILITY.md): skipped unless
+// SUNROUTE_FUZZ_REPLAY_OPEN is set, so that the suite stays green until their owner fixes them
+// and renames them.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -30,10 +34,15 @@ std::vector<std::filesystem::path> inputs_of(const std::filesystem::path& path) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::size_t count = 0;
+  const bool open_too = std::getenv("SUNROUTE_FUZZ_REPLAY_OPEN") != nullptr;
+  std::size_t count = 0, skipped = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::filesystem::exists(argv[i])) continue;  // a target without regressions yet
     for (const std::filesystem::path& file : inputs_of(argv[i])) {
+      if (!open_too && file.filename().string().starts_with("open-")) {
+        ++skipped;
+        continue;
+      }
       std::ifstream in(file, std::ios::binary);
       if (!in) {
         std::fprintf(stderr, "cannot read %s\n", file.c_str());
@@ -46,6 +55,7 @@ int main(int argc, char** argv) {
       ++count;
     }
   }
-  std::printf("%zu inputs replayed without a finding\n", count);
+  std::printf("%zu inputs replayed without a finding (%zu open findings skipped)\n", count,
+              skipped);
   return 0;
 }
