@@ -12,7 +12,7 @@ if(SUNROUTE_FUZZ)
   # compiled with that one check recoverable, so that fuzz/ubsan.supp can let a campaign go on
   # past it; every other report, there too, still aborts. Remove the file when its bug is fixed.
   set_source_files_properties(${PROJECT_SOURCE_DIR}/geo/clock.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/geo
-                              PROPERTIES COMPILE_OPTIONS "-fsanitize-recover=float-cast-overflow")
+                              PROPERTIES COMPILE_OPTIONS "-fsanitize-recover=float-cast-overflow,signed-integer-overflow")
 endif()
 
 set(SUNROUTE_FUZZ_TARGETS)

@@ -42,11 +42,12 @@ const api::Router& router() {
   static const api::Router built = [] {
     api::Router r;
     using bhttp::verb;
+    // The query's decoded bytes are not UTF-8 necessarily: text, not JSON, is what echoes them.
     auto echo = [](const api::Call& call) {
-      nlohmann::ordered_json answer{{"route", call.route}};
+      std::string answer = call.route;
       for (const auto& [key, value] : call.query)
-        answer["query"][key] = value;
-      return api::json_response(call.request, answer.dump());
+        answer += "\n" + key + "=" + value;
+      return api::json_response(call.request, answer, bhttp::status::ok, "text/plain");
     };
     r.add(verb::get, "/health", echo);
     r.add(verb::get, "/api/v1/maps", echo);
