@@ -95,6 +95,13 @@ bool feed(bhttp::request_parser<bhttp::string_body>& parser, boost::beast::flat_
           bool header_only) {
   for (;;) {
     if (header_only ? parser.is_header_done() : parser.is_done()) return true;
+    if (buffer.size() == 0) {
+      // The input ended: Beast's read would see end_of_stream. A body without a length ends
+      // there (put_eof), anything else is the client leaving.
+      boost::beast::error_code eof;
+      parser.put_eof(eof);
+      return !eof && (header_only ? parser.is_header_done() : parser.is_done());
+    }
     boost::beast::error_code ec;
     std::size_t used = 0;
     try {
@@ -105,18 +112,8 @@ bool feed(bhttp::request_parser<bhttp::string_body>& parser, boost::beast::flat_
       return false;
     }
     buffer.consume(used);
-    if (ec == bhttp::error::need_more) {
-      if (buffer.size() == 0) {
-        // The input ended: Beast's read would see end_of_stream. A body without a length
-        // ends there (put_eof), anything else is the client leaving.
-        boost::beast::error_code eof;
-        parser.put_eof(eof);
-        return !eof && (header_only ? parser.is_header_done() : parser.is_done());
-      }
-      if (used == 0) return false;  // nothing consumed and nothing more to come
-      continue;
-    }
-    if (ec) return false;
+    if (ec == bhttp::error::need_more && used > 0) continue;
+    if (ec) return false;  // an error, or need_more with nothing more to come
   }
 }
 
