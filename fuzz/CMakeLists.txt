@@ -8,11 +8,10 @@ target_link_libraries(sunroute_fuzz_support PUBLIC sunroute_geo PRIVATE sunroute
 if(SUNROUTE_FUZZ)
   target_compile_definitions(sunroute_fuzz_support
                              PRIVATE SUNROUTE_FUZZ_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/ubsan.supp")
-  # Open findings (docs/RELIABILITY.md) in code that is not fuzz/'s: each file with one is
-  # compiled with that one check recoverable, so that fuzz/ubsan.supp can let a campaign go on
-  # past it; every other report, there too, still aborts. Remove the file when its bug is fixed.
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/geo/clock.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/geo
-                              PROPERTIES COMPILE_OPTIONS "-fsanitize-recover=float-cast-overflow,signed-integer-overflow")
+  # An open finding (docs/RELIABILITY.md) in code that is not fuzz/'s can have its file compiled
+  # with that one check recoverable (set_source_files_properties ... COMPILE_OPTIONS
+  # -fsanitize-recover=CHECK) and a line in fuzz/ubsan.supp, so that campaigns go on past it.
+  # None is open now.
 endif()
 
 set(SUNROUTE_FUZZ_TARGETS)

@@ -56,6 +56,15 @@ bool offset_in_range(const std::string& text) {
   return hours <= 23 && minutes <= 59;
 }
 
+// The shape of every time this reads: digits where date::parse reads numbers, so that it never
+// sees what it misreads (fuzzing found "08:'0:00" read as NaN seconds, then cast to an integer,
+// and an offset "-0-17:00" negated past the smallest minute count: undefined behaviour).
+bool well_formed(const std::string& text) {
+  static const std::regex kShape(
+      R"(\d{4}-\d{1,2}-\d{1,2}T\d{1,2}:\d{2}(:\d{2}(\.\d{1,9})?)?([Zz]|[+-]\d{1,2}(:?\d{2})?)?)");
+  return std::regex_match(text, kShape);
+}
+
 }  // namespace
 
 void check_time_zone(const std::string& time_zone) {
@@ -71,7 +80,9 @@ UtcSeconds parse_iso8601(std::string_view text_view, const std::string& time_zon
   };
   date::sys_time<Millis> utc;
   std::chrono::minutes offset{0};
-  if (!text.empty() && (text.back() == 'Z' || text.back() == 'z')) {
+  if (!well_formed(text)) {
+    // (falls through to the error below)
+  } else if (!text.empty() && (text.back() == 'Z' || text.back() == 'z')) {
     const std::string body = text.substr(0, text.size() - 1);
     if (parse_exactly(body, "%FT%T", utc) || parse_exactly(body, "%FT%R", utc)) return seconds(utc);
   } else if ((parse_exactly(text, "%FT%T%Ez", utc, &offset) ||

@@ -42,6 +42,15 @@ CPLHTTPResult* refuse_fetch(const char* url, CSLConstList, GDALProgressFunc, voi
 
 }  // namespace
 
+std::string utf8_name(const char* name) {
+  if (!name) return "";
+  if (CPLIsUTF8(name, -1)) return name;
+  char* ascii = CPLForceToASCII(name, -1, '?');
+  std::string out(ascii);
+  CPLFree(ascii);
+  return out;
+}
+
 void ensure_gdal() {
   static std::once_flag once;
   std::call_once(once, [] {

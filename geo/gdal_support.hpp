@@ -32,6 +32,11 @@ class ErrorCapture {
   std::vector<std::string> warnings() const;
 };
 
+// A name GDAL read from a file (a layer's, a CRS's) as UTF-8: as it is when it is UTF-8, else
+// with every byte outside ASCII replaced by '?'. Names only label things in summaries and
+// messages, and they go into JSON, which is UTF-8 (a .prj in Latin-1 made an upload a 500).
+std::string utf8_name(const char* name);
+
 // WGS84 in (longitude, latitude) order: EPSG:4326 with the traditional GIS axis order.
 OGRSpatialReference wgs84();
 

@@ -191,7 +191,7 @@ struct Importer {
   void read_layer(OGRLayer& layer, const Format& format, const Location& file,
                   GDALDataset& dataset) {
     Location where = file;
-    where.layer = layer.GetName();
+    where.layer = detail::utf8_name(layer.GetName());
     reading = where;
     const auto role = role_of(layer, options.mapping);
     if (!role)
@@ -206,7 +206,7 @@ struct Importer {
       return;
     }
     const OGRSpatialReference source = source_crs(layer, format, where);
-    summary.crs = source.GetName() ? source.GetName() : "";
+    summary.crs = detail::utf8_name(source.GetName());
     LayerReader reader(layer, where, options.mapping, source, options.max_polygon_points);
     // A mapped field that neither this layer nor the defaults supply is likely a typo.
     for (const auto& key : {"id", "rho"}) {
