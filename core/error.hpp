@@ -31,7 +31,8 @@ enum class ErrorCode {
   invalid_argument,        // a command-line option or query parameter is wrong
   bad_request,             // a request the server cannot read (framing, an empty upload)
   io_error,                // a file cannot be read or written
-  too_big,                 // over a bound on work or memory (a file, its features, a search)
+  too_big,                 // over a bound on size (a body, a file, its features, the places)
+  search_too_big,          // a search would need more memory than its bound (--search-memory)
   headers_too_large,       // the request's header block is over the server's bound
   unsupported_media_type,  // an upload in a format the server does not read
   method_not_allowed,      // the path exists, the method does not
@@ -72,6 +73,12 @@ inline constexpr std::array kErrorTable{
     ErrorInfo{ErrorCode::bad_request, "bad_request", "InvalidInput", 400, "Bad Request", 2},
     ErrorInfo{ErrorCode::io_error, "io_error", "InvalidInput", 400, "Bad Request", 2},
     ErrorInfo{ErrorCode::too_big, "too_big", "TooBig", 413, "Payload Too Large", 2},
+    // 422, not 413: the body is small and well-formed; what it asks for (places x time steps x
+    // battery levels) is what exceeds the bound, so the answer is about its meaning, and the
+    // fix is a value in it (a coarser time_step_min, fewer places, a larger reserve) or the
+    // server's option, not a shorter body. 413 also lets the server close the connection.
+    ErrorInfo{ErrorCode::search_too_big, "search_too_big", "TooBig", 422, "Unprocessable Entity",
+              2},
     ErrorInfo{ErrorCode::headers_too_large, "headers_too_large", "InvalidInput", 431,
               "Request Header Fields Too Large", 2},
     ErrorInfo{ErrorCode::unsupported_media_type, "unsupported_media_type", "Unsupported", 415,

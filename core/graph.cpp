@@ -32,6 +32,27 @@ Graph::Graph(const Instance& instance)
     by_cell_.push_back({place.x_km, place.y_km, axis_position(p), p});
     cells_.push_back(cell);
   }
+  index_bytes_ = size() * (sizeof(Point) + sizeof(Cell) + sizeof(std::vector<Edge>) + 1);
+}
+
+std::uint64_t Graph::edges_upper_bound() const {
+  std::uint64_t bound = 0;
+  for (std::size_t i = 0; i < cells_.size();) {
+    // A run of places in one cell: each may reach every place of the 3x3 cells around it.
+    std::size_t end = i;
+    while (end < cells_.size() && cells_[end] == cells_[i])
+      ++end;
+    std::uint64_t around = 0;
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      const auto lo =
+          std::lower_bound(cells_.begin(), cells_.end(), Cell{cells_[i].cx + dx, cells_[i].cy - 1});
+      const auto hi = std::upper_bound(lo, cells_.end(), Cell{cells_[i].cx + dx, cells_[i].cy + 1});
+      around += static_cast<std::uint64_t>(hi - lo);
+    }
+    bound += (end - i) * (around - 1);
+    i = end;
+  }
+  return bound;
 }
 
 Graph::Cell Graph::cell_of(PlaceIndex p) const {
@@ -61,9 +82,8 @@ bool Graph::is_edge(PlaceIndex a, PlaceIndex b) const {
   return !instance_.monotone || axis_position(b) >= axis_position(a) - kEpsilon;
 }
 
-std::span<const Edge> Graph::out_edges(PlaceIndex from) const {
-  if (edges_ready_[from]) return edges_[from];
-  std::vector<Edge>& out = edges_[from];
+template <typename Visit>
+void Graph::for_each_neighbour(PlaceIndex from, Visit&& visit) const {
   const Place& origin = instance_.places[from];
   const double origin_axis = axis_position(from);
   const Cell centre = cell_of(from);
@@ -77,12 +97,28 @@ std::span<const Edge> Graph::out_edges(PlaceIndex from) const {
       const double ex = point.x - origin.x_km, ey = point.y - origin.y_km;
       if (point.place == from || !within_range(ex, ey)) continue;
       if (instance_.monotone && point.axis < origin_axis - kEpsilon) continue;
-      out.push_back({point.place, std::sqrt(ex * ex + ey * ey)});
+      visit(point.place, ex, ey);
     }
   }
+}
+
+std::size_t Graph::count_out_edges(PlaceIndex from) const {
+  if (edges_ready_[from]) return edges_[from].size();
+  std::size_t count = 0;
+  for_each_neighbour(from, [&](PlaceIndex, double, double) { ++count; });
+  return count;
+}
+
+std::span<const Edge> Graph::out_edges(PlaceIndex from) const {
+  if (edges_ready_[from]) return edges_[from];
+  std::vector<Edge>& out = edges_[from];
+  for_each_neighbour(from, [&](PlaceIndex to, double ex, double ey) {
+    out.push_back({to, std::sqrt(ex * ex + ey * ey)});
+  });
   std::sort(out.begin(), out.end(),
             [](const Edge& a, const Edge& b) { return a.km != b.km ? a.km < b.km : a.to < b.to; });
   edges_ready_[from] = true;
+  cached_edges_ += out.capacity();
   return out;
 }
 

@@ -33,12 +33,24 @@ class Graph {
   // True when a leg a->b is allowed: within usable range and, if monotone, not backwards.
   bool is_edge(PlaceIndex a, PlaceIndex b) const;
 
+  // Bytes the graph holds: its index and the out-edges cached so far (SearchMeter counts them).
+  std::uint64_t memory_bytes() const { return index_bytes_ + cached_edges_ * sizeof(Edge); }
+  // An upper bound on the number of edges, without computing any: for each place the places in
+  // the 3x3 cells its neighbours are found in. O(n log n); what a search can know of its size
+  // before it allocates.
+  std::uint64_t edges_upper_bound() const;
+  // The number of out-edges of `from`, without caching them (the cached count if they are).
+  std::size_t count_out_edges(PlaceIndex from) const;
+
  private:
   struct Cell {
     std::int64_t cx, cy;
     auto operator<=>(const Cell&) const = default;
   };
   Cell cell_of(PlaceIndex p) const;
+  // Calls visit(to, dx, dy) for every out-neighbour of `from`, in the grid's order.
+  template <typename Visit>
+  void for_each_neighbour(PlaceIndex from, Visit&& visit) const;
   Km axis_position(PlaceIndex p) const;
   // The one range test, on squared km so that neighbour scans need no square root.
   bool within_range(Km dx, Km dy) const {
@@ -58,6 +70,8 @@ class Graph {
   std::vector<Cell> cells_;     // cells_[i] is the cell of by_cell_[i]
   mutable std::vector<std::vector<Edge>> edges_;
   mutable std::vector<bool> edges_ready_;
+  std::uint64_t index_bytes_ = 0;
+  mutable std::uint64_t cached_edges_ = 0;
 };
 
 }  // namespace sunroute

@@ -1,5 +1,7 @@
 #pragma once
 // The problem model of Sections 3.2 and 4 of the paper (Tian, Haas, Shinde, Drones 2022).
+#include <chrono>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -24,18 +26,57 @@ struct Uav {
   Km usable_range_km() const { return (1.0 - reserve) * max_range_km; }
 };
 
+// The smallest values the solvers honour; every entry checks them (the JSON readers, the GIS
+// import and its default rho, PATCH of a place), and a stored map from before that holds less
+// is routed at the floor (geo::build_instance). docs/ALGORITHMS.md, "Limits of one search".
+//
+// rho: a full charge takes full_charge_min / rho minutes of full sun: at 0.01, 23,499 minutes
+// (16 days) static and about 51 days of the Kaplanis sun (458 full-rate minutes a day at rho 1).
+// The time-dependent solver keeps one label per time step a place waits, so that charge is
+// 51 * 7,200 = 367,000 labels (9 MB) for one place at the default 0.1-minute step: a search on
+// a city stays within its memory bound. At 1e-12 one charge is 10^9 years of sun and 10^15
+// labels (the 3.4 GB before the bound stopped nothing), and at 1e-308 the charging time
+// is no longer a double (234.99 / 1e-308 overflows to infinity). 0.01 is ten times below the
+// paper's lowest efficiency (MCE 0.1).
+inline constexpr Efficiency kMinRho = 0.01;
+inline constexpr const char* kRhoRange = "[0.01, 1]";  // kMinRho to 1, for messages
+inline constexpr bool rho_in_range(double rho) {
+  return rho >= kMinRho && rho <= 1;
+}
+// time_step_min: the searches' grid times must stay far apart compared with the tolerance with
+// which spans, blocks and zones are compared (1e-6 minutes in the validator, 1e-7 for the
+// take-offs just before a deadline), and the clock's doubles (start_min up to 1e7 minutes)
+// resolve 2e-9 minutes: 1e-3 minutes (0.06 s) keeps three orders of magnitude to the first. A
+// day at one place is then at most 1.44 million labels (35 MB), which the memory bound counts;
+// at 1e-9 a single one-minute flight spans a billion steps.
+inline constexpr Minutes kMinTimeStepMin = 1e-3;
+inline constexpr Minutes kMaxTimeStepMin = 10;
+
 struct Place {
   std::string id;
   Km x_km = 0;
   Km y_km = 0;
-  Efficiency rho = 1;  // static charging efficiency (peak efficiency for dynamic models)
+  Efficiency rho =
+      1;  // static charging efficiency (peak efficiency for dynamic models), [kMinRho, 1]
 };
 
+// The memory bound of one search unless a caller sets another (`--search-memory` of `sunroute
+// serve`, `solve` and `route`): 1 GiB.
+inline constexpr std::uint64_t kDefaultSearchBytes = std::uint64_t{1} << 30;
+
 // Work limits for the searches: max_expansions for goa, goa-unpruned and heuristic's path DFS;
-// time_limit_ms for those and dynamic exact. Both are always finite.
+// time_limit_ms and max_bytes for every algorithm (core/search_meter.hpp). All are finite.
 struct SearchBudget {
   std::uint64_t max_expansions = 5'000'000;  // path extensions considered by the DFS
   double time_limit_ms = 60'000;             // wall clock for one search
+  // When time_limit_ms began: a caller that runs several searches for one request (replanning
+  // rounds, nested algorithms) sets it once so that they share one limit. Unset: when the
+  // algorithm starts.
+  std::optional<std::chrono::steady_clock::time_point> started = std::nullopt;
+  // Memory one search may hold (labels, nodes, queues, the graph's cached edges), in bytes. Over
+  // it the search stops: budget_exceeded with stats.memory_exceeded (the edges answer
+  // search_too_big). docs/ALGORITHMS.md, "Limits of one search".
+  std::uint64_t max_bytes = kDefaultSearchBytes;
   // Whether the exact time-dependent solver also proves how far its plan can be from the optimum
   // (stats.lower_bound_min, up to three relaxed searches). The plan is the same either way; a
   // caller that never reads the bound (the fleet dispatcher) saves most of the search time.

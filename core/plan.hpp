@@ -36,6 +36,10 @@ struct SearchStats {
   // resolution it searched at. gap = total_min - lower_bound_min.
   std::optional<Minutes> lower_bound_min;
   std::optional<Minutes> time_step_min;
+  // The most memory the search held (core/search_meter.hpp), and whether it stopped because it
+  // needed more than SearchBudget::max_bytes (then the status is budget_exceeded).
+  std::uint64_t peak_bytes = 0;
+  bool memory_exceeded = false;
 };
 
 struct Plan {

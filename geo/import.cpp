@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <set>
 
+#include "core/model.hpp"
 #include "geo/clock.hpp"
 #include "geo/field_names.hpp"
 #include "geo/gdal_support.hpp"
@@ -213,9 +214,10 @@ struct Importer {
       throw GeoError(ErrorCode::invalid_data, reader.at(feature, "rho"),
                      "has no charging efficiency (rho); give one, or a default with "
                      "--default-rho");
-    if (!(*value > 0 && *value <= 1))
-      throw GeoError(ErrorCode::invalid_data, reader.at(feature, "rho"),
-                     "rho must be in (0, 1], not " + std::to_string(*value));
+    if (!rho_in_range(*value))  // the solvers' range (core/model.hpp)
+      throw GeoError(
+          ErrorCode::invalid_data, reader.at(feature, "rho"),
+          std::string("rho must be in ") + kRhoRange + ", not " + std::to_string(*value));
     return *value;
   }
 

@@ -6,7 +6,9 @@
 
 #include "core/algorithms/registry.hpp"
 #include "core/charging.hpp"
+#include "core/error.hpp"
 #include "core/graph.hpp"
+#include "core/search_meter.hpp"
 #include "geo/frame.hpp"
 
 namespace sunroute::geo {
@@ -111,6 +113,8 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
     instance.night_flight = request.night_flight;
     instance.time_step_min = request.time_step_min;
     instance.budget.time_limit_ms = request.time_limit_ms;
+    instance.budget.started = started;  // one limit for every round
+    instance.budget.max_bytes = request.max_search_bytes;
     if (blocked) add_closures(instance, route.problem, routing, route.clock);
     // The sun of the whole map's centroid, also when closed places are left out.
     const LonLat centre = routing.centre;
@@ -123,6 +127,10 @@ PlannedRoute plan_route(const RoutingMap& routing, const RouteRequest& request) 
     const AlgorithmInfo& algorithm = algorithm_for(request, !charging->is_static());
     const Graph graph(instance);
     route.plan = algorithm.solve(graph, *charging);
+    // Out of memory with nothing to show: the request asks for more than this search may hold.
+    if (route.plan.stops.empty() && route.plan.stats.memory_exceeded)
+      fail(ErrorCode::search_too_big,
+           search_too_big_message(instance, route.plan, "--search-memory"));
 
     bool replan = false;
     const auto& stops = route.plan.stops;

@@ -26,8 +26,10 @@ struct RouteRequest {
   Uav uav;
   bool night_flight = false;
   Minutes time_step_min = 0.1;
-  double time_limit_ms = 60'000;  // wall clock for the search (exact dynamic, heuristic, goa)
-  int epsg = 0;                   // local frame; 0 = UTM zone of the map's centroid
+  // Wall clock for the search, every algorithm, shared by all the rounds of one plan_route.
+  double time_limit_ms = 60'000;
+  std::uint64_t max_search_bytes = kDefaultSearchBytes;  // memory of one search (SearchBudget)
+  int epsg = 0;  // local frame; 0 = UTM zone of the map's centroid
 };
 
 struct PlannedRoute {

@@ -25,6 +25,7 @@ target_link_libraries(sunroute_io PUBLIC sunroute_core sunroute_geo nlohmann_jso
 # The REST API as a pure function from request to response (tested without sockets).
 add_library(sunroute_api STATIC
   api/problem.cpp
+  api/memory.cpp
   api/router.cpp
   api/api.cpp
   api/ogcapi.cpp

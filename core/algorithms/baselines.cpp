@@ -25,11 +25,12 @@ Plan unreachable_plan(const Graph& graph) {
 }
 
 std::optional<std::vector<PlaceIndex>> shortest_distance_path(const Graph& graph,
-                                                              SearchStats& stats) {
+                                                              SearchStats& stats,
+                                                              SearchMeter& meter) {
   const PlaceIndex target = graph.instance().target;
   return shortest_path(
       graph, [](PlaceIndex, const Edge& edge) { return edge.km; },
-      [&](PlaceIndex place) { return graph.distance(place, target); }, stats);
+      [&](PlaceIndex place) { return graph.distance(place, target); }, stats, meter);
 }
 
 Plan finish(const Graph& graph, const ChargingModel& charging, std::vector<PlaceIndex> path,
@@ -68,11 +69,13 @@ Plan cta_on_path(const Graph& graph, const ChargingModel& charging, std::vector<
 namespace {
 
 Plan dijkstra_baseline(const Graph& graph, const ChargingModel& charging, const LegCost& cost,
-                       const CostToGo& cost_to_go) {
+                       const CostToGo& cost_to_go, SearchMeter& meter) {
   SearchStats stats;
-  auto path = shortest_path(graph, cost, cost_to_go, stats);
+  auto path = shortest_path(graph, cost, cost_to_go, stats, meter);
+  if (meter.stopped()) return stopped_plan(meter);
   if (!path) return unreachable_plan(graph);
   std::vector<Energy> levels = full_charge_levels(graph, *path);
+  meter.record(stats);
   return finish(graph, charging, std::move(*path), std::move(levels), stats);
 }
 
@@ -80,12 +83,18 @@ Plan dijkstra_baseline(const Graph& graph, const ChargingModel& charging, const 
 
 Plan solve_d_dij(const Graph& graph, const ChargingModel& charging) {
   const PlaceIndex target = graph.instance().target;
+  SearchMeter meter(graph);
   return dijkstra_baseline(
       graph, charging, [](PlaceIndex, const Edge& edge) { return edge.km; },
-      [&](PlaceIndex place) { return graph.distance(place, target); });
+      [&](PlaceIndex place) { return graph.distance(place, target); }, meter);
 }
 
 Plan solve_w_dij(const Graph& graph, const ChargingModel& charging) {
+  SearchMeter meter(graph);
+  return w_dij_plan(graph, charging, meter);
+}
+
+Plan w_dij_plan(const Graph& graph, const ChargingModel& charging, SearchMeter& meter) {
   const Instance& instance = graph.instance();
   const Uav& uav = instance.uav;
   // Flight time plus the time to recharge the leg's energy at the place landed on, at its
@@ -107,7 +116,7 @@ Plan solve_w_dij(const Graph& graph, const ChargingModel& charging) {
     const Km km = graph.distance(place, instance.target);
     return uav.flight_min(km) + recharge_min(std::max(0.0, km - uav.usable_range_km()), best);
   };
-  return dijkstra_baseline(graph, charging, cost, cost_to_go);
+  return dijkstra_baseline(graph, charging, cost, cost_to_go, meter);
 }
 
 std::vector<Energy> cta_levels(const Graph& graph, std::span<const PlaceIndex> path) {
@@ -155,14 +164,16 @@ Minutes static_route_minutes(const Graph& graph, const StaticCharging& charging,
 Plan solve_cta(const Graph& graph, const ChargingModel& charging) {
   const Instance& instance = graph.instance();
   SearchStats stats;
+  SearchMeter meter(graph);
   std::vector<PlaceIndex> path;
   if (instance.path) {
     path = *instance.path;
-  } else if (auto shortest = shortest_distance_path(graph, stats)) {
+  } else if (auto shortest = shortest_distance_path(graph, stats, meter)) {
     path = std::move(*shortest);
   } else {
-    return unreachable_plan(graph);
+    return meter.stopped() ? stopped_plan(meter) : unreachable_plan(graph);
   }
+  meter.record(stats);
   std::vector<Energy> levels = cta_levels(graph, path);
   return finish(graph, charging, std::move(path), std::move(levels), stats);
 }

@@ -9,9 +9,35 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Bytes per rung of the ladders while they are built: level and to-go (kept), the reversed moves
+// (one vector per rung and up to two moves of 16 bytes, with the allocator's overhead).
+constexpr std::uint64_t kBuildBytesPerRung = 2 * sizeof(double) + sizeof(std::vector<int>) + 64;
+constexpr std::uint64_t kKeptBytesPerRung = 2 * sizeof(double);
+// What a time-dependent exact search needs per edge of the map at least: the graph's cached
+// edge, the reversed edge while distances are found, a rung while the ladders are built, and a
+// label search's per-edge dominance state (time_grid_search.hpp, Column::sent and the two
+// checked_ values). Labels per time step come on top and are counted as they grow.
+constexpr std::uint64_t kBytesPerEdge = 2 * sizeof(Edge) + kBuildBytesPerRung + 3 * sizeof(double);
+
 // Dijkstra from the target over reversed edges: the shortest flyable distance of every place.
-std::vector<Km> distances_to_target(const Graph& graph) {
+// Every place's out-edges are computed here (each read of the clock covers the edges since the
+// last); empty when the meter stopped it.
+std::vector<Km> distances_to_target(const Graph& graph, SearchMeter& meter) {
   const std::size_t n = graph.size();
+  // First count the edges (without keeping them): the graph's cache, the reversed edges, the
+  // ladders and the searches' per-edge state are asked of the meter before any of it exists.
+  std::uint64_t edges = 0;
+  for (PlaceIndex from = 0; from < n; ++from) {
+    const std::size_t count = graph.count_out_edges(from);
+    edges += count;
+    if (meter.out_of_time(count + 1)) return {};
+  }
+  const std::uint64_t reversed = edges * sizeof(Edge) + n * (sizeof(std::vector<Edge>) + 32);
+  if (!meter.fits(edges * kBytesPerEdge)) return {};
+  for (PlaceIndex from = 0; from < n; ++from)
+    if (meter.out_of_time(graph.out_edges(from).size() + 1) || meter.out_of_memory()) return {};
+  if (!meter.fits(reversed)) return {};
+  meter.add_bytes(reversed);
   std::vector<std::vector<Edge>> incoming(n);
   for (PlaceIndex from = 0; from < n; ++from)
     for (const Edge& edge : graph.out_edges(from))
@@ -25,25 +51,37 @@ std::vector<Km> distances_to_target(const Graph& graph) {
     const auto [dist, place] = open.top();
     open.pop();
     if (dist > km[place]) continue;
+    if (meter.out_of_time(incoming[place].size() + 1)) break;
     for (const Edge& edge : incoming[place])
       if (dist + edge.km < km[edge.to]) {
         km[edge.to] = dist + edge.km;
         open.push({km[edge.to], edge.to});
       }
   }
+  meter.release_bytes(reversed);
+  if (meter.timed_out()) return {};
   return km;
 }
 
 }  // namespace
 
-ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
+ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging, SearchMeter& meter)
     : graph_(graph),
       uav_(graph.instance().uav),
-      km_to_target_(distances_to_target(graph)),
-      target_(graph.instance().target) {
+      km_to_target_(distances_to_target(graph, meter)),
+      target_(graph.instance().target),
+      meter_(meter) {
   const Instance& instance = graph.instance();
   const Uav& uav = instance.uav;
   const std::size_t n = graph.size();
+  if (km_to_target_.size() != n) return;  // the meter stopped it
+  // Every out-edge is a rung (and each place its top): ask for the memory before allocating it.
+  std::uint64_t rungs = n;
+  for (PlaceIndex v = 0; v < n; ++v)
+    rungs += graph.out_edges(v).size();
+  const std::uint64_t building = rungs * kBuildBytesPerRung, kept = rungs * kKeptBytesPerRung;
+  if (!meter.fits(building)) return;
+  meter.hold(held_, building + n * (3 * sizeof(double) + sizeof(std::size_t)));
   const PlaceIndex target = instance.target;
   double best = 0;
   for (PlaceIndex v = 0; v < n; ++v)
@@ -110,11 +148,13 @@ ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
     // Rungs high enough to fly straight to the target need nothing more.
     for (std::size_t r = begin_[u]; r <= top; ++r)
       if (level_[r] >= direct_[u] - kEpsilon) reach(r, 0);
+    if (meter.out_of_time(edges.size() + 1)) return;
   }
   while (!open.empty()) {
     const auto [cost, rung] = open.top();
     open.pop();
     if (cost > to_go_[rung]) continue;
+    if (meter.out_of_time(incoming[rung].size() + 1)) return;
     for (const Incoming& move : incoming[rung])
       reach(move.from, cost + move.cost);
     // Climbing into this rung from the one below it at the same place.
@@ -123,6 +163,13 @@ ChargeBound::ChargeBound(const Graph& graph, const ChargingModel& charging)
     if (rung > begin_[place])
       reach(rung - 1, cost + (level_[rung] - level_[rung - 1]) * price_[place]);
   }
+  // The reversed moves go with this scope; the ladders stay for the searches.
+  meter.hold(held_, kept + n * (3 * sizeof(double) + sizeof(std::size_t)));
+  complete_ = true;
+}
+
+ChargeBound::~ChargeBound() {
+  meter_.hold(held_, 0);
 }
 
 // Charging at `place` from `energy` and going on by the ladder: a place that charges at all leaves

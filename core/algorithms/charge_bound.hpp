@@ -14,12 +14,20 @@
 
 #include "core/charging.hpp"
 #include "core/graph.hpp"
+#include "core/search_meter.hpp"
 
 namespace sunroute {
 
 class ChargeBound {
  public:
-  ChargeBound(const Graph& graph, const ChargingModel& charging);
+  // Builds the ladders of every place (so every out-edge of the map) within the meter's limits:
+  // it asks the meter for the ladders' memory before allocating them and reads the clock as it
+  // goes. When the meter stops it, the bound is unusable (complete() is false).
+  ChargeBound(const Graph& graph, const ChargingModel& charging, SearchMeter& meter);
+  ~ChargeBound();
+  ChargeBound(const ChargeBound&) = delete;
+  ChargeBound& operator=(const ChargeBound&) = delete;
+  bool complete() const { return complete_; }
   // Best-place energy still to charge from `place` with `energy` on board; +inf if the target
   // cannot be reached from there. Exact for static charging with no flight cost.
   Energy needed(PlaceIndex place, Energy energy) const;
@@ -39,6 +47,9 @@ class ChargeBound {
   std::vector<Energy> direct_;      // per place: level to fly straight to the target (+inf)
   std::vector<Km> km_to_target_;
   PlaceIndex target_;
+  SearchMeter& meter_;
+  std::uint64_t held_ = 0;  // bytes of the tables above, counted by the meter
+  bool complete_ = false;
 };
 
 }  // namespace sunroute

@@ -7,15 +7,21 @@
 #include "core/charging.hpp"
 #include "core/graph.hpp"
 #include "core/plan.hpp"
+#include "core/search_meter.hpp"
 
 namespace sunroute {
 
 // The plan for "the target cannot be reached at all", with the reason in words.
 Plan unreachable_plan(const Graph& graph);
 
-// The shortest-distance path (Dijkstra on km), or nullopt.
+// The shortest-distance path (Dijkstra on km), or nullopt (also when the meter stopped it).
 std::optional<std::vector<PlaceIndex>> shortest_distance_path(const Graph& graph,
-                                                              SearchStats& stats);
+                                                              SearchStats& stats,
+                                                              SearchMeter& meter);
+
+// W-Dij's plan (solve_w_dij) within a caller's meter: the incumbent of goa, heuristic and the
+// time-dependent exact solver. budget_exceeded (no stops) when the meter stopped it.
+Plan w_dij_plan(const Graph& graph, const ChargingModel& charging, SearchMeter& meter);
 
 // Algorithm 1 (Equation 8) on a fixed path with static efficiencies: the battery level to leave
 // each place with. At each place, if a strictly more efficient charging stop lies ahead within

@@ -185,9 +185,12 @@ Plan solve_dg_cta(const Graph& graph, const ChargingModel& charging) {
   const Instance& instance = graph.instance();
   if (instance.path) return dg_cta_on_path(graph, charging, *instance.path);
   SearchStats unused;  // expansions report the Operation 5.4 candidates, not the Dijkstra
-  auto shortest = shortest_distance_path(graph, unused);
-  if (!shortest) return unreachable_plan(graph);
-  return dg_cta_on_path(graph, charging, std::move(*shortest));
+  SearchMeter meter(graph);
+  auto shortest = shortest_distance_path(graph, unused, meter);
+  if (!shortest) return meter.stopped() ? stopped_plan(meter) : unreachable_plan(graph);
+  Plan plan = dg_cta_on_path(graph, charging, std::move(*shortest));
+  meter.record(plan.stats);
+  return plan;
 }
 
 }  // namespace sunroute

@@ -25,6 +25,7 @@
 #include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/common.hpp"
 #include "core/constraints.hpp"
+#include "core/search_meter.hpp"
 
 namespace sunroute {
 namespace {
@@ -50,8 +51,9 @@ struct Node {
 
 class ExactSearch {
  public:
-  ExactSearch(const Graph& graph, const StaticCharging& charging)
-      : graph_(graph),
+  ExactSearch(const Graph& graph, const StaticCharging& charging, SearchMeter& meter)
+      : meter_(meter),
+        graph_(graph),
         instance_(graph.instance()),
         uav_(instance_.uav),
         charging_(charging),
@@ -65,7 +67,8 @@ class ExactSearch {
         add_node({instance_.target, Kind::target, 0, uav_.reserve, kInf, kNoNode, false});
   }
 
-  // Returns the target node if it can be reached, kNoNode otherwise.
+  // Returns the target node if it can be reached, kNoNode otherwise (or when the meter stopped
+  // the search: its time limit or memory bound).
   NodeId run() {
     const NodeId start =
         add_node({instance_.source, Kind::landing, 0, instance_.start_energy, 0, kNoNode, false});
@@ -77,6 +80,17 @@ class ExactSearch {
       if (nodes_[id].settled || cost > nodes_[id].cost) continue;  // stale entry
       nodes_[id].settled = true;
       ++stats_.expansions;
+      // An expansion adds at most a ladder or a landing per out-edge: the work and the memory
+      // grow with the degree. The node table's next doubling is asked of the meter before it
+      // happens.
+      const std::size_t degree = graph_.out_edges(nodes_[id].place).size();
+      if (nodes_.size() + 2 * degree + 2 > nodes_.capacity()) {
+        const std::size_t grown = std::max(nodes_.size() + 2 * degree + 2, 2 * nodes_.capacity());
+        if (!meter_.fits((grown - nodes_.capacity()) * sizeof(Node))) return kNoNode;
+        nodes_.reserve(grown);
+      }
+      meter_.hold(held_, nodes_.capacity() * sizeof(Node) + open_.size() * sizeof(Entry));
+      if (meter_.out_of_time(1 + degree) || meter_.out_of_memory()) return kNoNode;
       switch (nodes_[id].kind) {
         case Kind::target:
           return id;
@@ -218,6 +232,8 @@ class ExactSearch {
     }
   }
 
+  SearchMeter& meter_;
+  std::uint64_t held_ = 0;  // bytes of nodes_ and open_ the meter counts
   const Graph& graph_;
   const Instance& instance_;
   const Uav& uav_;
@@ -244,8 +260,16 @@ Plan solve_exact(const Graph& graph, const ChargingModel& charging) {
 }
 
 Plan solve_exact_static(const Graph& graph, const StaticCharging& charging) {
-  ExactSearch search(graph, charging);
+  SearchMeter meter(graph);
+  ExactSearch search(graph, charging, meter);
   const NodeId found = search.run();
+  if (found == kNoNode && meter.stopped()) {
+    // A label-setting search has no route before it settles the target: nothing to answer but
+    // the limit (docs/ALGORITHMS.md, "Limits of one search").
+    Plan plan = stopped_plan(meter);
+    plan.stats.expansions = search.stats().expansions;
+    return plan;
+  }
   if (found == kNoNode) return unreachable_plan(graph);
 
   // Walk back to the start; each landing (and the target) begins a visit, and the highest rung
@@ -265,7 +289,9 @@ Plan solve_exact_static(const Graph& graph, const StaticCharging& charging) {
       levels.push_back(n.level);
     }
   }
-  return finish(graph, charging, std::move(path), std::move(levels), search.stats());
+  SearchStats stats = search.stats();
+  meter.record(stats);
+  return finish(graph, charging, std::move(path), std::move(levels), stats);
 }
 
 }  // namespace sunroute

@@ -7,8 +7,8 @@
 // and zone the search honoured; lower_bound_min (with budget.certify) is at most the plan's total
 // and, under the assumptions the doc states, at most any real plan's.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/charge_bound.hpp"
@@ -123,21 +123,30 @@ Plan polished(const Graph& graph, const ChargingModel& charging, const SearchedR
 // The upper search, its polish and the lower bound, with or without the window checks.
 template <bool kWindows>
 Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const ChargeBound& bound,
-                      const Limits& limits, const Plan& incumbent) {
+                      const Limits& limits, const Plan& incumbent, SearchMeter& meter) {
   const Instance& instance = graph.instance();
   const Minutes incumbent_arrival =
       incumbent.status == Status::ok ? instance.start_min + incumbent.total_min + 1e-6 : kInf;
-  TimeGridSearch<kWindows> upper(graph, charging, false, bound, limits, instance.time_step_min);
-  // One deadline for all the searches of this query.
-  const auto deadline =
-      std::chrono::steady_clock::now() +
-      std::chrono::microseconds(static_cast<std::int64_t>(instance.budget.time_limit_ms * 1000));
-  const SearchResult found = upper.run(incumbent_arrival, deadline);
+  // The upper search's labels are needed until its route is read; then they go, so that the
+  // relaxed searches of the certificate have the memory bound to themselves.
+  auto upper = std::make_unique<TimeGridSearch<kWindows>>(graph, charging, false, bound, limits,
+                                                          instance.time_step_min, meter);
+  const SearchResult found = upper->run(incumbent_arrival);
   Plan plan;
   if (found.last.place == kNoPlace) {
     if (!found.complete) {
-      plan.status = Status::budget_exceeded;
-      plan.reason = "the time budget ran out before any route was found";
+      // Out of time or memory before the grid found anything: W-Dij's plan is still a plan.
+      if (incumbent.status == Status::ok) {
+        plan = incumbent;
+        plan.status = Status::budget_exceeded;
+        plan.reason = meter.reason() +
+                      " before the exact search beat W-Dij's plan; this is "
+                      "W-Dij's plan";
+      } else {
+        plan = stopped_plan(meter);
+      }
+      plan.stats.expansions = found.labels;
+      meter.record(plan.stats);
       return plan;
     }
     // Nothing beat the incumbent bound (or nothing flies at all).
@@ -152,9 +161,10 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
     plan = polished(graph, charging, path);
     keep_better(plan, incumbent);
   } else {
-    plan = polished(graph, charging, route_of(upper, charging, instance, found));
+    plan = polished(graph, charging, route_of(*upper, charging, instance, found));
     keep_better(plan, incumbent);
   }
+  upper.reset();
   // The lower bound: the relaxed search at the instance's step, and, while the gap is over half
   // a minute, again at a quarter of the step (twice at most). A relaxed leg gains up to about a
   // step, so a finer step tightens the bound where many legs or slow places make it loose.
@@ -163,10 +173,12 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
   std::uint64_t labels = found.labels;
   const Minutes arrival = instance.start_min + plan.total_min;
   Minutes step = instance.time_step_min;
+  // A refinement at a quarter of the step is only tried while the step stays one the solver
+  // honours (kMinTimeStepMin).
   const int rounds = instance.budget.certify ? 3 : 0;
-  for (int round = 0; round < rounds; ++round, step /= 4) {
-    TimeGridSearch<kWindows> relaxed(graph, charging, true, bound, limits, step);
-    const SearchResult lower = relaxed.run(arrival + 1e-6, deadline);
+  for (int round = 0; round < rounds && step >= kMinTimeStepMin - 1e-15; ++round, step /= 4) {
+    TimeGridSearch<kWindows> relaxed(graph, charging, true, bound, limits, step, meter);
+    const SearchResult lower = relaxed.run(arrival + 1e-6);
     labels += lower.labels;
     lower_complete = lower.complete;
     // Nothing relaxed beat the plan's own arrival: the plan is optimal to rounding.
@@ -179,8 +191,12 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
     plan.stats.lower_bound_min = std::min(plan.total_min, lower_bound - instance.start_min);
   if (!found.complete || !lower_complete) {
     plan.status = Status::budget_exceeded;
-    plan.reason = "the time budget ran out; the plan is the best found, the bound may be loose";
+    plan.reason = meter.reason() + (found.complete ? " while certifying the plan; the plan is the "
+                                                     "upper search's, the bound may be loose"
+                                                   : "; the plan is the best found, the bound "
+                                                     "may be loose");
   }
+  meter.record(plan.stats);
   return plan;
 }
 
@@ -188,14 +204,22 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
 
 Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   const Instance& instance = graph.instance();
-  // An incumbent to prune with: the W-Dij plan, if it flies.
-  const Plan incumbent = solve_w_dij(graph, charging);
-  const ChargeBound bound(graph, charging);
+  // One meter for the whole query: W-Dij, the charge bound (every edge of the map), the window
+  // tables, the upper search and the relaxed ones share its time limit and memory bound.
+  SearchMeter meter(graph);
+  // The charge bound first: it asks the meter for the memory of every edge before it builds
+  // anything, so a map too large for the bound is answered before W-Dij has cached its edges.
+  const ChargeBound bound(graph, charging, meter);
+  if (!bound.complete()) return stopped_plan(meter);
   if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
-  const Limits limits = time_grid::make_limits(graph);
+  // An incumbent to prune with: the W-Dij plan, if it flies.
+  const Plan incumbent = w_dij_plan(graph, charging, meter);
+  if (meter.stopped()) return stopped_plan(meter);
+  const Limits limits = time_grid::make_limits(graph, meter);
+  if (meter.stopped()) return stopped_plan(meter);
   if (limits.blocks || limits.zones)
-    return search_and_bound<true>(graph, charging, bound, limits, incumbent);
-  return search_and_bound<false>(graph, charging, bound, limits, incumbent);
+    return search_and_bound<true>(graph, charging, bound, limits, incumbent, meter);
+  return search_and_bound<false>(graph, charging, bound, limits, incumbent, meter);
 }
 
 }  // namespace sunroute

@@ -1,7 +1,6 @@
 // Algorithm 2 (GOA with pruning) and the unpruned DFS baseline of Section 4.2: depth-first
 // enumeration of simple paths, Algorithm 1 on each, and, for goa, the paper's two pruning rules.
 #include <algorithm>
-#include <chrono>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +9,7 @@
 #include "core/algorithms/common.hpp"
 #include "core/constraints.hpp"
 #include "core/schedule.hpp"
+#include "core/search_meter.hpp"
 
 namespace sunroute {
 namespace {
@@ -21,7 +21,8 @@ struct DfsRules {
 
 class DepthFirstSearch {
  public:
-  DepthFirstSearch(const Graph& graph, const StaticCharging& charging, DfsRules rules)
+  DepthFirstSearch(const Graph& graph, const StaticCharging& charging, DfsRules rules,
+                   SearchMeter& meter)
       : graph_(graph),
         instance_(graph.instance()),
         charging_(charging),
@@ -29,7 +30,8 @@ class DepthFirstSearch {
         windows_(has_time_windows(instance_)),
         on_path_(graph.size(), false),
         children_(graph.size()),
-        children_ready_(graph.size(), false) {}
+        children_ready_(graph.size(), false),
+        meter_(meter) {}
 
   void set_incumbent(std::vector<PlaceIndex> path, Minutes total) {
     best_path_ = std::move(path);
@@ -38,7 +40,6 @@ class DepthFirstSearch {
 
   // Runs until every path is enumerated or the budget ends; returns false if the budget ended.
   bool run() {
-    const auto started = std::chrono::steady_clock::now();
     const SearchBudget& budget = instance_.budget;
     std::vector<std::size_t> next_child{0};
     path_.assign(1, instance_.source);
@@ -55,10 +56,8 @@ class DepthFirstSearch {
       const PlaceIndex child = children[next_child.back()++];
       if (on_path_[child]) continue;
       if (++stats_.expansions > budget.max_expansions) return false;
-      if ((stats_.expansions & 4095) == 0 &&
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
-                  .count() > budget.time_limit_ms)
-        return false;
+      // An extension costs Lemma 4.1's look back along the path, or Algorithm 1 on all of it.
+      if (meter_.out_of_time(path_.size()) || meter_.out_of_memory()) return false;
       path_.push_back(child);
       if (child == instance_.target) {
         consider_complete_path();
@@ -82,7 +81,10 @@ class DepthFirstSearch {
   // complete paths (and a tight bound) come early.
   const std::vector<PlaceIndex>& children_of(PlaceIndex place) {
     if (!children_ready_[place]) {
-      for (const Edge& edge : graph_.out_edges(place))
+      const auto edges = graph_.out_edges(place);
+      meter_.add_bytes(edges.size() * sizeof(PlaceIndex));
+      meter_.out_of_time(edges.size());
+      for (const Edge& edge : edges)
         children_[place].push_back(edge.to);
       std::sort(children_[place].begin(), children_[place].end(), [&](PlaceIndex a, PlaceIndex b) {
         return graph_.distance(a, instance_.target) < graph_.distance(b, instance_.target);
@@ -148,6 +150,7 @@ class DepthFirstSearch {
   Minutes best_total_ = std::numeric_limits<Minutes>::infinity();
   std::uint64_t complete_paths_ = 0;  // reached the target, flyable or not
   SearchStats stats_;
+  SearchMeter& meter_;
 };
 
 Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rules) {
@@ -161,13 +164,14 @@ Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rul
   // does not prune.
   const bool windows = has_time_windows(graph.instance());
   rules.lemma_pruning = rules.lemma_pruning && !windows;
-  DepthFirstSearch search(graph, *static_charging, rules);
+  SearchMeter meter(graph);
+  DepthFirstSearch search(graph, *static_charging, rules, meter);
   Plan dijkstra;
   if (rules.meft_bound) {
     // MEFT = T_total(Dijkstra): the W-Dij plan, which is also the answer if nothing beats it.
     // Without blocks and zones a W-Dij that fails means no route at all; with them, only that its
     // schedule fails, and the search goes on without a bound.
-    dijkstra = solve_w_dij(graph, charging);
+    dijkstra = w_dij_plan(graph, charging, meter);
     if (dijkstra.status != Status::ok && !windows) return dijkstra;
     if (dijkstra.status == Status::ok) {
       std::vector<PlaceIndex> path;
@@ -190,8 +194,10 @@ Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rul
     if (complete) return unreachable_plan(graph);
     Plan plan;
     plan.status = Status::budget_exceeded;
-    plan.reason = "the search budget ran out before any route was found";
+    plan.reason = meter.stopped() ? meter.reason() + " before any route was found"
+                                  : "the search budget ran out before any route was found";
     plan.stats = search.stats();
+    meter.record(plan.stats);
     return plan;
   }
   std::vector<PlaceIndex> path = search.best_path();
@@ -207,11 +213,15 @@ Plan depth_first(const Graph& graph, const ChargingModel& charging, DfsRules rul
   }
   if (!complete) {
     std::ostringstream why;
-    why << "the search budget (" << graph.instance().budget.max_expansions << " expansions, "
-        << graph.instance().budget.time_limit_ms << " ms) ran out; this is the best plan found";
+    if (meter.stopped())
+      why << meter.reason() << "; this is the best plan found";
+    else
+      why << "the search budget (" << graph.instance().budget.max_expansions << " expansions, "
+          << graph.instance().budget.time_limit_ms << " ms) ran out; this is the best plan found";
     plan.status = Status::budget_exceeded;
     plan.reason = why.str();
   }
+  meter.record(plan.stats);
   return plan;
 }
 

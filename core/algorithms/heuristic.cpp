@@ -2,7 +2,6 @@
 // nop_max cheapest, schedule each with DG-CTA (Algorithm 3), and keep the fastest that is no
 // slower than W-Dij (T_total(MEFT)); otherwise W-Dij's plan.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -12,6 +11,7 @@
 #include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/common.hpp"
 #include "core/algorithms/dg_cta.hpp"
+#include "core/search_meter.hpp"
 
 namespace sunroute {
 namespace {
@@ -68,8 +68,9 @@ class Eq26 {
 // cost; such a path could never enter the set, so the cut changes nothing but the time.
 class CandidateSearch {
  public:
-  explicit CandidateSearch(const Graph& graph)
-      : graph_(graph),
+  CandidateSearch(const Graph& graph, SearchMeter& meter)
+      : meter_(meter),
+        graph_(graph),
         instance_(graph.instance()),
         cost_(instance_),
         on_path_(graph.size(), false),
@@ -84,7 +85,6 @@ class CandidateSearch {
   bool run() {
     const std::uint32_t keep = instance_.heuristic.nop_max;
     if (keep == 0) return true;
-    const auto started = std::chrono::steady_clock::now();
     const Uav& uav = instance_.uav;
     // The bound needs both weights >= 0 (the instance reader checks gamma1 in [0, 1]).
     const double gamma1 = instance_.heuristic.gamma1;
@@ -115,10 +115,7 @@ class CandidateSearch {
         extensions_ran_out_ = true;
         return false;
       }
-      if ((extensions & 1023) == 0 &&
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
-                  .count() > instance_.budget.time_limit_ms)
-        return false;
+      if (meter_.out_of_time() || meter_.out_of_memory()) return false;
       const Km reached = km.back() + graph_.distance(at, child);
       if (child == instance_.target) {
         if (generated_ == instance_.heuristic.max_paths) return false;
@@ -160,7 +157,10 @@ class CandidateSearch {
   // early and the cut bites soon.
   const std::vector<PlaceIndex>& children_of(PlaceIndex place) {
     if (!children_ready_[place]) {
-      for (const Edge& edge : graph_.out_edges(place))
+      const auto edges = graph_.out_edges(place);
+      meter_.add_bytes(edges.size() * sizeof(PlaceIndex));
+      meter_.out_of_time(edges.size());
+      for (const Edge& edge : edges)
         children_[place].push_back(edge.to);
       std::stable_sort(
           children_[place].begin(), children_[place].end(), [&](PlaceIndex a, PlaceIndex b) {
@@ -182,12 +182,16 @@ class CandidateSearch {
     const std::uint64_t seq = generated_;
     if (best_.size() < instance_.heuristic.nop_max) {
       best_.push({cost, seq, path});
+      meter_.add_bytes(path.size() * sizeof(PlaceIndex) + sizeof(Candidate));
     } else if (Candidate{cost, seq, {}} < best_.top()) {
+      meter_.release_bytes(best_.top().path.size() * sizeof(PlaceIndex));
       best_.pop();
       best_.push({cost, seq, path});
+      meter_.add_bytes(path.size() * sizeof(PlaceIndex));
     }
   }
 
+  SearchMeter& meter_;
   const Graph& graph_;
   const Instance& instance_;
   Eq26 cost_;
@@ -205,15 +209,22 @@ class CandidateSearch {
 Plan solve_heuristic(const Graph& graph, const ChargingModel& charging) {
   const Instance& instance = graph.instance();
   // T_total(MEFT) = T_total(Dijkstra): the W-Dij plan, also the answer if no candidate beats it.
-  Plan best = solve_w_dij(graph, charging);
+  SearchMeter meter(graph);
+  Plan best = w_dij_plan(graph, charging, meter);
+  if (meter.stopped()) return best;  // budget_exceeded, with the reason
   const Minutes meft =
       best.status == Status::ok ? best.total_min : std::numeric_limits<Minutes>::infinity();
-  CandidateSearch search(graph);
-  const bool complete = search.run();
+  CandidateSearch search(graph, meter);
+  bool complete = search.run();
   // Algorithm 4 steps 4-9: a candidate no slower than the bound becomes the bound ("If
   // T_total(a) > T_total(MEFT), P_k is pruned. Else, T_total(MEFT) = T_total(a)").
   Minutes bound = meft;
   for (std::vector<PlaceIndex>& path : search.candidates()) {
+    // Each candidate's DG-CTA schedules its path a few times over (nop_max may be 100,000).
+    if (meter.out_of_time(path.size() * path.size())) {
+      complete = false;
+      break;
+    }
     Plan plan = dg_cta_on_path(graph, charging, std::move(path));
     if (plan.status == Status::ok && plan.total_min <= bound) {
       bound = plan.total_min;
@@ -230,17 +241,21 @@ Plan solve_heuristic(const Graph& graph, const ChargingModel& charging) {
     // differ from the one a full enumeration would rank.
     std::ostringstream why;
     why << "the candidate set is from a truncated enumeration: ";
-    if (search.extensions_ran_out())
-      why << "the extension budget (" << instance.budget.max_expansions << " path extensions)";
+    if (meter.stopped())
+      why << meter.reason();
+    else if (search.extensions_ran_out())
+      why << "the extension budget (" << instance.budget.max_expansions
+          << " path extensions) ran out";
     else
-      why << "the path budget (" << instance.heuristic.max_paths << " paths, "
-          << instance.budget.time_limit_ms << " ms)";
-    why << " ran out after " << search.generated()
-        << " paths; the plan is the best of W-Dij and the " << instance.heuristic.nop_max
-        << " cheapest of those by Equation 26";
+      why << "the path budget (" << instance.heuristic.max_paths << " paths) ran out";
+    why << " after " << search.generated() << " paths; the plan is the best of W-Dij and the "
+        << instance.heuristic.nop_max << " cheapest of those by Equation 26";
     best.status = Status::budget_exceeded;
     best.reason = why.str();
+  } else if (!complete && best.status != Status::ok && meter.stopped()) {
+    best = stopped_plan(meter);
   }
+  meter.record(best.stats);
   return best;
 }
 

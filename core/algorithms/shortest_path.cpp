@@ -7,8 +7,8 @@
 namespace sunroute {
 
 std::optional<std::vector<PlaceIndex>> shortest_path(const Graph& graph, const LegCost& cost,
-                                                     const CostToGo& cost_to_go,
-                                                     SearchStats& stats) {
+                                                     const CostToGo& cost_to_go, SearchStats& stats,
+                                                     SearchMeter& meter) {
   const Instance& instance = graph.instance();
   constexpr double kInf = std::numeric_limits<double>::infinity();
   constexpr PlaceIndex kNone = std::numeric_limits<PlaceIndex>::max();
@@ -19,6 +19,8 @@ std::optional<std::vector<PlaceIndex>> shortest_path(const Graph& graph, const L
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   best[instance.source] = 0;
   open.push({cost_to_go(instance.source), instance.source});
+  std::uint64_t held = 0;
+  meter.hold(held, graph.size() * (2 * sizeof(double) + 1));
   while (!open.empty()) {
     const PlaceIndex place = open.top().second;
     open.pop();
@@ -26,7 +28,10 @@ std::optional<std::vector<PlaceIndex>> shortest_path(const Graph& graph, const L
     settled[place] = true;
     ++stats.expansions;
     if (place == instance.target) break;
-    for (const Edge& edge : graph.out_edges(place)) {
+    const auto edges = graph.out_edges(place);
+    meter.hold(held, graph.size() * (2 * sizeof(double) + 1) + open.size() * sizeof(Entry));
+    if (meter.out_of_time(edges.size() + 1) || meter.out_of_memory()) break;
+    for (const Edge& edge : edges) {
       const double candidate = best[place] + cost(place, edge);
       if (candidate < best[edge.to]) {
         best[edge.to] = candidate;
@@ -35,7 +40,8 @@ std::optional<std::vector<PlaceIndex>> shortest_path(const Graph& graph, const L
       }
     }
   }
-  if (!settled[instance.target]) return std::nullopt;
+  meter.hold(held, 0);
+  if (!settled[instance.target] || meter.stopped()) return std::nullopt;
   std::vector<PlaceIndex> path;
   for (PlaceIndex p = instance.target; p != kNone; p = parent[p])
     path.push_back(p);

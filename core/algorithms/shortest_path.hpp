@@ -7,6 +7,7 @@
 
 #include "core/graph.hpp"
 #include "core/plan.hpp"
+#include "core/search_meter.hpp"
 
 namespace sunroute {
 
@@ -16,9 +17,10 @@ using LegCost = std::function<double(PlaceIndex from, const Edge& edge)>;
 // cost along a leg (consistent); return 0 for plain Dijkstra.
 using CostToGo = std::function<double(PlaceIndex place)>;
 
-// Places from source to target, or nullopt when the target cannot be reached.
+// Places from source to target, or nullopt when the target cannot be reached or the meter
+// stopped the search (meter.stopped() tells which).
 std::optional<std::vector<PlaceIndex>> shortest_path(const Graph& graph, const LegCost& cost,
-                                                     const CostToGo& cost_to_go,
-                                                     SearchStats& stats);
+                                                     const CostToGo& cost_to_go, SearchStats& stats,
+                                                     SearchMeter& meter);
 
 }  // namespace sunroute

@@ -7,7 +7,7 @@
 
 namespace sunroute::time_grid {
 
-Limits make_limits(const Graph& graph) {
+Limits make_limits(const Graph& graph, SearchMeter& meter) {
   const Instance& instance = graph.instance();
   Limits limits;
   limits.blocks = !instance.blocks.empty();
@@ -40,6 +40,9 @@ Limits make_limits(const Graph& graph) {
       const Place& a = instance.places[from];
       std::vector<std::uint32_t>& begin = limits.zone_begin[from];
       const auto edges = graph.out_edges(from);
+      if (meter.out_of_time((edges.size() + 1) * instance.no_fly.size()) || meter.out_of_memory())
+        return limits;
+      meter.add_bytes((edges.size() + 1) * sizeof(std::uint32_t));
       begin.reserve(edges.size() + 1);
       begin.push_back(static_cast<std::uint32_t>(limits.zone_windows.size()));
       for (const Edge& edge : edges) {
@@ -63,8 +66,7 @@ Limits make_limits(const Graph& graph) {
 }
 
 template <bool kWindows>
-SearchResult TimeGridSearch<kWindows>::run(Minutes upper_bound,
-                                           std::chrono::steady_clock::time_point deadline) {
+SearchResult TimeGridSearch<kWindows>::run(Minutes upper_bound) {
   result_.arrival = upper_bound;
   result_.last = {};
   // A source blocked at the start: no plan leaves it.
@@ -80,10 +82,6 @@ SearchResult TimeGridSearch<kWindows>::run(Minutes upper_bound,
     }
     take_pending(step, now);
     if (time(step) >= result_.arrival) break;  // nothing later can land earlier
-    if ((++steps_ & 1023) == 0 && std::chrono::steady_clock::now() > deadline) {
-      result_.complete = false;
-      break;
-    }
     next.clear();
     // A flight may land within its own step (a leg shorter than a step, relaxed or not):
     // a place is expanded again at a step when its battery there has grown since.
@@ -94,6 +92,11 @@ SearchResult TimeGridSearch<kWindows>::run(Minutes upper_bound,
       processed_at_[place] = step;
       processed_energy_[place] = energy;
       expand(place, step, now, next);
+      // One expansion looks at each of the place's legs: that is the work between clock reads.
+      if (meter_.out_of_time(graph_.out_edges(place).size() + 1) || meter_.memory_exceeded()) {
+        result_.complete = false;
+        return result_;
+      }
     }
     std::swap(now, next);
     ++step;
@@ -220,6 +223,10 @@ void TimeGridSearch<kWindows>::expand(PlaceIndex place, Step step, std::vector<P
   Minutes unblock = kInf;  // earliest time a blocked leg may take off
   const auto edges = graph_.out_edges(place);
   if (column.sent.size() < edges.size()) {
+    const std::uint64_t bytes =
+        (edges.size() - column.sent.size()) * sizeof(Energy) * (blocks() ? 4 : 3);
+    if (!meter_.fits(bytes)) return;  // over the memory bound: run() stops after this label
+    meter_.hold(held_, held_ + bytes);
     column.sent.resize(edges.size(), -kInf);
     column.checked_energy.resize(edges.size(), 0.0);
     column.checked_potential.resize(edges.size(), kInf);  // forces the first evaluation

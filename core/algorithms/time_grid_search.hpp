@@ -20,6 +20,7 @@
 #include "core/algorithms/charge_bound.hpp"
 #include "core/charging.hpp"
 #include "core/graph.hpp"
+#include "core/search_meter.hpp"
 
 namespace sunroute::time_grid {
 
@@ -62,20 +63,31 @@ struct Column {
   Energy& at(Step step) { return energy[static_cast<std::size_t>(step - base)]; }
   Energy at(Step step) const { return energy[static_cast<std::size_t>(step - base)]; }
   Parent& parent_at(Step step) { return parent[static_cast<std::size_t>(step - base)]; }
-  void reserve_step(Step step) {
+  // Bytes of one step's slot (energy and parent).
+  static constexpr std::uint64_t kSlotBytes = sizeof(Energy) + sizeof(Parent);
+  // Makes room for a label at `step`, growing by half (one label a step is the common case).
+  // `fits(bytes)` is asked before the vectors grow by that much (the memory bound,
+  // core/search_meter.hpp); when it says no, nothing changes and the result is false. The
+  // vectors are reserved to exactly their new size, so what was asked is what is allocated.
+  template <typename Fits>
+  bool reserve_step(Step step, Fits&& fits) {
     if (energy.empty()) base = step - 512;  // room for landings that arrive a little earlier
-    if (step < base) {
-      const auto grow = static_cast<std::size_t>(base - step);
-      energy.insert(energy.begin(), grow, std::nan(""));
-      parent.insert(parent.begin(), grow, Parent{});
+    const std::size_t front = step < base ? static_cast<std::size_t>(base - step) : 0;
+    const auto need = static_cast<std::size_t>(step - std::min(base, step) + 1);
+    std::size_t size = energy.size() + front;
+    if (size < need) size = std::max(need, size + size / 2 + 256);
+    if (size <= energy.size()) return true;
+    if (size > energy.capacity() && !fits((size - energy.capacity()) * kSlotBytes)) return false;
+    energy.reserve(size);
+    parent.reserve(size);
+    if (front > 0) {
+      energy.insert(energy.begin(), front, std::nan(""));
+      parent.insert(parent.begin(), front, Parent{});
       base = step;
     }
-    const auto need = static_cast<std::size_t>(step - base + 1);
-    if (energy.size() < need) {  // grow geometrically: one label a step is the common case
-      const std::size_t size = std::max(need, energy.size() + energy.size() / 2 + 256);
-      energy.resize(size, std::nan(""));
-      parent.resize(size);
-    }
+    energy.resize(size, std::nan(""));
+    parent.resize(size);
+    return true;
   }
 };
 
@@ -97,16 +109,21 @@ struct Limits {
   std::vector<TimeWindow> zone_windows;
 };
 
-Limits make_limits(const Graph& graph);
+// Reads the meter's clock per place (each place's legs are tested against the zones); stops
+// early, incomplete, when the meter stops (the caller checks meter.stopped()).
+Limits make_limits(const Graph& graph, SearchMeter& meter);
 
 // kWindows: the instance has blocks or zones. Without them the search is instantiated with every
 // constraint check compiled out, so that its hot loop is the one it was before fleet dispatch.
 template <bool kWindows>
 class TimeGridSearch {
  public:
+  // The meter (one per query, shared by its searches) bounds the time and the memory; the
+  // search gives back what it counted when it is destroyed.
   TimeGridSearch(const Graph& graph, const ChargingModel& charging, bool relaxed,
-                 const ChargeBound& bound, const Limits& limits, Minutes step)
-      : bound_(bound),
+                 const ChargeBound& bound, const Limits& limits, Minutes step, SearchMeter& meter)
+      : meter_(meter),
+        bound_(bound),
         limits_(limits),
         shrink_(relaxed ? step : 0.0),
         graph_(graph),
@@ -115,10 +132,17 @@ class TimeGridSearch {
         charging_(charging),
         step_(step),
         relaxed_(relaxed),
-        columns_(graph.size()) {}
+        columns_(graph.size()) {
+    meter_.hold(held_, graph.size() * (sizeof(Column) + sizeof(Step) + sizeof(Energy)) +
+                           kRing * sizeof(std::vector<PlaceIndex>));
+  }
+  ~TimeGridSearch() { meter_.hold(held_, 0); }
+  TimeGridSearch(const TimeGridSearch&) = delete;
+  TimeGridSearch& operator=(const TimeGridSearch&) = delete;
 
-  // Runs until nothing can beat `upper_bound` (an arrival time) or the deadline passes.
-  SearchResult run(Minutes upper_bound, std::chrono::steady_clock::time_point deadline);
+  // Runs until nothing can beat `upper_bound` (an arrival time), or the meter stops it (its time
+  // limit or memory bound: then result.complete is false).
+  SearchResult run(Minutes upper_bound);
 
   const Column& column(PlaceIndex place) const { return columns_[place]; }
   Minutes time(Step step) const { return instance_.start_min + static_cast<double>(step) * step_; }
@@ -139,14 +163,22 @@ class TimeGridSearch {
   bool set(PlaceIndex place, Step step, Energy energy, Parent parent, Minutes departure = kNaN) {
     Column& column = columns_[place];
     if (energy <= column.get(step) + 1e-12) return false;
-    column.reserve_step(step);
+    const bool room = column.reserve_step(step, [this](std::uint64_t bytes) {
+      if (!meter_.fits(bytes)) return false;
+      meter_.hold(held_, held_ + bytes);
+      return true;
+    });
+    if (!room) return false;  // over the memory bound: run() stops at its next check
     column.at(step) = std::min(1.0, energy);
     column.parent_at(step) = parent;
     ++result_.labels;
     if constexpr (kWindows) {
-      if (!std::isnan(departure))
-        off_grid_[{place, step}] = departure;
-      else if (!off_grid_.empty())
+      if (!std::isnan(departure)) {
+        if (off_grid_.emplace(std::pair{place, step}, departure).second)
+          meter_.hold(held_, held_ + kMapNodeBytes);
+        else
+          off_grid_[{place, step}] = departure;
+      } else if (!off_grid_.empty())
         off_grid_.erase({place, step});
     }
     return true;
@@ -164,8 +196,11 @@ class TimeGridSearch {
     else if (step - current < kRing) {
       ring_[static_cast<std::size_t>(step % kRing)].push_back(place);
       ++ring_count_;
-    } else
-      far_[step].push_back(place);
+    } else {
+      const auto [bucket, added] = far_.try_emplace(step);
+      if (added) meter_.hold(held_, held_ + kMapNodeBytes);
+      bucket->second.push_back(place);
+    }
   }
   // The earliest step after `current` with pending places, or -1.
   Step next_pending(Step current) const {
@@ -286,6 +321,11 @@ class TimeGridSearch {
   void expand(PlaceIndex place, Step step, std::vector<PlaceIndex>& now,
               std::vector<PlaceIndex>& next);
 
+  // A std::map node of off_grid_ or far_, with the allocator's overhead.
+  static constexpr std::uint64_t kMapNodeBytes = 80;
+
+  SearchMeter& meter_;
+  std::uint64_t held_ = 0;    // bytes this search counted with the meter
   const ChargeBound& bound_;  // what is still to charge, and to fly, from each place
   const Limits& limits_;
   const Minutes shrink_;  // how much blocks shrink at each end: a step when relaxed, else 0
@@ -302,7 +342,6 @@ class TimeGridSearch {
   std::size_t ring_count_ = 0;
   std::map<Step, std::vector<PlaceIndex>> far_;
   SearchResult result_;
-  std::uint64_t steps_ = 0;
   // Landing labels reached by a take-off off the grid (take_off_before_deadlines): its time.
   std::map<std::pair<PlaceIndex, Step>, Minutes> off_grid_;
   std::vector<Minutes> deadlines_;  // scratch

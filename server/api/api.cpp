@@ -290,6 +290,7 @@ Response Api::solve(const Call& call) const {
          "/nodes");
   request.instance.budget.time_limit_ms =
       std::min(request.instance.budget.time_limit_ms, config_.max_time_limit_ms);
+  request.instance.budget.max_bytes = config_.max_search_bytes;
   if (request.instance.time_step_min < 0.05)  // the same bound on routing work as for routes
     fail(ErrorCode::invalid_value, "time_step_min must be at least 0.05 on this server",
          "/time_step_min");
@@ -306,8 +307,10 @@ Response Api::upload_map(const Call& call) const {
   if (const std::string rho = call.param("default_rho"); !rho.empty()) {
     char* end = nullptr;
     const double value = std::strtod(rho.c_str(), &end);
-    if (*end != '\0' || !(value > 0 && value <= 1))
-      fail(ErrorCode::invalid_argument, "default_rho must be a number in (0, 1]", "default_rho");
+    if (*end != '\0' || !rho_in_range(value))
+      fail(ErrorCode::invalid_argument,
+           std::string("default_rho must be a number in ") + kRhoRange + " (the solvers' range)",
+           "default_rho");
     options.default_rho = value;
   }
   options.time_zone = call.param("time_zone");
@@ -372,8 +375,12 @@ Response Api::patch_place(const Call& call) const {
     if (key == "rho") {
       if (!value.is_number()) fail(ErrorCode::wrong_type, "rho is a number", pointer);
       patch.rho = value.get<double>();
-      if (!(*patch.rho > 0 && *patch.rho <= 1))
-        fail(ErrorCode::invalid_value, "rho must be in (0, 1]", pointer);
+      // The solvers' range (core/model.hpp): a stored value outside it would break every later
+      // route through the place.
+      if (!rho_in_range(*patch.rho))
+        fail(ErrorCode::invalid_value,
+             std::string("rho must be in ") + kRhoRange + ", the range the solvers honour",
+             pointer);
     } else if (key == "capacity") {
       if (!value.is_number_integer())
         fail(ErrorCode::wrong_type, "capacity is a whole number", pointer);
@@ -447,7 +454,8 @@ Response Api::plan_route(const Call& call) const {
   const auto loaded = routing_map(map_id);
   const json body = json_body(call);
   io::RouteBody route_body = io::read_route_body(body, loaded->map);
-  route_body.request.time_limit_ms = config_.max_time_limit_ms;  // the per-request bound
+  route_body.request.time_limit_ms = config_.max_time_limit_ms;  // the per-request bounds
+  route_body.request.max_search_bytes = config_.max_search_bytes;
   std::optional<geo::RoutingMap> extended;
   const geo::RoutingMap& routed = routed_map(*loaded, route_body, extended);
   if (routed.map.places.size() + routed.map.stores.size() > config_.max_places)
@@ -473,6 +481,7 @@ Response Api::compare_routes(const Call& call) const {
   // One request's bound, shared by the algorithms it compares.
   route_body.request.time_limit_ms =
       config_.max_time_limit_ms / static_cast<double>(route_body.algorithms.size());
+  route_body.request.max_search_bytes = config_.max_search_bytes;  // each, one after the other
   std::optional<geo::RoutingMap> extended;
   const geo::RoutingMap& routed = routed_map(*loaded, route_body, extended);
   ordered_json compare_request = io::route_request_json(route_body.request, routed.map);

@@ -27,9 +27,12 @@ struct ApiConfig {
   std::uint64_t upload_body_limit = 64 * 1024 * 1024;  // bytes: POST /api/v1/maps
   std::size_t max_places = 20'000;    // routing work: larger instances answer 413 TooBig
   double max_time_limit_ms = 20'000;  // caps a solve's params.time_limit_ms
-  std::string static_dir;             // the web page (web/static); "" = none
-  std::string leaflet_dir;            // Leaflet's files, served at /web/vendor/leaflet/
-  FleetConfig fleet;                  // fleet dispatch: settings of new fleets, bounds
+  // Memory of one search (solve, route, each algorithm of a compare): over it 422 TooBig
+  // (search_too_big). `sunroute serve --search-memory MIB`.
+  std::uint64_t max_search_bytes = kDefaultSearchBytes;
+  std::string static_dir;   // the web page (web/static); "" = none
+  std::string leaflet_dir;  // Leaflet's files, served at /web/vendor/leaflet/
+  FleetConfig fleet;        // fleet dispatch: settings of new fleets, bounds
 };
 
 class FleetApi;

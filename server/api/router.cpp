@@ -3,6 +3,8 @@
 #include <charconv>
 #include <set>
 
+#include "server/api/memory.hpp"
+
 namespace sunroute::api {
 namespace {
 
@@ -115,6 +117,11 @@ std::string Router::route_of(std::string_view target) const {
 }
 
 Response Router::operator()(const Request& request) const {
+  // Whatever the handler freed (a search's labels, an import's features), given back to the
+  // system once the answer is made, above a threshold (server/api/memory.hpp).
+  struct GiveBack {
+    ~GiveBack() { give_back_memory(); }
+  } give_back;
   const unsigned version = request.version();
   const bool keep_alive = request.keep_alive();
   Response response;

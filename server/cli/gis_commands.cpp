@@ -105,14 +105,22 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
       "altitude", po::value<double>()->default_value(60.0), "cruise altitude of the .plan, m")(
       "reserve", po::value<double>()->default_value(0.0), "battery kept at every landing, 0..1")(
       "night-flight", "allow flying at night")("time-step", po::value<double>()->default_value(0.1),
-                                               "exact dynamic solver resolution, min");
+                                               "exact dynamic solver resolution, min")(
+      "time-limit", po::value<double>()->default_value(60),
+      "seconds of search (then the best route found, status budget_exceeded)");
   options.add(import_options());
+  options.add(search_memory_option());
   return run_command(args, options, out, err, [&](const po::variables_map& values) {
     const io::RouteFormat format = io::route_format(values["format"].as<std::string>(), "--format");
     geo::ImportResult imported =
         geo::import_map(files_of(values, "map"), read_import_options(values));
     geo::RouteRequest request = read_route_options(values, imported.map).request;
     request.epsg = values["epsg"].as<int>();
+    request.max_search_bytes = read_search_memory(values);
+    const double seconds = values["time-limit"].as<double>();
+    if (!(seconds > 0 && seconds <= 86'400))
+      fail(ErrorCode::invalid_argument, "--time-limit is from 0 to 86400 seconds", "--time-limit");
+    request.time_limit_ms = seconds * 1000.0;
     const double altitude = values["altitude"].as<double>();
     if (!(altitude > 0 && altitude <= 500))
       fail(ErrorCode::invalid_argument, "--altitude is from 0 to 500 m", "--altitude");

@@ -45,14 +45,31 @@ geo::ImportOptions read_import_options(const po::variables_map& values) {
     options.mapping = geo::parse_field_mapping(values["mapping"].as<std::string>());
   if (values.count("default-rho")) {
     const double rho = values["default-rho"].as<double>();
-    if (!(rho > 0 && rho <= 1))
-      fail(ErrorCode::invalid_argument, "--default-rho must be in (0, 1]", "--default-rho");
+    if (!rho_in_range(rho))
+      fail(ErrorCode::invalid_argument, std::string("--default-rho must be in ") + kRhoRange,
+           "--default-rho");
     options.default_rho = rho;
   }
   if (values.count("time-zone")) options.time_zone = values["time-zone"].as<std::string>();
   if (values.count("source-crs")) options.source_crs = values["source-crs"].as<std::string>();
   options.repair_polygons = !values.count("reject-invalid");
   return options;
+}
+
+po::options_description search_memory_option() {
+  po::options_description options("search limits");
+  options.add_options()(
+      "search-memory", po::value<double>()->default_value(double(kDefaultSearchBytes >> 20)),
+      "MiB one search may hold (labels, nodes, queues, edges); over it: search_too_big");
+  return options;
+}
+
+std::uint64_t read_search_memory(const po::variables_map& values) {
+  const double mib = values["search-memory"].as<double>();
+  if (!(mib >= 1 && mib <= 1024.0 * 1024.0))
+    fail(ErrorCode::invalid_argument, "--search-memory is from 1 to 1048576 MiB",
+         "--search-memory");
+  return static_cast<std::uint64_t>(mib * 1024.0 * 1024.0);
 }
 
 // Writes `bytes` to `path` through a temporary file and a rename, so that a failed run never

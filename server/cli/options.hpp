@@ -26,6 +26,12 @@ boost::program_options::variables_map parse_options(
 boost::program_options::options_description import_options();
 geo::ImportOptions read_import_options(const boost::program_options::variables_map& values);
 
+// --search-memory MIB, the memory bound of one search (SearchBudget::max_bytes; default 1024),
+// for `serve`, `solve` and `route`, and its value in bytes (1 MiB to 1 TiB, else
+// invalid_argument).
+boost::program_options::options_description search_memory_option();
+std::uint64_t read_search_memory(const boost::program_options::variables_map& values);
+
 // Writes `bytes` to `path` through a temporary file and a rename, so that a failed run never
 // leaves a half-written file; "-" or "" is standard output.
 void write_output(const std::string& path, const std::string& bytes, std::ostream& out);

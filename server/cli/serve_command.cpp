@@ -83,6 +83,8 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
                                               "largest map or instance routed (over it: 413)")(
       "time-limit", po::value<double>()->default_value(20),
       "seconds of search per routing request (a compare shares them)")(
+      "search-memory", po::value<double>()->default_value(double(kDefaultSearchBytes >> 20)),
+      "MiB one search may hold (over it: 422 TooBig)")(
       "drain-timeout", po::value<double>()->default_value(10),
       "seconds requests in flight get after SIGINT/SIGTERM")(
       "web-root", po::value<std::string>()->default_value(default_web_root()),
@@ -118,6 +120,7 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       api_config.json_body_limit = values["json-body-limit"].as<std::uint64_t>();
       api_config.upload_body_limit = values["upload-limit"].as<std::uint64_t>();
       api_config.max_time_limit_ms = values["time-limit"].as<double>() * 1000.0;
+      api_config.max_search_bytes = read_search_memory(values);
       api_config.static_dir = values["web-root"].as<std::string>();
       api_config.leaflet_dir = values["leaflet-dir"].as<std::string>();
       for (const auto& [dir, file] : {std::pair{api_config.static_dir, "index.html"},

@@ -19,6 +19,7 @@ using nlohmann::json;
 struct Overrides {
   std::string algorithm;  // empty: the instance's own
   std::string path;       // comma-separated ids; empty: the instance's own
+  std::uint64_t max_search_bytes = kDefaultSearchBytes;  // --search-memory
 };
 
 nlohmann::ordered_json solve_text(std::string_view text, const Overrides& overrides) {
@@ -33,7 +34,9 @@ nlohmann::ordered_json solve_text(std::string_view text, const Overrides& overri
       document["path"] = std::move(ids);
     }
   }
-  return io::run_solve(io::read_solve_request(document));
+  io::SolveRequest request = io::read_solve_request(document);
+  request.instance.budget.max_bytes = overrides.max_search_bytes;
+  return io::run_solve(request);
 }
 
 std::string read_all(std::istream& in) {
@@ -53,6 +56,7 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
       "path", po::value<std::string>(), "fixed path for cta and dg-cta: ID,ID,... (source first)")(
       "batch", "JSON Lines: one instance per line in, one result per line out")(
       "pretty", "indent the output (not with --batch)");
+  options.add(search_memory_option());
   const int indent = -1;
   try {
     const po::variables_map values = parse_options(args, options);
@@ -74,6 +78,7 @@ int solve_command(const std::vector<std::string>& args, std::istream& in, std::o
              "--algorithm");
     }
     if (values.count("path")) overrides.path = values["path"].as<std::string>();
+    overrides.max_search_bytes = read_search_memory(values);
     const std::string file = values["instance"].as<std::string>();
     std::ifstream opened;
     if (file != "-") {

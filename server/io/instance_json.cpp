@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <unordered_map>
 #include <vector>
 
@@ -236,6 +237,13 @@ Syntax read_syntax(const json& document) {
   return syntax;
 }
 
+// A number as a person reads it: 1e-308, not 0.000000.
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
 void require(bool ok, const std::string& pointer, const std::string& message) {
   if (!ok) fail(ErrorCode::invalid_value, message, pointer);
 }
@@ -271,8 +279,9 @@ SolveRequest check_meaning(Syntax syntax) {
          "charging model \"solar-position\" needs \"site\": {\"latitude_deg\", "
          "\"longitude_deg\", \"origin_utc_min\", \"utc_offset_min\"}",
          "/site");
-  require(instance.time_step_min > 0 && instance.time_step_min <= 10, "/time_step_min",
-          "time_step_min must be in (0, 10] minutes");
+  // The smallest step the solver honours (core/model.hpp says why).
+  require(instance.time_step_min >= kMinTimeStepMin && instance.time_step_min <= kMaxTimeStepMin,
+          "/time_step_min", "time_step_min must be in [0.001, 10] minutes");
   const AlgorithmInfo* algorithm = find_algorithm(syntax.request.algorithm);
   if (!algorithm) {
     std::string known;
@@ -318,8 +327,9 @@ SolveRequest check_meaning(Syntax syntax) {
     const Place& place = instance.places[i];
     const std::string at = "/nodes/" + std::to_string(i);
     require(!place.id.empty(), at + "/id", "id must not be empty");
-    require(place.rho > 0 && place.rho <= 1, at + "/rho",
-            "rho of " + place.id + " must be in (0, 1], not " + std::to_string(place.rho));
+    // The smallest rho the solvers honour (core/model.hpp says why).
+    require(rho_in_range(place.rho), at + "/rho",
+            "rho of " + place.id + " must be in " + kRhoRange + ", not " + number_text(place.rho));
     if (!index.emplace(place.id, static_cast<PlaceIndex>(i)).second)
       fail(ErrorCode::duplicate_id,
            "duplicate id \"" + place.id + "\" (also /nodes/" + std::to_string(index.at(place.id)) +

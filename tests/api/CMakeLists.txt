@@ -6,6 +6,7 @@ add_executable(api_tests
   test_static_files.cpp
   test_fleet_api.cpp
   test_errors.cpp
+  test_limits.cpp
 )
 target_link_libraries(api_tests PRIVATE sunroute_api sunroute_test_geo sunroute_warnings)
 catch_discover_tests(api_tests TEST_PREFIX "api: ")

@@ -116,6 +116,39 @@ TEST_CASE("bad input gives exit status 2 and one JSON object on stderr", "[cli][
   CHECK(json::parse(unknown_option.err).at("code") == "invalid_argument");
 }
 
+TEST_CASE("the search memory bound of solve: over it search_too_big, exit status 2",
+          "[cli][limits]") {
+  // A dense corridor (1,000 places in 5 x 1 km, 300,000 edges), time-dependent, against a
+  // bound of 1 MiB: refused before the charge bound is built, with what to change.
+  json instance = {{"charging", "dynamic"},
+                   {"source", "S"},
+                   {"target", "D"},
+                   {"params", {{"time_limit_ms", 2000}}}};
+  instance["nodes"] = json::array({{{"id", "S"}, {"x_km", 0}, {"y_km", 0.5}, {"rho", 1}},
+                                   {{"id", "D"}, {"x_km", 5}, {"y_km", 0.5}, {"rho", 1}}});
+  for (int i = 0; i < 1000; ++i)
+    instance["nodes"].push_back({{"id", "L" + std::to_string(i)},
+                                 {"x_km", (i % 100) * 0.05},
+                                 {"y_km", (i / 100) * 0.1},
+                                 {"rho", 0.5}});
+  const Run small = run_solve({"-i", "-", "--search-memory", "1"}, instance.dump());
+  CHECK(small.status == 2);
+  CHECK(small.out.empty());
+  const json error = json::parse(small.err);
+  CHECK(error.at("code") == "search_too_big");
+  CHECK_THAT(error.at("message").get<std::string>(), Catch::Contains("--search-memory"));
+  CHECK(run_solve({"-i", "-"}, instance.dump()).status == 0);  // the default bound: 1 GiB
+  // Far below anything: refused before the search allocates.
+  const Run tiny = run_solve({"-i", "-", "--search-memory", "0.01"}, instance.dump());
+  CHECK(tiny.status == 2);
+  CHECK(json::parse(tiny.err).at("code") == "invalid_argument");
+  // The step the solver cannot honour is refused, at its pointer.
+  instance["time_step_min"] = 1e-9;
+  const Run fine = run_solve({"-i", "-"}, instance.dump());
+  CHECK(fine.status == 2);
+  CHECK(json::parse(fine.err).at("pointer") == "/time_step_min");
+}
+
 TEST_CASE("no route is an answer, not an error", "[cli]") {
   const Run run = run_solve({"-i", "-"}, R"({"source": "S", "target": "D", "nodes": [
     {"id": "S", "x_km": 0, "y_km": 0, "rho": 1}, {"id": "D", "x_km": 5, "y_km": 0, "rho": 1}]})");

@@ -262,4 +262,17 @@ Minutes brute_force_grid(const Instance& instance, Minutes step, Minutes horizon
   return arrival - instance.start_min;
 }
 
+Instance corridor(std::uint32_t places, Km length_km, std::uint64_t seed) {
+  Instance instance;
+  std::mt19937_64 bits(seed);
+  instance.places.push_back({"S", 0, 0.5, 1.0});
+  instance.places.push_back({"D", length_km, 0.5, 1.0});
+  for (std::uint32_t i = 0; i < places; ++i)
+    instance.places.push_back({"L" + std::to_string(i), uniform(bits, 0, length_km),
+                               uniform(bits, 0, 1), uniform(bits, 0.1, 1)});
+  instance.source = 0;
+  instance.target = 1;
+  return instance;
+}
+
 }  // namespace sunroute::test

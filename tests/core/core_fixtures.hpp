@@ -128,6 +128,11 @@ inline std::vector<std::pair<Km, Km>> box(Km x0, Km y0, Km x1, Km y1) {
 }
 
 // S(0,0) -- A(1.2,0) -- D(2.4,0): S-D is out of range, so the UAV must charge at A.
+// Issue 14's corridor: S at (0, 0.5), D at (length, 0.5), `places` landing places uniform in
+// length x 1 km with rho uniform in [0.1, 1] (scripts/corridor.py writes the same shape as JSON).
+// Dense: every place has about 3 * places / length neighbours.
+Instance corridor(std::uint32_t places, Km length_km, std::uint64_t seed = 1);
+
 inline Instance two_legs(Efficiency rho_s = 1.0) {
   return ascii_map({"S.....A.....D"}, 0.2, {{'S', rho_s}, {'A', 1.0}, {'D', 1.0}}, 'S', 'D');
 }

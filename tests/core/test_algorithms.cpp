@@ -228,7 +228,8 @@ TEST_CASE("the search budget of goa and goa-unpruned", "[algorithms][goa][budget
     CHECK(plan.total_min >= unlimited.total_min * (1 - 1e-9));
   }
   SECTION("a time limit of zero also stops the search") {
-    // The clock is read every 4096 extensions; with 20 places the full search takes ~50000.
+    // The meter reads the clock at its first check (then every 1,024 units of work); with 20
+    // places the full search takes ~50000 extensions.
     Instance larger = paper_map(
         {.side_km = 4, .landing_places = 20, .min_efficiency = 0.1, .seed = 7, .monotone = true});
     const Plan full = run(larger, "goa-unpruned");
@@ -236,7 +237,7 @@ TEST_CASE("the search budget of goa and goa-unpruned", "[algorithms][goa][budget
     larger.budget.time_limit_ms = 0;
     const Plan plan = run(larger, "goa-unpruned");
     CHECK(plan.status == Status::budget_exceeded);
-    CHECK_THAT(plan.reason, Catch::Contains("budget"));
+    CHECK_THAT(plan.reason, Catch::Contains("time limit of 0 ms"));
     CHECK(plan.stats.expansions < full.stats.expansions);
   }
 }

@@ -466,13 +466,16 @@ TEST_CASE("heuristic: a truncated enumeration says so", "[heuristic][budget]") {
     // readings.
     Instance instance = dynamic(paper_map(
         {.side_km = 4, .landing_places = 20, .min_efficiency = 0.1, .seed = 7, .monotone = false}));
-    instance.budget.time_limit_ms = 0;
     const Plan w_dij = run(instance, "w-dij");
     REQUIRE(w_dij.status == Status::ok);
+    // A limit of zero now also stops W-Dij, the incumbent, at its first check (every search
+    // honours the limit, docs/ALGORITHMS.md "Limits of one search"): nothing was found yet.
+    instance.budget.time_limit_ms = 0;
+    CHECK(run(instance, "w-dij").status == Status::budget_exceeded);
     const Plan plan = run(instance, "heuristic");
     CHECK(plan.status == Status::budget_exceeded);
-    CHECK_THAT(plan.reason, Catch::Contains("truncated"));
-    CHECK(not_worse(plan.total_min, w_dij.total_min));
+    CHECK_THAT(plan.reason, Catch::Contains("time limit of 0 ms"));
+    CHECK(plan.stops.empty());
   }
   SECTION("the extension budget, when prefixes never complete") {
     // S - X - T on a line (1.4 km legs); a clique of 24 places 1.2 km north of X reaches only X

@@ -236,7 +236,8 @@ TEST_CASE("the charge bound never exceeds what a real plan charges", "[dynamic][
     const Instance instance = small_dynamic(seed);
     const Graph graph(instance);
     const auto charging = make_charging_model(instance);
-    const ChargeBound bound(graph, *charging);
+    SearchMeter meter(graph);
+    const ChargeBound bound(graph, *charging, meter);
     double best = 0;
     for (PlaceIndex p = 0; p < graph.size(); ++p)
       best = std::max(best, charging->peak_rate(p));
@@ -273,7 +274,8 @@ TEST_CASE("the charge bound looks one leg ahead from any battery level", "[dynam
   instance.charging_model = "kaplanis";
   const Graph graph(instance);
   const auto charging = make_charging_model(instance);
-  const ChargeBound bound(graph, *charging);
+  SearchMeter meter(graph);
+  const ChargeBound bound(graph, *charging, meter);
   CHECK(bound.needed(0, 0.5) == Approx(1.36 / 1.5 - 0.4));
   CHECK(bound.needed(0, 0.8) == Approx(1.36 / 1.5 - 0.7));
   // With 0.05 the UAV cannot reach M: it charges at U to 0.1 first (0.05 at rho 0.2 costs

@@ -185,7 +185,7 @@ TEST_CASE("bad features are refused with the file, layer, feature and field") {
           "places.geojson", point_collection({{"\"id\":\"P1\",\"rho\":" + std::string(rho), a}}));
       const GeoError error = import_error({path});
       CHECK(error.where().field == "rho");
-      CHECK_THAT(error.what(), Catch::Contains("rho must be in (0, 1]"));
+      CHECK_THAT(error.what(), Catch::Contains("rho must be in [0.01, 1]"));
     }
   }
   SECTION("no efficiency: an error unless a default is set") {

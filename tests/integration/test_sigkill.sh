@@ -15,12 +15,13 @@ jq -c '.features |= .[:12]' "$DATA/phoenix/geojson/landing_places.geojson" >"$WO
 
 # Each writer stops at its first request without a 2xx answer (the server is gone) or at its
 # bound. Lines in its log: "VALUE STATUS".
-# rho_writer FIRST LAST LOG: PATCH rho = v / 100000 for v = FIRST..LAST, in order.
+# rho_writer FIRST LAST LOG: PATCH rho = (1000 + v) / 100000 for v = FIRST..LAST, in order (from
+# 0.01, the smallest rho the solvers honour).
 rho_writer() {
   local v code
   for ((v = $1; v <= $2; v++)); do
     code=$(curl -s -o /dev/null -w '%{http_code}' --max-time 20 -X PATCH \
-      -H 'Content-Type: application/json' --data-binary "{\"rho\":$(awk "BEGIN{printf \"%.5f\", $v / 100000}")}" \
+      -H 'Content-Type: application/json' --data-binary "{\"rho\":$(awk "BEGIN{printf \"%.5f\", (1000 + $v) / 100000}")}" \
       "$BASE$PLACE" 2>/dev/null) || true
     echo "$v ${code:-000}" >>"$3"
     case "$code" in 2??) ;; *) return 0 ;; esac
@@ -47,7 +48,7 @@ check_acknowledged() {
     expect_status 200 "$1: GET the landing places"
     local rho v
     rho=$(json '[.features[] | select(.properties.id == "P0001")][0].properties.rho')
-    v=$(awk "BEGIN{printf \"%d\", $rho * 100000 + 0.5}")
+    v=$(awk "BEGIN{printf \"%d\", $rho * 100000 - 1000 + 0.5}")
     [ "$v" -ge "$RHO_ACKED" ] && [ "$v" -le "$RHO_TRIED" ] ||
       fail "$1: P0001's rho is $rho; the last acknowledged PATCH set $RHO_ACKED/100000 (last tried $RHO_TRIED/100000)"
   fi
@@ -75,7 +76,7 @@ check_acknowledged() {
 : >"$WORK/routes.acked"
 : >"$WORK/maps.acked"
 RHO_ACKED="" RHO_TRIED=""
-PER_ROUND=2000  # rho values per round: 20 rounds stay within (0, 1]
+PER_ROUND=2000  # rho values per round: 20 rounds stay within [0.01, 1]
 total_rho=0 total_routes=0 total_maps=0
 for ((round = 1; round <= ROUNDS; round++)); do
   start_server "$DB"

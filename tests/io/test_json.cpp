@@ -185,6 +185,14 @@ TEST_CASE("each bad field gives its code and pointer", "[json][errors]") {
     document["nodes"][1]["rho"] = 1.0;
     CHECK(error_of(document) == Failure{"no error", ""});
   }
+  SECTION("rho below the floor the solvers honour (issue 14: 1e-308 was a 500, 1e-12 3.4 GB)") {
+    for (const double rho : {1e-308, 1e-12, 0.009999}) {
+      document["nodes"][1]["rho"] = rho;
+      CHECK(error_of(document) == Failure{"invalid_value", "/nodes/1/rho"});
+    }
+    document["nodes"][1]["rho"] = kMinRho;
+    CHECK(error_of(document) == Failure{"no error", ""});
+  }
   SECTION("non-positive range, flight time or charge time") {
     document["uav"]["max_range_km"] = 0;
     CHECK(error_of(document) == Failure{"invalid_value", "/uav/max_range_km"});
@@ -258,6 +266,11 @@ TEST_CASE("dynamic charging fields are read and checked", "[json][dynamic]") {
   document["charging"] = "dynamic";
   document["time_step_min"] = 0;
   CHECK(error_of(document) == Failure{"invalid_value", "/time_step_min"});
+  // Below the smallest step the solver honours (issue 14: 1e-9 ran for minutes at 7.7 GB).
+  document["time_step_min"] = 1e-9;
+  CHECK(error_of(document) == Failure{"invalid_value", "/time_step_min"});
+  document["time_step_min"] = kMinTimeStepMin;
+  CHECK(error_of(document) == Failure{"no error", ""});
   document["time_step_min"] = 0.1;
   document["params"]["gamma1"] = 1.5;
   CHECK(error_of(document) == Failure{"invalid_value", "/params/gamma1"});
