@@ -133,8 +133,9 @@ inline std::string search_too_big_message(const Instance& instance, const Plan& 
                        !instance.no_fly.empty() || !instance.charge_factors.empty();
   std::string message = "the search would need more than its memory bound of " +
                         std::to_string((instance.budget.max_bytes + (1u << 20) - 1) >> 20) +
-                        " MiB (it reached " + std::to_string(plan.stats.peak_bytes >> 20) +
-                        " MiB) for " + std::to_string(instance.places.size()) + " places";
+                        " MiB (it held " + std::to_string(plan.stats.peak_bytes >> 20) +
+                        " MiB when it stopped) for " + std::to_string(instance.places.size()) +
+                        " places";
   if (dynamic) {
     std::ostringstream step;
     step << instance.time_step_min;
