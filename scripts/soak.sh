@@ -6,7 +6,8 @@
 #   scripts/soak.sh [MINUTES] [CONNECTIONS] [SUNROUTE_BINARY]
 # Prints a Markdown summary and writes the samples to $SOAK_OUT (default soak-samples.csv).
 # Exits 1 when an answer was neither 2xx nor a deliberate 503 Busy/Unavailable, or when the
-# RSS at the end is more than 10% above the RSS after warm-up (the first tenth, at least 1 min).
+# RSS of the last minute is more than 10% above the RSS after warm-up (medians of a minute's
+# samples; warm-up is the first tenth of the run, at least a minute).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 minutes=${1:-60}
@@ -128,9 +129,13 @@ idle_fds=$(fds)
 kill "$sampler" 2>/dev/null || true
 wait "$sampler" 2>/dev/null || true
 
+# RSS swings by tens of MB as searches take memory and the server gives it back (malloc_trim),
+# so a window is compared with a window: the median of the samples in the minute after warm-up
+# (the first tenth of the run, at least a minute) against the median of the last minute's.
 warm=$((duration / 10 < 60 ? 60 : duration / 10))
-warm_rss=$(awk -F, -v w="$warm" 'NR > 1 && $1 >= w {print $2; exit}' "$out")
-end_rss=$(awk -F, -v d="$duration" 'NR > 1 && $1 <= d {v = $2} END {print v}' "$out")
+median() { sort -n | awk '{v[NR] = $1} END {print (NR ? v[int((NR + 1) / 2)] : 0)}'; }
+warm_rss=$(awk -F, -v a="$warm" -v b="$((warm + 60))" 'NR > 1 && $1 >= a && $1 < b {print $2}' "$out" | median)
+end_rss=$(awk -F, -v a="$((duration - 60))" -v b="$duration" 'NR > 1 && $1 >= a && $1 <= b {print $2}' "$out" | median)
 peak_rss=$(awk -F, 'NR > 1 && $2 > m {m = $2} END {print m}' "$out")
 peak_fds=$(awk -F, 'NR > 1 && $3 > m {m = $3} END {print m}' "$out")
 requests=$(awk '/requests in/ {print $1}' "$work/wrk.out")
@@ -144,7 +149,7 @@ timeouts=$(awk '$1 == "timeouts" {print $2}' "$work/statuses")
 socket_errors=$(awk '$1 ~ /_errors$/ {n += $2} END {print n + 0}' "$work/statuses")
 growth=$(awk -v a="$warm_rss" -v b="$end_rss" 'BEGIN {printf "%+.1f", (b - a) * 100 / a}')
 
-echo "| minutes | connections | requests | requests/s | p50 | p99 | 2xx | 503 | other | timeouts | socket errors | RSS after warm-up | RSS at end | change | peak RSS | RSS idle ${idle} s | peak fds | fds idle |"
+echo "| minutes | connections | requests | requests/s | p50 | p99 | 2xx | 503 | other | timeouts | socket errors | RSS after warm-up (median of a minute) | RSS in the last minute (median) | change | peak RSS | RSS idle ${idle} s | peak fds | fds idle |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 echo "| $minutes | $connections | $requests | $rps | $p50 | $p99 | $ok | $busy | $bad | $timeouts | $socket_errors | $((warm_rss / 1024)) MB | $((end_rss / 1024)) MB | $growth% | $((peak_rss / 1024)) MB | $((idle_rss / 1024)) MB | $peak_fds | $idle_fds |"
 echo "statuses: $(sort -n "$work/statuses" | tr '\n' ' ')"

@@ -1,5 +1,7 @@
 #include "server/api/memory.hpp"
 
+#include <cstdlib>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -15,6 +17,14 @@ std::uint64_t give_back_memory(std::uint64_t threshold) {
 #else
   (void)threshold;
   return 0;
+#endif
+}
+
+void limit_arenas(int arenas) {
+#if defined(__GLIBC__)
+  if (std::getenv("MALLOC_ARENA_MAX") == nullptr) mallopt(M_ARENA_MAX, arenas);
+#else
+  (void)arenas;
 #endif
 }
 

@@ -18,4 +18,12 @@ inline constexpr std::uint64_t kGiveBackBytes = std::uint64_t{64} << 20;
 // `threshold`, when there was nothing to return, or without glibc).
 std::uint64_t give_back_memory(std::uint64_t threshold = kGiveBackBytes);
 
+// At most `arenas` glibc arenas for the whole process (unless MALLOC_ARENA_MAX says otherwise),
+// set before any thread starts. By default glibc gives each of the server's dozen threads an
+// arena of its own, and what one thread frees is reused only by that thread: under a mixed load
+// at 32 connections RSS grew 38% in four minutes after warm-up with the default and stayed
+// within 4% with two arenas (docs/RELIABILITY.md, "Soak").
+inline constexpr int kServerArenas = 2;
+void limit_arenas(int arenas = kServerArenas);
+
 }  // namespace sunroute::api

@@ -6,6 +6,7 @@
 
 #include "geo/import.hpp"
 #include "server/api/api.hpp"
+#include "server/api/memory.hpp"
 #include "server/cli/commands.hpp"
 #include "server/cli/fleet_settings.hpp"
 #include "server/cli/options.hpp"
@@ -120,6 +121,7 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
   options.add(fleet);
   return run_command(args, options, out, err, [&](const po::variables_map& values) -> int {
     try {
+      api::limit_arenas();  // before the database's and the server's threads start
       const std::string path = values["db"].as<std::string>();
       std::filesystem::create_directories(std::filesystem::absolute(path).parent_path());
       db::Database database(path);
