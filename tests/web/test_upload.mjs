@@ -26,11 +26,11 @@ test('a bad upload shows its error; a good one adds a map', { timeout: 4 * TIMEO
     assert.equal(direct.status, 422);
     assert.equal(detail, direct.detail);
     assert.equal(pointer, direct.pointer);
-    assert.match(detail, /rho must be in \(0, 1\]/);
+    assert.match(detail, /rho must be in \[0\.01, 1\]/);
     assert.match(pointer, /feature 0, field rho/);
     // and in words in the message bar
     assert.equal(await page.isVisible('#message'), true);
-    assert.match(await page.textContent('#message-text'), /^The server refused this: bad.geojson, layer bad, feature 0, field rho: rho must be in \(0, 1\]/);
+    assert.match(await page.textContent('#message-text'), /^The server refused this: bad.geojson, layer bad, feature 0, field rho: rho must be in \[0\.01, 1\]/);
     await screenshot(page, 'upload-error');
     assert.deepEqual(problems.filter((p) => !/status of 422/.test(p)), []);
     assert.equal(problems.length, 1);
