@@ -25,6 +25,7 @@ add_library(sunroute_core STATIC
   dispatch/leg_search.cpp
   dispatch/occupancy.cpp
   dispatch/dispatcher.cpp
+  dispatch/checkpoint.cpp
   dispatch/timelines.cpp
   dispatch/trip_search.cpp
   dispatch/uav_choice.cpp

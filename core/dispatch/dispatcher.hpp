@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/dispatch/checkpoint.hpp"
 #include "core/dispatch/fleet.hpp"
 
 namespace sunroute::dispatch {
@@ -57,6 +58,10 @@ class Dispatcher {
  public:
   // Throws std::invalid_argument when fleet_problems() reports anything.
   Dispatcher(FleetMap map, RoutingSettings settings);
+  // The dispatcher whose checkpoint() this is (core/dispatch/checkpoint.hpp). Throws
+  // std::invalid_argument when fleet_problems() reports anything or the parts do not fit together
+  // (sizes, indices out of range): a checkpoint from elsewhere is checked, not trusted.
+  static Dispatcher restore(DispatcherCheckpoint checkpoint);
   ~Dispatcher();
   Dispatcher(Dispatcher&&) noexcept;
   Dispatcher& operator=(Dispatcher&&) noexcept;
@@ -112,12 +117,16 @@ class Dispatcher {
   std::string uav_id(UavIndex uav) const;  // "<store place id>-<k>", k from 1
   std::uint32_t repair_rounds() const;     // rank protocol rounds so far
 
+  // The whole state, for restore(): a copy (the missions' rows and plans, the ledger, the reports).
+  DispatcherCheckpoint checkpoint() const;
+
   void set_progress(ProgressCallback progress);
   // Route searches so far: how many, and the time in the solver (for benchmarks).
   const LegSearchStats& leg_search_stats() const;
 
  private:
   struct State;
+  Dispatcher() = default;
   std::unique_ptr<State> state_;
 };
 

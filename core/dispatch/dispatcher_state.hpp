@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/dispatch/checkpoint.hpp"
 #include "core/dispatch/dispatcher.hpp"
 #include "core/dispatch/geometry.hpp"
 #include "core/dispatch/ledger.hpp"
@@ -26,25 +27,6 @@ inline constexpr Minutes kInf = std::numeric_limits<Minutes>::infinity();
 inline std::uint32_t day_of(Minutes t) {
   return static_cast<std::uint32_t>(std::floor(t / kDayMin));
 }
-
-// A UAV is busy with a mission from the start of its outbound plan (it is committed then, at the
-// store) to its landing back at the store.
-struct Busy {
-  Minutes from_min;
-  Minutes to_min;
-  MissionIndex mission;
-};
-
-struct Slot {
-  Mission mission;
-  MissionResult row;
-  bool placed = false;    // has plans and a UAV
-  bool done = false;      // undeliverable: never planned again
-  Minutes t_initial = 0;  // T_MP(initial) of Equation 27
-  Minutes earliest = 0;   // no departure before (the release, or a later day after a delay)
-  std::uint32_t day = 0;  // the day it leaves on
-  std::vector<PlaceBlock> own_blocks;  // the rank protocol's accumulated avoidances
-};
 
 // How a search treats the others: capacity-free (the rank protocol's first plans and repairs,
 // which see only their own blocks) or honouring every reservation (prioritized, reports).
@@ -103,11 +85,7 @@ struct Dispatcher::State {
   Efficiency best_rho = 0;
   Efficiency max_rho_at(PlaceIndex p) const { return std::max(best_rho, map.places[p].rho); }
   // Cloud reports so far, as applied (the window from the report on), for places added later.
-  struct Cloud {
-    Ring ring;
-    TimeWindow window;
-    double factor = 1;
-  };
+  using Cloud = AppliedCloud;
   std::vector<Cloud> clouds;
   // The missions bump_followers re-dispatched since replan_all began.
   std::vector<MissionIndex> bumped_;

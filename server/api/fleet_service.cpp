@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <stdexcept>
 #include <tuple>
 
 #include "server/api/fleet_changes.hpp"
 #include "server/api/fleet_state.hpp"
+#include "server/io/fleet_checkpoint.hpp"
 #include "server/io/fleet_results.hpp"
 #include "server/io/fleet_snapshot.hpp"
 
@@ -18,6 +20,11 @@ using nlohmann::ordered_json;
 
 // Thrown from the dispatcher's progress callback when a write runs past its time limit.
 struct TimeLimit {};
+
+double elapsed_ms(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
+}
 
 }  // namespace
 
@@ -57,9 +64,12 @@ std::optional<double> FleetService::clock(std::int64_t map_id) const {
   return info->clock_utc_s;
 }
 
-void FleetService::replay(Fleet& fleet) const {
-  fleet.dispatcher = std::make_unique<dispatch::Dispatcher>(fleet.map.fleet, fleet.settings);
-  for (const db::FleetInput& input : fleet.log) {
+void FleetService::replay(Fleet& fleet, std::size_t from) const {
+  if (from == 0)
+    fleet.dispatcher = std::make_unique<dispatch::Dispatcher>(fleet.map.fleet, fleet.settings);
+  replayed_inputs_ += fleet.log.size() - std::min(from, fleet.log.size());
+  for (std::size_t i = from; i < fleet.log.size(); ++i) {
+    const db::FleetInput& input = fleet.log[i];
     const json payload = json::parse(input.payload_json);
     if (input.kind == "missions") {
       std::vector<dispatch::Mission> missions;
@@ -131,7 +141,11 @@ void FleetService::load(Fleet& fleet) {
   fleet.uav_names.clear();
   for (const db::UavRecord& uav : database_.fleet_uavs(fleet.map_id))
     fleet.uav_names.push_back(uav.name);
-  replay(fleet);
+  const auto started = std::chrono::steady_clock::now();
+  fleet.checkpoint_inputs = restore(fleet);
+  replay(fleet, fleet.checkpoint_inputs);
+  fleet.unsaved_ms = elapsed_ms(started);  // what the next restart would do again
+  fleet.checkpoint_ms = 0;
   fleet.records = database_.list_missions(fleet.map_id);
   for (const db::MissionRecord& record : fleet.records)
     fleet.refs.insert(record.client_ref);
@@ -157,13 +171,75 @@ void FleetService::load(Fleet& fleet) {
   fleet.loaded = true;
 }
 
-FleetOutcome FleetService::commit(Fleet& fleet, const db::FleetWrite& write) {
+// A checkpoint that does not parse, is of another format, does not fit together or does not fit
+// the fleet's snapshot is left alone (the next one replaces it) and the whole log is replayed.
+std::size_t FleetService::restore(Fleet& fleet) {
+  const auto saved = database_.fleet_checkpoint(fleet.map_id);
+  if (!saved) return 0;
+  std::string why;
+  try {
+    if (saved->inputs < 1 || static_cast<std::size_t>(saved->inputs) > fleet.log.size())
+      throw std::invalid_argument("it follows " + std::to_string(saved->inputs) +
+                                  " calls, the log has " + std::to_string(fleet.log.size()));
+    auto restored =
+        dispatch::Dispatcher::restore(io::read_checkpoint_json(saved->state_json, fleet.settings));
+    // The fleet's map is the checkpoint's with the delivery points that writes after it brought
+    // (the snapshot grows with them); the dispatcher gets them as the live one did, and as a
+    // replay on the grown map has them from the start (Dispatcher::add_place).
+    const dispatch::FleetMap& has = restored.map();
+    const dispatch::FleetMap& grown = fleet.map.fleet;
+    const std::size_t known = has.places.size();
+    bool fits =
+        has.places.size() <= grown.places.size() && has.stores.size() == grown.stores.size();
+    for (std::size_t p = 0; fits && p < has.places.size(); ++p)
+      fits = has.places[p].id == grown.places[p].id;
+    for (std::size_t p = has.places.size(); fits && p < grown.places.size(); ++p)
+      fits = grown.places[p].destination_only;
+    if (!fits)
+      throw std::invalid_argument("its map (" + std::to_string(has.places.size()) +
+                                  " places) is not the fleet's (" +
+                                  std::to_string(grown.places.size()) + ")");
+    for (std::size_t p = known; p < grown.places.size(); ++p)
+      restored.add_place(grown.places[p], grown.region[p]);
+    fleet.dispatcher = std::make_unique<dispatch::Dispatcher>(std::move(restored));
+    return static_cast<std::size_t>(saved->inputs);
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  ++checkpoints_refused_;
+  std::cerr << ordered_json{{"level", "warning"},
+                            {"message",
+                             "the fleet's checkpoint is not used; the whole log is replayed"},
+                            {"map", fleet.map_id},
+                            {"reason", why}}
+                   .dump()
+            << "\n";
+  return 0;
+}
+
+FleetOutcome FleetService::commit(Fleet& fleet, db::FleetWrite& write) {
+  // Checkpoint when a restart would replay enough to matter, and not so often that writing the
+  // checkpoints (which grow with the fleet) costs more than a quarter of the planning.
+  const bool checkpoint =
+      config_.checkpoint_after_ms == 0 ||
+      fleet.unsaved_ms >= std::max(config_.checkpoint_after_ms, 4 * fleet.checkpoint_ms);
+  double checkpoint_ms = 0;
+  if (checkpoint) {
+    const auto started = std::chrono::steady_clock::now();
+    write.checkpoint_json = io::checkpoint_json(fleet.dispatcher->checkpoint());
+    checkpoint_ms = elapsed_ms(started);
+  }
   db::FleetWritten written;
   try {
     written = database_.write_fleet(write);
   } catch (...) {
     fleet.loaded = false;  // the dispatcher ran ahead of the store: replay next time
     throw;
+  }
+  if (checkpoint) {
+    fleet.checkpoint_inputs = static_cast<std::size_t>(write.expected_inputs) + 1;
+    fleet.unsaved_ms = 0;
+    fleet.checkpoint_ms = checkpoint_ms;
   }
   FleetOutcome outcome;
   for (std::size_t i = 0; i < write.missions.size(); ++i) {
@@ -232,8 +308,10 @@ void FleetService::within_time_limit(Fleet& fleet, const std::string& doing,
   fleet.dispatcher->set_progress([deadline](const dispatch::Progress&) {
     if (std::chrono::steady_clock::now() > deadline) throw TimeLimit{};
   });
+  const auto started = std::chrono::steady_clock::now();
   try {
     work();
+    fleet.unsaved_ms += elapsed_ms(started);
   } catch (const TimeLimit&) {
     fleet.dispatcher->set_progress({});
     fail(ErrorCode::too_big,

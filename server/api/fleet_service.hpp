@@ -8,7 +8,9 @@
 // their plans and history, reservations, reports). Reads answer from those rows. The first
 // write after a start-up rebuilds the dispatcher from the fleet's snapshot (the map in km as
 // it was when the fleet began, the clock, the settings) by replaying the log in order, and
-// checks that the replay gives the stored plans.
+// checks that the replay gives the stored plans. Now and then a write also stores the
+// dispatcher's checkpoint (its whole state); a start-up then restores the latest and replays only
+// the calls after it (FleetConfig::checkpoint_after_ms).
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -39,6 +41,11 @@ struct FleetConfig {
   // How far after the fleet's clock a write may reach: a release, a batch's `now`, a report's or
   // closure's arrival (each of which moves the clock there for good). Beyond it: 422.
   double days_ahead = 3;
+  // A write stores the dispatcher's checkpoint with its call once the planning of the calls since
+  // the last one took this long (or four times what the last checkpoint took to write, for large
+  // fleets): a restart restores it and replays only the calls after it. 0: with every write;
+  // infinity: never (every restart replays the whole log).
+  double checkpoint_after_ms = 200;
 };
 
 using MapLoader = std::function<std::shared_ptr<const geo::RoutingMap>(std::int64_t)>;
@@ -100,6 +107,10 @@ class FleetService {
   // Logged inputs the replays left out (reports the core cannot plan with, stored by an older
   // build), for tests and logs.
   std::size_t replay_skips() const { return replay_skips_; }
+  // Logged calls the loads have replayed so far (those after each fleet's checkpoint), and the
+  // checkpoints they could not use (then the whole log was replayed), for tests and logs.
+  std::size_t replayed_inputs() const { return replayed_inputs_; }
+  std::size_t checkpoints_refused() const { return checkpoints_refused_; }
   // Forgets every in-memory fleet (the next write replays from the store): a restart in tests.
   void forget();
   // Forgets one map's fleet (its map was deleted; the store dropped its rows with it).
@@ -112,7 +123,12 @@ class FleetService {
   struct Draft;   // the fleet as a write sees it while it checks its request (a new one's, maybe)
   std::shared_ptr<Fleet> fleet_of(std::int64_t map_id);
   void load(Fleet& fleet);
-  void replay(Fleet& fleet) const;
+  // Rebuilds the dispatcher: from the fleet's map and settings, or (`from` > 0) on from the
+  // dispatcher the fleet has, replaying the log's calls from `from` on.
+  void replay(Fleet& fleet, std::size_t from = 0) const;
+  // The dispatcher of the fleet's stored checkpoint, if it has one this build can use, and the
+  // log's calls it has made; else nothing (with a warning when there was one).
+  std::size_t restore(Fleet& fleet);
   void skip_input(Fleet& fleet, const db::FleetInput& input, const std::string& id,
                   const std::string& why) const;
   // What every write does first: the map's fleet under the fleet's lock, loaded from the store
@@ -139,8 +155,9 @@ class FleetService {
   db::FleetWrite write_for(const Fleet& fleet, const Draft& draft, const std::string& kind,
                            Minutes at_min, const std::string& payload_json,
                            const std::vector<db::MissionRecord>& fresh) const;
-  // Stores the write; the fleet's clock is then the call's.
-  FleetOutcome commit(Fleet& fleet, const db::FleetWrite& write);
+  // Stores the write (and the dispatcher's checkpoint, when it is time); the fleet's clock is then
+  // the call's.
+  FleetOutcome commit(Fleet& fleet, db::FleetWrite& write);
 
   db::Database& database_;
   MapLoader maps_;
@@ -149,6 +166,8 @@ class FleetService {
   std::map<std::int64_t, std::shared_ptr<Fleet>> fleets_;
   std::atomic<std::size_t> replay_mismatches_{0};
   mutable std::atomic<std::size_t> replay_skips_{0};
+  mutable std::atomic<std::size_t> replayed_inputs_{0};
+  std::atomic<std::size_t> checkpoints_refused_{0};
 };
 
 }  // namespace sunroute::api

@@ -25,6 +25,11 @@ struct FleetService::Fleet {
   dispatch::RoutingSettings settings;
   std::unique_ptr<dispatch::Dispatcher> dispatcher;
   std::vector<db::FleetInput> log;
+  // Checkpoints: the log's calls the stored one has made, the planning time of the calls since
+  // (replayed or made; what a restart would replay), and what the last one took to write.
+  std::size_t checkpoint_inputs = 0;
+  double unsaved_ms = 0;
+  double checkpoint_ms = 0;
   double clock_min = 0;
   std::vector<db::MissionRecord> records;  // per mission index, as stored
   std::set<std::string> refs;

@@ -116,7 +116,10 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       "(further: 422)")("max-simulation-missions", po::value<std::size_t>()->default_value(5'000),
                         "missions of one simulation (over it: 413)")(
       "simulation-time-limit", po::value<double>()->default_value(600),
-      "seconds a simulation may run (then it fails)");
+      "seconds a simulation may run (then it fails)")(
+      "fleet-checkpoint-ms", po::value<double>()->default_value(200),
+      "a write stores the fleet's state once the planning since the last time took this many ms "
+      "(0: every write), so that a restart replays only the writes after it");
   fleet.add(fleet_settings_options("fleet-"));
   options.add(fleet);
   return run_command(args, options, out, err, [&](const po::variables_map& values) -> int {
@@ -164,6 +167,10 @@ int serve_command(const std::vector<std::string>& args, std::ostream& out, std::
       if (!(fleet_config.days_ahead > 0 && fleet_config.days_ahead <= 366))
         fail(ErrorCode::invalid_argument, "--fleet-days-ahead is more than 0 and at most 366 days",
              "--fleet-days-ahead");
+      fleet_config.checkpoint_after_ms = values["fleet-checkpoint-ms"].as<double>();
+      if (!(fleet_config.checkpoint_after_ms >= 0))
+        fail(ErrorCode::invalid_argument, "--fleet-checkpoint-ms is 0 or more",
+             "--fleet-checkpoint-ms");
       fleet_config.max_missions_per_request = values["max-request-missions"].as<std::size_t>();
       fleet_config.max_fleet_missions = values["max-fleet-missions"].as<std::size_t>();
       fleet_config.max_simulation_missions = values["max-simulation-missions"].as<std::size_t>();

@@ -78,6 +78,12 @@ struct FleetInfo {
   std::int64_t inputs = 0;  // length of the input log
 };
 
+// A fleet's latest checkpoint: its dispatcher's state after the first `inputs` calls of its log.
+struct FleetCheckpoint {
+  std::int64_t inputs = 0;
+  std::string state_json;
+};
+
 struct FleetInput {
   std::int64_t seq = 0;
   std::string kind;  // missions, weather, closure
@@ -152,6 +158,9 @@ struct FleetWrite {
   std::vector<UavRecord> uavs;
   std::int64_t expected_inputs = 0;  // the log's length before this write: else conflict
   std::string snapshot_json;         // the fleet's snapshot after the call ("" = unchanged)
+  // The dispatcher's state after the call (server/io/fleet_checkpoint.hpp), replacing the fleet's
+  // checkpoint; "" = the fleet keeps the one it has.
+  std::string checkpoint_json;
   geo::UtcSeconds clock_utc_s = 0;
   FleetInput input;                     // seq is expected_inputs
   std::vector<MissionRecord> missions;  // new (id 0) or changed (their id)
@@ -254,7 +263,8 @@ class Database {
   FleetWritten write_fleet(const FleetWrite& write);
   std::optional<FleetInfo> fleet(std::int64_t map_id) const;
   std::vector<FleetInput> fleet_inputs(std::int64_t map_id) const;  // by seq
-  std::vector<UavRecord> fleet_uavs(std::int64_t map_id) const;     // by uav_index
+  std::optional<FleetCheckpoint> fleet_checkpoint(std::int64_t map_id) const;
+  std::vector<UavRecord> fleet_uavs(std::int64_t map_id) const;  // by uav_index
   // A mission by the store's id, with its history.
   std::optional<StoredMission> load_mission(std::int64_t id) const;
   // A map's missions by mission_index, without history: `limit` from `offset`.

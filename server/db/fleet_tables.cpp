@@ -109,6 +109,13 @@ FleetWritten Database::write_fleet(const FleetWrite& write) {
         .bind_all(map, write.expected_inputs, write.input.kind, write.input.now_min,
                   write.input.payload_json, now)
         .run();
+    if (!write.checkpoint_json.empty())
+      c.prepare(
+           "INSERT INTO fleet_checkpoints (map_id, inputs, state_json, written_utc_s)"
+           " VALUES (?1, ?2, ?3, ?4) ON CONFLICT (map_id) DO UPDATE SET inputs = excluded.inputs,"
+           " state_json = excluded.state_json, written_utc_s = excluded.written_utc_s")
+          .bind_all(map, write.expected_inputs + 1, write.checkpoint_json, now)
+          .run();
 
     FleetWritten written;
     std::map<std::int64_t, std::int64_t> id_of_index;
@@ -223,6 +230,14 @@ std::vector<FleetInput> Database::fleet_inputs(std::int64_t map_id) const {
     while (rows.step())
       inputs.push_back({rows.int64(0), rows.text(1), rows.real(2), rows.text(3)});
     return inputs;
+  });
+}
+
+std::optional<FleetCheckpoint> Database::fleet_checkpoint(std::int64_t map_id) const {
+  return impl_->read([map_id](Connection& c) -> std::optional<FleetCheckpoint> {
+    Statement row = c.prepare("SELECT inputs, state_json FROM fleet_checkpoints WHERE map_id = ?1");
+    if (!row.bind(1, map_id).step()) return std::nullopt;
+    return FleetCheckpoint{row.int64(0), row.text(1)};
   });
 }
 

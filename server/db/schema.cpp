@@ -377,12 +377,27 @@ CREATE INDEX route_features_by_layer ON route_features (map_id, kind, route_id, 
 INSERT INTO route_features SELECT * FROM route_feature_rows;
 )sql";
 
+// A fleet's dispatcher state after the first `inputs` calls of its log (server/io/fleet_checkpoint
+// .hpp): a restart restores it and replays only the calls after it, instead of the whole log,
+// which took longer as the fleet grew (2.3 s before the first write at 160 missions). The
+// latest one per fleet; written in the transaction of the write whose call it follows.
+constexpr const char* kFleetCheckpoints = R"sql(
+CREATE TABLE fleet_checkpoints (
+  map_id        INTEGER PRIMARY KEY REFERENCES fleets (map_id) ON DELETE CASCADE,
+  inputs        INTEGER NOT NULL CHECK (inputs >= 1),  -- the log's calls it has made
+  state_json    TEXT    NOT NULL,
+  written_utc_s INTEGER NOT NULL
+) STRICT;
+)sql";
+
 constexpr std::array kMigrations{
     Migration{1, "maps, places, closures, stores, regions, routes", kMapsAndRoutes},
     Migration{2, "fleet: UAVs, missions, reservations, weather reports", kFleet},
     Migration{3, "dispatch: fleets and their input logs, missions, reservations, simulations",
               kDispatch},
     Migration{4, "route features: the OGC API's route layers paged in SQL", kRouteFeatures},
+    Migration{5, "fleet checkpoints: a restart replays only the log after the latest",
+              kFleetCheckpoints},
 };
 
 // The version of `db`, after checking that it is a sunroute database this build can use.

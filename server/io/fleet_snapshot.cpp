@@ -73,25 +73,43 @@ dispatch::RoutingSettings read_settings_json(const json& j) {
   return s;
 }
 
+ordered_json core_place_json(const dispatch::FleetPlace& place) {
+  ordered_json closed = ordered_json::array();
+  for (const TimeWindow& w : place.closed)
+    closed.push_back({w.from_min, w.to_min});
+  return {{"id", place.id},
+          {"x_km", place.x_km},
+          {"y_km", place.y_km},
+          {"rho", place.rho},
+          {"capacity", place.capacity},
+          {"closed", closed},
+          {"destination_only", place.destination_only}};
+}
+
+dispatch::FleetPlace read_core_place_json(const json& p) {
+  dispatch::FleetPlace place;
+  place.id = p.at("id");
+  place.x_km = p.at("x_km");
+  place.y_km = p.at("y_km");
+  place.rho = p.at("rho");
+  place.capacity = p.at("capacity");
+  for (const json& w : p.at("closed"))
+    place.closed.push_back({w.at(0).get<double>(), w.at(1).get<double>()});
+  // Fleets stored before delivery points were kept to their own missions: open to every route.
+  place.destination_only = p.value("destination_only", false);
+  return place;
+}
+
 ordered_json fleet_map_json(const geo::FleetGeoMap& map) {
   ordered_json places = ordered_json::array();
   for (std::size_t p = 0; p < map.fleet.places.size(); ++p) {
-    const dispatch::FleetPlace& place = map.fleet.places[p];
-    ordered_json closed = ordered_json::array();
-    for (const TimeWindow& w : place.closed)
-      closed.push_back({w.from_min, w.to_min});
-    places.push_back({{"id", place.id},
-                      {"x_km", place.x_km},
-                      {"y_km", place.y_km},
-                      {"rho", place.rho},
-                      {"capacity", place.capacity},
-                      {"closed", closed},
-                      {"destination_only", place.destination_only},
-                      {"lon", map.positions[p].lon},
-                      {"lat", map.positions[p].lat},
-                      {"store", static_cast<bool>(map.is_store[p])},
-                      {"point", static_cast<bool>(map.is_point[p])},
-                      {"region", map.fleet.region[p]}});
+    ordered_json place = core_place_json(map.fleet.places[p]);
+    place["lon"] = map.positions[p].lon;
+    place["lat"] = map.positions[p].lat;
+    place["store"] = static_cast<bool>(map.is_store[p]);
+    place["point"] = static_cast<bool>(map.is_point[p]);
+    place["region"] = map.fleet.region[p];
+    places.push_back(std::move(place));
   }
   ordered_json stores = ordered_json::array();
   for (std::size_t s = 0; s < map.fleet.stores.size(); ++s)
@@ -114,16 +132,7 @@ ordered_json fleet_map_json(const geo::FleetGeoMap& map) {
 geo::FleetGeoMap read_fleet_map_json(const json& j) {
   geo::FleetGeoMap map;
   for (const json& p : j.at("places")) {
-    dispatch::FleetPlace place;
-    place.id = p.at("id");
-    place.x_km = p.at("x_km");
-    place.y_km = p.at("y_km");
-    place.rho = p.at("rho");
-    place.capacity = p.at("capacity");
-    for (const json& w : p.at("closed"))
-      place.closed.push_back({w.at(0).get<double>(), w.at(1).get<double>()});
-    // Fleets stored before delivery points were kept to their own missions: open to every route.
-    place.destination_only = p.value("destination_only", false);
+    dispatch::FleetPlace place = read_core_place_json(p);
     map.index.emplace(place.id, static_cast<PlaceIndex>(map.fleet.places.size()));
     map.fleet.places.push_back(std::move(place));
     map.positions.push_back({p.at("lon"), p.at("lat")});

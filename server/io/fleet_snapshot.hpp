@@ -14,6 +14,9 @@ namespace sunroute::io {
 
 nlohmann::ordered_json settings_json(const dispatch::RoutingSettings& settings);
 dispatch::RoutingSettings read_settings_json(const nlohmann::json& json);
+// A place of the core map (no position: the fleet map's places add theirs).
+nlohmann::ordered_json core_place_json(const dispatch::FleetPlace& place);
+dispatch::FleetPlace read_core_place_json(const nlohmann::json& json);
 nlohmann::ordered_json fleet_map_json(const geo::FleetGeoMap& map);
 geo::FleetGeoMap read_fleet_map_json(const nlohmann::json& json);
 nlohmann::ordered_json core_mission_json(const dispatch::Mission& mission);

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "geo/clock.hpp"
 #include "server/api/api.hpp"
 #include "server/api/fleet_api.hpp"
+#include "server/db/sqlite.hpp"
 #include "tests/api/api_fixture.hpp"
 
 namespace sunroute::test {
@@ -307,6 +309,103 @@ TEST_CASE("a restart resumes with the same missions, reservations and reports") 
   CHECK(s.api->fleet().service().replay_mismatches() == 0);
   CHECK(s.get("/api/v1/missions/2")["plan"] == a2["plan"]);
   CHECK(s.get("/api/v1/maps/1/missions")["total"] == 4);
+}
+
+TEST_CASE("a restart restores the fleet's latest checkpoint and replays only the writes after it") {
+  api::ApiConfig every_write;
+  every_write.fleet.checkpoint_after_ms = 0;
+  api::ApiConfig never;
+  never.fleet.checkpoint_after_ms = std::numeric_limits<double>::infinity();
+  Server s(every_write);
+  Server twin(never);  // the same writes, every restart replaying the whole log
+  const std::vector<std::pair<std::string, std::string>> writes{
+      {"/api/v1/maps/1/missions", kTwo},
+      {"/api/v1/maps/1/weather", kRain},
+      {"/api/v1/maps/1/missions",  // a delivery point after the checkpoint
+       R"({"id":"P","to":[-112.05,33.47],"release":"2025-03-20T08:05:00"})"},
+      {"/api/v1/maps/1/missions", R"({"id":"A3","to":"P0252","release":"2025-03-20T08:20:00"})"},
+      {"/api/v1/maps/1/missions", R"({"id":"A4","to":"P0253","release":"2025-03-20T08:30:00"})"},
+      {"/api/v1/maps/1/missions", R"({"id":"A5","to":"P0254","release":"2025-03-20T09:00:00"})"}};
+  const auto post = [](Server& server, const std::pair<std::string, std::string>& write) {
+    const auto answer = server.call(http::verb::post, write.first, write.second);
+    INFO(write.first << " " << write.second << ": " << answer.body());
+    REQUIRE(answer.result_int() / 100 == 2);
+    return body_of(answer);
+  };
+  const auto plans = [](const Server& server) {
+    json out = json::array();
+    for (const json& m : server.get("/api/v1/maps/1/missions")["missions"])
+      out.push_back(
+          {m["ref"], m["status"], server.get("/api/v1/missions/" + m["id"].dump())["plan"]});
+    return out;
+  };
+  // Two writes with checkpoints, two without (the checkpoint stays at the second), then a restart.
+  for (std::size_t i = 0; i < 2; ++i)
+    CHECK(post(s, writes[i]) == post(twin, writes[i]));
+  s.config = never;
+  s.restart();
+  twin.restart();
+  for (std::size_t i = 2; i < 4; ++i)
+    CHECK(post(s, writes[i]) == post(twin, writes[i]));
+  CHECK(s.api->fleet().service().replayed_inputs() == 0);  // the fleet was restored from the
+                                                           // checkpoint after write 2
+  s.config = every_write;
+  s.restart();
+  twin.restart();
+  CHECK(plans(s) == plans(twin));
+  CHECK(post(s, writes[4]) == post(twin, writes[4]));
+  const auto& restored = s.api->fleet().service();
+  CHECK(restored.replayed_inputs() == 2);  // writes 3 and 4, on from the checkpoint after write 2
+  CHECK(restored.replay_mismatches() == 0);
+  CHECK(restored.checkpoints_refused() == 0);
+  CHECK(twin.api->fleet().service().replayed_inputs() == 4);
+  // Write 5 stored a checkpoint again: the next restart replays nothing.
+  s.restart();
+  twin.restart();
+  CHECK(post(s, writes[5]) == post(twin, writes[5]));
+  CHECK(s.api->fleet().service().replayed_inputs() == 0);
+  CHECK(s.api->fleet().service().replay_mismatches() == 0);
+  CHECK(plans(s) == plans(twin));
+}
+
+TEST_CASE("a checkpoint that does not fit the fleet is left out: the whole log is replayed") {
+  api::ApiConfig every_write;
+  every_write.fleet.checkpoint_after_ms = 0;
+  for (const char* spoiled :
+       {"UPDATE fleet_checkpoints SET state_json = '{\"format\":1}'",
+        "UPDATE fleet_checkpoints SET state_json = replace(state_json, '\"format\":1', "
+        "'\"format\":9')",
+        "UPDATE fleet_checkpoints SET inputs = 7"}) {
+    INFO(spoiled);
+    Server s(every_write);
+    REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions", kTwo).result_int() == 201);
+    REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/weather", kRain).result_int() == 200);
+    const json missions = s.get("/api/v1/maps/1/missions");
+    s.api.reset();
+    s.database.reset();
+    {
+      db::Connection c(s.path, db::Connection::Role::writer, 1000);
+      c.exec(spoiled);
+    }
+    s.start();
+    CHECK(s.get("/api/v1/maps/1/missions") == missions);
+    const auto next = s.call(http::verb::post, "/api/v1/maps/1/missions",
+                             R"({"id":"A3","to":"P0252","release":"2025-03-20T09:30:00"})");
+    INFO(next.body());
+    REQUIRE(next.result_int() == 201);
+    const auto& service = s.api->fleet().service();
+    CHECK(service.checkpoints_refused() == 1);
+    CHECK(service.replayed_inputs() == 2);  // the whole log: missions, weather
+    CHECK(service.replay_mismatches() == 0);
+    // That write stored a good checkpoint: a restart uses it.
+    s.restart();
+    REQUIRE(s.call(http::verb::post, "/api/v1/maps/1/missions",
+                   R"({"id":"A4","to":"P0253","release":"2025-03-20T09:40:00"})")
+                .result_int() == 201);
+    CHECK(s.api->fleet().service().replayed_inputs() == 0);
+    CHECK(s.api->fleet().service().checkpoints_refused() == 0);
+    CHECK(s.api->fleet().service().replay_mismatches() == 0);
+  }
 }
 
 TEST_CASE("deleting a map drops its fleet, in the store and in memory") {

@@ -173,12 +173,12 @@ TEST_CASE("routes stored before the route_features table are backfilled by the m
     before = api(request_to(http::verb::get, "/ogcapi/collections/map-1-route-stops/items")).body();
   }
   {
-    // The database as schema version 3 left it: no view, no table.
+    // The database as schema version 3 left it: no view, no table (and none of the later ones).
     sqlite3* raw = nullptr;
     REQUIRE(sqlite3_open(path.c_str(), &raw) == SQLITE_OK);
     REQUIRE(sqlite3_exec(raw,
                          "DROP VIEW route_feature_rows; DROP TABLE route_features;"
-                         " PRAGMA user_version = 3;",
+                         " DROP TABLE fleet_checkpoints; PRAGMA user_version = 3;",
                          nullptr, nullptr, nullptr) == SQLITE_OK);
     sqlite3_close(raw);
   }

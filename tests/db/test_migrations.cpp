@@ -50,7 +50,7 @@ TEST_CASE("a new file gets every step: user_version, application_id and every ta
   for (const char* table :
        {"maps", "map_warnings", "stores", "landing_places", "place_closures", "regions", "routes",
         "fleets", "fleet_inputs", "uavs", "missions", "mission_events", "reservations",
-        "weather_reports", "simulations", "route_features"}) {
+        "weather_reports", "simulations", "route_features", "fleet_checkpoints"}) {
     INFO(table);
     CHECK(tables(raw, table) == 1);
   }

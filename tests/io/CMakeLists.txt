@@ -4,6 +4,7 @@
 add_executable(io_tests
   test_json.cpp
   test_fleet_files.cpp
+  test_fleet_checkpoint.cpp
   test_route_export.cpp
 )
 target_link_libraries(io_tests PRIVATE sunroute_io sunroute_test_geo sunroute_warnings)
