@@ -221,41 +221,8 @@ Response FleetApi::post_missions(const Call& call) {
   const std::int64_t map_id = call.id("map");
   const auto routing = maps_(map_id);  // 404 first
   const json body = json_body(call);
-  const std::string& zone = routing->map.time_zone;
-  // Step one, syntax: one mission object, or {"missions": [...], "now": ISO 8601}.
-  MissionsRequest request;
-  if (!body.is_object())
-    fail(ErrorCode::wrong_type, "the body is a mission object or {\"missions\": [...]}");
-  const bool batch = body.contains("missions");
-  if (batch) {
-    for (const auto& [key, value] : body.items())
-      if (key != "missions" && key != "now")
-        fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (missions, now)", "/" + key);
-    if (!body["missions"].is_array())
-      fail(ErrorCode::wrong_type, "\"missions\" is an array", "/missions");
-    if (body.contains("now") && !body["now"].is_string())
-      fail(ErrorCode::wrong_type, "\"now\" is an ISO 8601 string", "/now");
-    for (std::size_t i = 0; i < body["missions"].size(); ++i)
-      io::check_mission_syntax(body["missions"][i], {"", "/missions/" + std::to_string(i)}, false);
-    request.pointer_prefix = "/missions";
-  } else {
-    io::check_mission_syntax(body, {"", ""}, false);
-  }
-  // Step two, meaning: times, positions, weights; then ids against the map (FleetService).
-  if (batch) {
-    for (std::size_t i = 0; i < body["missions"].size(); ++i)
-      request.missions.push_back(
-          io::read_mission(body["missions"][i], {"", "/missions/" + std::to_string(i)}, zone));
-    if (body.contains("now")) {
-      try {
-        request.now = geo::parse_iso8601(body["now"].get<std::string>(), zone);
-      } catch (const geo::GeoError& error) {
-        fail(ErrorCode::invalid_value, error.what(), "/now");
-      }
-    }
-  } else {
-    request.missions.push_back(io::read_mission(body, {"", ""}, zone));
-  }
+  // Syntax, then meaning (io::read_missions_body); ids against the map are the fleet's.
+  const MissionsRequest request = io::read_missions_body(body, routing->map.time_zone);
   const FleetOutcome outcome = service_.add_missions(map_id, request);
   const ordered_json answer{
       {"clock", iso(outcome.clock_utc_s)},

@@ -26,6 +26,7 @@
 #include "geo/fleet.hpp"
 #include "geo/route.hpp"
 #include "server/db/database.hpp"
+#include "server/io/fleet_json.hpp"
 
 namespace sunroute::api {
 
@@ -70,13 +71,9 @@ struct ClosureSpec {
   std::string where;                    // its JSON pointer in the request ("" or "/closures/i")
 };
 
-// A mission as a request gives it, checked against the map (its index in the request for
-// error pointers is its position).
-struct MissionsRequest {
-  std::vector<geo::MissionSpec> missions;
-  std::optional<geo::UtcSeconds> now;  // when the missions become known; else their release
-  std::string pointer_prefix;          // "/missions" or "" (one mission)
-};
+// Missions as a request gives them (io::read_missions_body), to be checked against the map (an
+// error's pointer is the mission's position under pointer_prefix).
+using MissionsRequest = io::MissionsBody;
 
 class FleetService {
  public:

@@ -42,6 +42,18 @@ std::string days_text(double days) {
   return text.str();
 }
 
+// Every time a write brings moves the fleet's clock there for good, so none may be further than
+// --fleet-days-ahead after it: 422 "<what> more than N days after the fleet's clock (T; ...)".
+void check_days_ahead(const geo::FleetGeoMap& map, Minutes clock_min, double days_ahead, Minutes t,
+                      const std::string& what, const std::string& why, const std::string& pointer) {
+  if (t <= clock_min + days_ahead * dispatch::kDayMin) return;
+  fail(ErrorCode::invalid_value,
+       what + " more than " + days_text(days_ahead) + " after the fleet's clock (" +
+           geo::format_iso8601_utc(map.to_utc(clock_min)) + "; sunroute serve --fleet-days-ahead)" +
+           why,
+       pointer);
+}
+
 }  // namespace
 
 FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsRequest& request) {
@@ -65,7 +77,6 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
     geo::FleetGeoMap& map = draft.map;
 
     // Meaning: ids, stores, times (JSON pointers into the request).
-    const Minutes horizon = draft.clock_min + config_.days_ahead * dispatch::kDayMin;
     std::set<std::string> batch_refs;
     std::vector<dispatch::Mission> missions;
     std::vector<db::MissionRecord> fresh;
@@ -95,14 +106,8 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
                  geo::format_iso8601_utc(map.clock.origin) + ", 06:00 local time)",
              at(where, "release"));
       // A batch is planned at its earliest release at the latest, which moves the clock there.
-      if (map.to_core(spec.release) > horizon)
-        fail(ErrorCode::invalid_value,
-             "the release is more than " + days_text(config_.days_ahead) +
-                 " after the fleet's clock (" +
-                 geo::format_iso8601_utc(map.to_utc(draft.clock_min)) +
-                 "; sunroute serve "
-                 "--fleet-days-ahead): post it nearer the time",
-             at(where, "release"));
+      check_days_ahead(map, draft.clock_min, config_.days_ahead, map.to_core(spec.release),
+                       "the release is", ": post it nearer the time", at(where, "release"));
       const std::string ref = spec.id.empty() ? ref_for(first_index + i) : spec.id;
       if (fleet.refs.count(ref))
         fail(ErrorCode::conflict, "the map's fleet has a mission \"" + ref + "\" already",
@@ -135,14 +140,7 @@ FleetOutcome FleetService::add_missions(std::int64_t map_id, const MissionsReque
              "/now");
       if (now < 0)
         fail(ErrorCode::invalid_value, "\"now\" is before the fleet's first day", "/now");
-      if (now > horizon)
-        fail(ErrorCode::invalid_value,
-             "\"now\" is more than " + days_text(config_.days_ahead) +
-                 " after the fleet's clock (" +
-                 geo::format_iso8601_utc(map.to_utc(draft.clock_min)) +
-                 "; sunroute serve "
-                 "--fleet-days-ahead)",
-             "/now");
+      check_days_ahead(map, draft.clock_min, config_.days_ahead, now, "\"now\" is", "", "/now");
     }
     // A mission released more days before `now` than it may wait could only be undeliverable.
     for (std::size_t i = 0; i < missions.size(); ++i) {
@@ -209,12 +207,9 @@ FleetOutcome FleetService::report_weather(std::int64_t map_id,
                "the fleet's clock is at " + geo::format_iso8601_utc(map.to_utc(clock_min)) +
                    " already: a report cannot arrive before it",
                properties + "/arrival");
-        if (map.to_core(*area.arrival) > clock_min + config_.days_ahead * dispatch::kDayMin)
-          fail(ErrorCode::invalid_value,
-               "the report arrives more than " + days_text(config_.days_ahead) +
-                   " after the fleet's clock (" + geo::format_iso8601_utc(map.to_utc(clock_min)) +
-                   "; sunroute serve --fleet-days-ahead): it would move the clock there",
-               properties + "/arrival");
+        check_days_ahead(map, clock_min, config_.days_ahead, map.to_core(*area.arrival),
+                         "the report arrives", ": it would move the clock there",
+                         properties + "/arrival");
       } else {
         area.arrival = map.to_utc(clock_min);
       }
@@ -350,12 +345,9 @@ FleetOutcome FleetService::report_closures(std::int64_t map_id,
         if (!batch_ids.insert(c.id).second)
           fail(ErrorCode::duplicate_id, "closure id \"" + c.id + "\" twice", at(c.where, "id"));
       }
-      if (map.to_core(*c.arrival_utc_s) > draft.clock_min + config_.days_ahead * dispatch::kDayMin)
-        fail(ErrorCode::invalid_value,
-             "the closure arrives more than " + days_text(config_.days_ahead) +
-                 " after the fleet's clock (" + clock +
-                 "; sunroute serve --fleet-days-ahead): it would move the clock there",
-             at(c.where, "arrival"));
+      check_days_ahead(map, draft.clock_min, config_.days_ahead, map.to_core(*c.arrival_utc_s),
+                       "the closure arrives", ": it would move the clock there",
+                       at(c.where, "arrival"));
       dispatch::ClosureReport report;
       report.place = *place;
       report.window = {map.to_core(c.from_utc_s), map.to_core(c.to_utc_s)};

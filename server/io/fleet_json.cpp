@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "geo/clock.hpp"
+#include "geo/geo_error.hpp"
 #include "geo/text.hpp"
 #include "server/io/fleet_support.hpp"
 #include "server/io/instance_json.hpp"
@@ -249,6 +250,44 @@ geo::MissionSpec read_mission(const json& mission, const Where& where,
   if (!(out.weight > 0) || !std::isfinite(out.weight))
     fail(meaning_code(where), "the weight is a number > 0", where.at("weight"));
   out.store = mission.value("store", "");
+  return out;
+}
+
+MissionsBody read_missions_body(const json& body, const std::string& time_zone) {
+  // Step one, syntax.
+  if (!body.is_object())
+    fail(ErrorCode::wrong_type, "the body is a mission object or {\"missions\": [...]}");
+  const bool batch = body.contains("missions");
+  const auto where = [](std::size_t i) { return Where{"", "/missions/" + std::to_string(i)}; };
+  if (batch) {
+    for (const auto& [key, value] : body.items())
+      if (key != "missions" && key != "now")
+        fail(ErrorCode::unknown_field, "unknown field \"" + key + "\" (missions, now)", "/" + key);
+    if (!body["missions"].is_array())
+      fail(ErrorCode::wrong_type, "\"missions\" is an array", "/missions");
+    if (body.contains("now") && !body["now"].is_string())
+      fail(ErrorCode::wrong_type, "\"now\" is an ISO 8601 string", "/now");
+    for (std::size_t i = 0; i < body["missions"].size(); ++i)
+      check_mission_syntax(body["missions"][i], where(i), false);
+  } else {
+    check_mission_syntax(body, {"", ""}, false);
+  }
+  // Step two, meaning: times, positions, weights.
+  MissionsBody out;
+  if (!batch) {
+    out.missions.push_back(read_mission(body, {"", ""}, time_zone));
+    return out;
+  }
+  out.pointer_prefix = "/missions";
+  for (std::size_t i = 0; i < body["missions"].size(); ++i)
+    out.missions.push_back(read_mission(body["missions"][i], where(i), time_zone));
+  if (body.contains("now")) {
+    try {
+      out.now = geo::parse_iso8601(body["now"].get<std::string>(), time_zone);
+    } catch (const geo::GeoError& error) {
+      fail(ErrorCode::invalid_value, error.what(), "/now");
+    }
+  }
   return out;
 }
 

@@ -4,6 +4,7 @@
 // types) before meaning (times, ranges), and every error names where it is: "missions.csv,
 // line 4, field release" in a file, a JSON pointer ("/missions/3/release") in a request body.
 // The results of a day are fleet_results.hpp's; the state the server persists fleet_snapshot.hpp's.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,17 @@ void check_mission_syntax(const nlohmann::json& mission, const Where& where, boo
 // `time_zone`. Throws Error(invalid_value) for a bad time, weight or position.
 geo::MissionSpec read_mission(const nlohmann::json& mission, const Where& where,
                               const std::string& time_zone);
+
+// The body of POST /api/v1/maps/{id}/missions: one mission object, or {"missions": [...], "now":
+// ISO 8601} (when the missions become known; else their release). Read in two steps, syntax
+// (check_mission_syntax for each) then meaning (read_mission, the time of `now`); throws Error
+// with the JSON pointer. Ids against the map are the fleet's to check.
+struct MissionsBody {
+  std::vector<geo::MissionSpec> missions;
+  std::optional<geo::UtcSeconds> now;
+  std::string pointer_prefix;  // "/missions", or "" (one mission)
+};
+MissionsBody read_missions_body(const nlohmann::json& body, const std::string& time_zone);
 
 // A mission file by its extension: .csv (a header row; columns id, to, lon, lat, release,
 // weight, store), .jsonl or .ndjson (one mission object per line), .json (an array of mission
