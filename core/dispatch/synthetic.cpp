@@ -99,4 +99,17 @@ BenchmarkRun benchmark_day(const SyntheticDaySpec& spec, const BenchmarkOptions&
   return run;
 }
 
+SyntheticDaySpec crowded_small_day(std::uint64_t seed) {
+  SyntheticDaySpec spec;
+  spec.stores = 3;
+  spec.uavs_per_store = 2;
+  spec.places = 30;
+  spec.capacity = 1;
+  spec.missions = 24;
+  spec.side_km = 3;
+  spec.release_to_min = 480;
+  spec.seed = seed;
+  return spec;
+}
+
 }  // namespace sunroute::dispatch

@@ -25,6 +25,11 @@ struct SyntheticDaySpec {
 // and default settings with "kaplanis" (dynamic) charging.
 SimulationInput synthetic_day(const SyntheticDaySpec& spec);
 
+// A crowded little city for tests: 3 stores with 2 UAVs each, 30 places of capacity 1 in a 3 km
+// square, 24 missions released from 06:00 to 14:00, so that capacity and reports re-plan
+// missions and a day plans in well under a second.
+SyntheticDaySpec crowded_small_day(std::uint64_t seed);
+
 // The benchmark hook (`sunroute bench --fleet`): plans the synthetic day (no weather)
 // and returns the wall time of the planning with the result's totals.
 struct BenchmarkOptions {

@@ -23,19 +23,8 @@ namespace {
 using namespace dispatch;
 using nlohmann::json;
 
-// A crowded little city (3 stores x 2 UAVs, 30 places of capacity 1 in 3 km, 24 missions), so
-// that reports and capacity both re-plan missions.
 SimulationInput small_day(std::uint64_t seed, Planner planner) {
-  SyntheticDaySpec spec;
-  spec.stores = 3;
-  spec.uavs_per_store = 2;
-  spec.places = 30;
-  spec.capacity = 1;
-  spec.missions = 24;
-  spec.side_km = 3;
-  spec.release_to_min = 480;
-  spec.seed = seed;
-  SimulationInput input = synthetic_day(spec);
+  SimulationInput input = synthetic_day(crowded_small_day(seed));
   input.settings.planner = planner;
   return input;
 }

@@ -13,20 +13,6 @@ namespace {
 
 using namespace dispatch;
 
-// A crowded little city: 3 stores with 2 UAVs, 30 places of capacity 1 in 3 km, 24 missions.
-SyntheticDaySpec small_day(std::uint64_t seed) {
-  SyntheticDaySpec spec;
-  spec.stores = 3;
-  spec.uavs_per_store = 2;
-  spec.places = 30;
-  spec.capacity = 1;
-  spec.missions = 24;
-  spec.side_km = 3;
-  spec.release_to_min = 480;
-  spec.seed = seed;
-  return spec;
-}
-
 std::vector<MissionResult> plan_day(const SimulationInput& input, Planner planner,
                                     std::uint32_t* rounds = nullptr, unsigned threads = 1) {
   RoutingSettings settings = input.settings;
@@ -41,7 +27,7 @@ std::vector<MissionResult> plan_day(const SimulationInput& input, Planner planne
 TEST_CASE("no place is ever over capacity under either planner on randomised days",
           "[dispatch][constraints]") {
   for (std::uint64_t seed : {1, 2, 3}) {
-    const SimulationInput input = synthetic_day(small_day(seed));
+    const SimulationInput input = synthetic_day(crowded_small_day(seed));
     for (Planner planner : {Planner::prioritized, Planner::rank}) {
       INFO("seed " << seed << ", planner " << to_string(planner));
       const auto rows = plan_day(input, planner);
@@ -60,7 +46,7 @@ TEST_CASE("no place is ever over capacity under either planner on randomised day
 
 TEST_CASE("rank and prioritized on the same day: both within capacity, prioritized needs no repair",
           "[dispatch][constraints]") {
-  const SimulationInput input = synthetic_day(small_day(7));
+  const SimulationInput input = synthetic_day(crowded_small_day(7));
   std::uint32_t rank_rounds = 0, prioritized_rounds = 0;
   const auto rank = plan_day(input, Planner::rank, &rank_rounds);
   const auto prioritized = plan_day(input, Planner::prioritized, &prioritized_rounds);
@@ -78,7 +64,7 @@ TEST_CASE("rank and prioritized on the same day: both within capacity, prioritiz
 }
 
 TEST_CASE("the plans do not depend on the number of threads", "[dispatch]") {
-  const SimulationInput input = synthetic_day(small_day(4));
+  const SimulationInput input = synthetic_day(crowded_small_day(4));
   const auto one = plan_day(input, Planner::prioritized, nullptr, 1);
   const auto two = plan_day(input, Planner::prioritized, nullptr, 2);
   REQUIRE(one.size() == two.size());
@@ -91,7 +77,7 @@ TEST_CASE("the plans do not depend on the number of threads", "[dispatch]") {
 }
 
 TEST_CASE("the simulation's totals are the sums of its rows", "[dispatch][constraints]") {
-  SimulationInput input = synthetic_day(small_day(5));
+  SimulationInput input = synthetic_day(crowded_small_day(5));
   const WeatherReport rain{.id = "rain",
                            .kind = WeatherKind::rain,
                            .ring = {{1.0, 1.0}, {2.0, 1.0}, {2.0, 2.0}, {1.0, 2.0}},
@@ -155,7 +141,7 @@ TEST_CASE("the simulation's totals are the sums of its rows", "[dispatch][constr
 
 TEST_CASE("every mission affected by a rain report flies round it while it rains",
           "[dispatch][constraints]") {
-  SimulationInput input = synthetic_day(small_day(6));
+  SimulationInput input = synthetic_day(crowded_small_day(6));
   const WeatherReport rain{.id = "band",
                            .kind = WeatherKind::rain,
                            .ring = {{0.8, 1.2}, {2.2, 1.2}, {2.2, 1.8}, {0.8, 1.8}},
