@@ -81,7 +81,9 @@ SearchResult TimeGridSearch<kWindows>::run(Minutes upper_bound) {
       step = pending;
     }
     take_pending(step, now);
-    if (time(step) >= result_.arrival) break;  // nothing later can land earlier
+    // Nothing later can land earlier (a relaxed last leg shorter than a step lands up to
+    // final_leg_slack_ before its take-off).
+    if (time(step) - final_leg_slack_ >= result_.arrival) break;
     next.clear();
     // A flight may land within its own step (a leg shorter than a step, relaxed or not):
     // a place is expanded again at a step when its battery there has grown since.

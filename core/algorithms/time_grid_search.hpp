@@ -132,6 +132,7 @@ class TimeGridSearch {
         charging_(charging),
         step_(step),
         relaxed_(relaxed),
+        final_leg_slack_(relaxed ? std::max(0.0, step - shortest_final_leg_min(graph)) : 0.0),
         columns_(graph.size()) {
     meter_.hold(held_, graph.size() * (sizeof(Column) + sizeof(Step) + sizeof(Energy)) +
                            kRing * sizeof(std::vector<PlaceIndex>));
@@ -226,13 +227,24 @@ class TimeGridSearch {
 
   // A lower bound on the arrival time from `place` at time t when `missing` best-place energy is
   // still to charge (ChargeBound): the earliest the best place could gather it from now; and, for
-  // the upper search, the shortest flyable distance's flight time. (Relaxed legs land a step
-  // early each, so the relaxed search can only use the charging part. Both assume legs of at
-  // least one step.)
+  // the upper search, the shortest flyable distance's flight time. Relaxed legs land a step early
+  // each, so the relaxed search can only use the charging part, and even that only less what its
+  // last leg gains: the last take-off is at a grid time t_k with everything charged, and lands at
+  // t_k - step + f, before t_k when the leg f is shorter than the step (a landing elsewhere enters
+  // the grid at or after t_k, so only the last leg can end before its take-off).
   Minutes arrival_bound(Minutes t, Energy missing, PlaceIndex place) const {
     if (missing == kInf) return kInf;
     const Minutes charged = charging_.earliest_gain_bound(t, missing);
-    return relaxed_ ? charged : std::max(charged, t + uav_.flight_min(bound_.km_to_target(place)));
+    return relaxed_ ? charged - final_leg_slack_
+                    : std::max(charged, t + uav_.flight_min(bound_.km_to_target(place)));
+  }
+  // The shortest flight any plan's last leg can take: from the place nearest the target.
+  static Minutes shortest_final_leg_min(const Graph& graph) {
+    const Instance& instance = graph.instance();
+    Km nearest = kInf;
+    for (PlaceIndex p = 0; p < graph.size(); ++p)
+      if (p != instance.target) nearest = std::min(nearest, graph.distance(p, instance.target));
+    return std::isfinite(nearest) ? instance.uav.flight_min(nearest) : 0.0;
   }
   // True when no plan from this label can arrive before the best arrival found. The charge
   // bound's one-leg look-ahead costs a pass over the place's legs, so it is taken only when the
@@ -335,6 +347,9 @@ class TimeGridSearch {
   const ChargingModel& charging_;
   const Minutes step_;
   const bool relaxed_;
+  // Relaxed only: how much earlier than its last take-off a plan may arrive (step - the shortest
+  // last leg, when that is shorter than a step).
+  const Minutes final_leg_slack_;
   std::vector<Column> columns_;
   std::vector<Step> processed_at_ = std::vector<Step>(graph_.size(), -1);
   std::vector<Energy> processed_energy_ = std::vector<Energy>(graph_.size(), -kInf);

@@ -307,4 +307,52 @@ TEST_CASE("a coarse step's lower bound stays below every plan a fine step finds"
   CHECK(compared >= 30);
 }
 
+TEST_CASE("the bound holds when legs are shorter than the step", "[dynamic][bound][random]") {
+  // A relaxed last leg shorter than a step lands before its take-off; the search must neither
+  // stop nor prune before such a landing could beat what it found (issue 15's first wrong
+  // answer: the bound was 245.45 with S-L0-L1-D flying in 243.66 at a step of 8.5 min).
+  SECTION("the reported instance") {
+    Instance instance;
+    instance.places = {{"S", 0.0, 0.975, 0.9633},
+                       {"L0", 0.5047, 1.2263, 0.8265},
+                       {"L1", 1.639, 0.9387, 0.8683},
+                       {"D", 1.95, 0.975, 0.9235}};
+    instance.target = 3;
+    instance.charging_model = "kaplanis";
+    instance.time_step_min = 8.5;
+    const Plan coarse = solve(instance, "exact");
+    REQUIRE(coarse.status == Status::ok);
+    instance.path = std::vector<PlaceIndex>{0, 1, 2, 3};
+    const Plan flown = solve(instance, "cta");  // Algorithm 1 on S-L0-L1-D
+    REQUIRE(flown.status == Status::ok);
+    CHECK(flown.total_min == Approx(243.66).margin(0.01));
+    CHECK(*coarse.stats.lower_bound_min <= flown.total_min + 1e-9);
+  }
+  SECTION("random maps of a kilometre or so, at steps of 5 to 10 min") {
+    int compared = 0;
+    for (std::uint64_t seed = 0; seed < 80; ++seed) {
+      Instance coarse = small_dynamic(seed);
+      const double shrink = 0.25 + 0.05 * static_cast<double>(seed % 4);
+      for (Place& place : coarse.places) {  // the map shrunk to 25-40%: legs of 1 to 10 min
+        place.x_km *= shrink;
+        place.y_km *= shrink;
+      }
+      Instance fine = coarse;
+      fine.time_step_min = 0.05;
+      const Plan sharp = solve(fine, "exact");
+      if (sharp.status != Status::ok) continue;
+      for (const Minutes step : {5.0, 8.5, 10.0}) {
+        coarse.time_step_min = step;
+        const Plan rough = solve(coarse, "exact");
+        INFO("seed " << seed << ", step " << step << ": bound " << *rough.stats.lower_bound_min
+                     << ", plan at 0.05 min " << sharp.total_min);
+        REQUIRE(rough.status == Status::ok);
+        CHECK(*rough.stats.lower_bound_min <= sharp.total_min + 1e-6);
+      }
+      ++compared;
+    }
+    CHECK(compared >= 40);
+  }
+}
+
 }  // namespace sunroute::test
