@@ -120,6 +120,40 @@ Plan polished(const Graph& graph, const ChargingModel& charging, const SearchedR
   return best;
 }
 
+// A plan's path polished (its levels replayed and snapped, Algorithms 1 and 3 on its path).
+Plan polished_path(const Graph& graph, const ChargingModel& charging, const Plan& plan) {
+  SearchedRoute path;
+  for (const Stop& stop : plan.stops) {
+    path.route.places.push_back(stop.place);
+    path.route.depart_energy.push_back(stop.energy_out);
+  }
+  return polished(graph, charging, path);
+}
+
+// The paths the other polynomial algorithms plan on: W-Dij's (the incumbent), the shortest
+// distance path (d-dij, cta and dg-cta), and the instance's own path if it gives one (cta and
+// dg-cta then use it). Each is polished, and the fastest plan flies unless the grid beats it, so
+// exact is never worse than those algorithms, whatever the step. The heuristic's candidate paths
+// are not tried (their enumeration is the heuristic's whole cost): against it, exact is within
+// its gap.
+Plan best_of_other_paths(const Graph& graph, const ChargingModel& charging, const Plan& w_dij,
+                         SearchMeter& meter) {
+  Plan best;
+  if (w_dij.status == Status::ok) best = polished_path(graph, charging, w_dij);
+  keep_better(best, w_dij);
+  SearchStats unused;
+  std::vector<std::vector<PlaceIndex>> paths;
+  if (auto shortest = shortest_distance_path(graph, unused, meter)) paths.push_back(*shortest);
+  if (graph.instance().path) paths.push_back(*graph.instance().path);
+  for (std::vector<PlaceIndex>& path : paths) {
+    const Plan full = full_charging_on_path(graph, charging, std::move(path));
+    if (full.status == Status::ok) keep_better(best, polished_path(graph, charging, full));
+    keep_better(best, full);
+  }
+  if (best.status != Status::ok) return w_dij;  // no route, with W-Dij's reason
+  return best;
+}
+
 // The upper search, its polish and the lower bound, with or without the window checks.
 template <bool kWindows>
 Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const ChargeBound& bound,
@@ -135,13 +169,13 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
   Plan plan;
   if (found.last.place == kNoPlace) {
     if (!found.complete) {
-      // Out of time or memory before the grid found anything: W-Dij's plan is still a plan.
+      // Out of time or memory before the grid found anything: the incumbent is still a plan.
       if (incumbent.status == Status::ok) {
         plan = incumbent;
         plan.status = Status::budget_exceeded;
         plan.reason = meter.reason() +
-                      " before the exact search beat W-Dij's plan; this is "
-                      "W-Dij's plan";
+                      " before the exact search beat the plans of W-Dij's and the shortest "
+                      "path; this is the faster of them";
       } else {
         plan = stopped_plan(meter);
       }
@@ -150,16 +184,8 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
       return plan;
     }
     // Nothing beat the incumbent bound (or nothing flies at all).
-    if (incumbent.status != Status::ok) return incumbent;  // no route, with W-Dij's reason
-    // The grid cannot beat W-Dij by a step, but Algorithms 1 and 3 on its path, off the grid,
-    // may (W-Dij fills up where Algorithm 1 takes just enough).
-    SearchedRoute path;
-    for (const Stop& stop : incumbent.stops) {
-      path.route.places.push_back(stop.place);
-      path.route.depart_energy.push_back(stop.energy_out);
-    }
-    plan = polished(graph, charging, path);
-    keep_better(plan, incumbent);
+    if (incumbent.status != Status::ok) return incumbent;  // no route, with its reason
+    plan = incumbent;
   } else {
     plan = polished(graph, charging, route_of(*upper, charging, instance, found));
     keep_better(plan, incumbent);
@@ -212,8 +238,9 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   const ChargeBound bound(graph, charging, meter);
   if (!bound.complete()) return stopped_plan(meter);
   if (bound.km_to_target(instance.source) == kInf) return unreachable_plan(graph);
-  // An incumbent to prune with: the W-Dij plan, if it flies.
-  const Plan incumbent = w_dij_plan(graph, charging, meter);
+  // An incumbent to prune with: the best plan on the other algorithms' paths, if one flies.
+  const Plan incumbent =
+      best_of_other_paths(graph, charging, w_dij_plan(graph, charging, meter), meter);
   if (meter.stopped()) return stopped_plan(meter);
   const Limits limits = time_grid::make_limits(graph, meter);
   if (meter.stopped()) return stopped_plan(meter);

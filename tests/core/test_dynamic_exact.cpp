@@ -307,6 +307,37 @@ TEST_CASE("a coarse step's lower bound stays below every plan a fine step finds"
   CHECK(compared >= 30);
 }
 
+TEST_CASE("exact is never worse than the algorithms that plan on the shortest path",
+          "[dynamic][exact]") {
+  // Issue 15's second wrong answer: at the default step the grid did not beat W-Dij's plan
+  // (S-L6-L1-D, 340.5127 min), and exact answered that, where Algorithm 1 on the shortest path
+  // S-L0-L1-D flies in 340.4547 (cta, d-dij, dg-cta and the heuristic all found it).
+  Instance instance;
+  instance.places = {{"S", 0.0, 1.31, 0.9089},
+                     {"L0", 1.0327, 1.524, 0.8088},
+                     {"L1", 2.1417, 1.7416, 0.8026},
+                     {"L6", 0.8306, 1.1286, 0.9561},
+                     {"D", 2.62, 1.31, 0.8234}};
+  instance.target = 4;
+  instance.charging_model = "kaplanis";
+  instance.start_min = 120;
+  const bool night_flight = GENERATE(false, true);
+  const bool certify = GENERATE(true, false);
+  instance.night_flight = night_flight;
+  instance.budget.certify = certify;
+  INFO("night flight " << night_flight << ", certify " << certify);
+  const Plan exact = solve(instance, "exact");
+  REQUIRE(exact.status == Status::ok);
+  require_valid(instance, exact);
+  for (const char* other : {"cta", "d-dij", "w-dij", "dg-cta", "heuristic"}) {
+    INFO(other);
+    const Plan plan = solve(instance, other);
+    REQUIRE(plan.status == Status::ok);
+    CHECK(exact.total_min <= plan.total_min + 1e-9);
+  }
+  CHECK(exact.total_min == Approx(340.4547).margin(1e-3));
+}
+
 TEST_CASE("the bound holds when legs are shorter than the step", "[dynamic][bound][random]") {
   // A relaxed last leg shorter than a step lands before its take-off; the search must neither
   // stop nor prune before such a landing could beat what it found (issue 15's first wrong
