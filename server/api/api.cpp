@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <random>
 
 #include "core/algorithms/registry.hpp"
@@ -517,17 +518,24 @@ Response Api::compare_routes(const Call& call) const {
                        ordered_json{{"request", compare_request}, {"results", results}}.dump());
 }
 
+// A page of the map's routes: one request never reads them all (they pile up, and the whole list
+// of a busy map was hundreds of MB of JSON per request).
 Response Api::list_routes(const Call& call) const {
   const std::int64_t map_id = call.id("map");
   map(map_id);  // 404 for an unknown map
+  const std::int64_t limit = call.count("limit", 1000, 10'000);
+  const std::int64_t offset = call.count("offset", 0, std::numeric_limits<std::int32_t>::max());
   ordered_json routes = ordered_json::array();
-  for (const auto& info : database_.list_routes(map_id))
+  for (const auto& info : database_.list_routes(map_id, limit, offset))
     routes.push_back({{"id", info.id},
                       {"created", geo::format_iso8601_utc(static_cast<double>(info.created_utc_s))},
                       {"request", json::parse(info.request_json)},
                       {"totals", json::parse(info.totals_json)},
                       {"links", {{"self", "/api/v1/routes/" + std::to_string(info.id)}}}});
-  return json_response(call.request, ordered_json{{"routes", routes}}.dump());
+  return json_response(call.request, ordered_json{{"total", database_.count_routes(map_id)},
+                                                  {"offset", offset},
+                                                  {"routes", routes}}
+                                         .dump());
 }
 
 Response Api::get_route(const Call& call) const {

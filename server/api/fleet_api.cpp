@@ -35,18 +35,6 @@ std::optional<double> time_param(const Call& call, const std::string& name,
   }
 }
 
-std::int64_t count_param(const Call& call, const std::string& name, std::int64_t fallback,
-                         std::int64_t most) {
-  const std::string text = call.param(name);
-  if (text.empty()) return fallback;
-  std::int64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || value < 0 || value > most)
-    fail(ErrorCode::invalid_argument, name + " is a whole number from 0 to " + std::to_string(most),
-         name);
-  return value;
-}
-
 // Where a mission is in its life at `clock` (UTC), from its stored times.
 std::string state_at(const db::MissionRecord& m, std::optional<double> clock) {
   if (m.status != "planned" || !m.departure_utc_s) return m.status;
@@ -237,9 +225,8 @@ Response FleetApi::post_missions(const Call& call) {
 Response FleetApi::list_missions(const Call& call) const {
   const std::int64_t map_id = call.id("map");
   maps_(map_id);
-  const std::int64_t limit = count_param(call, "limit", 1000, 10'000);
-  const std::int64_t offset =
-      count_param(call, "offset", 0, std::numeric_limits<std::int32_t>::max());
+  const std::int64_t limit = call.count("limit", 1000, 10'000);
+  const std::int64_t offset = call.count("offset", 0, std::numeric_limits<std::int32_t>::max());
   const auto clock = service_.clock(map_id);
   ordered_json missions = ordered_json::array();
   for (const db::MissionRecord& m : database_.list_missions(map_id, limit, offset))

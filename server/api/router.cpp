@@ -69,6 +69,17 @@ std::string Call::param(const std::string& name, const std::string& fallback) co
   return found == query.end() ? fallback : found->second;
 }
 
+std::int64_t Call::count(const std::string& name, std::int64_t fallback, std::int64_t most) const {
+  const std::string text = param(name);
+  if (text.empty()) return fallback;
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < 0 || value > most)
+    fail(ErrorCode::invalid_argument, name + " is a whole number from 0 to " + std::to_string(most),
+         name);
+  return value;
+}
+
 std::int64_t Call::id(const std::string& name) const {
   const std::string& text = path.at(name);
   std::int64_t value = 0;

@@ -20,6 +20,9 @@ struct Call {
   std::string route;  // the pattern that matched, for metrics and logs
   // The query parameter, or `fallback`.
   std::string param(const std::string& name, const std::string& fallback = "") const;
+  // The query parameter `name` as a whole number in [0, most], or `fallback` when absent;
+  // anything else answers 400 InvalidOptions naming it.
+  std::int64_t count(const std::string& name, std::int64_t fallback, std::int64_t most) const;
   // The path parameter `name` as a positive integer id; anything else answers 404 NotFound.
   std::int64_t id(const std::string& name) const;
 };

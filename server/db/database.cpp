@@ -286,15 +286,24 @@ std::optional<StoredRoute> Database::load_route(std::int64_t id) const {
   });
 }
 
-std::vector<RouteInfo> Database::list_routes(std::int64_t map_id) const {
-  return impl_->read([map_id](Connection& c) {
+std::vector<RouteInfo> Database::list_routes(std::int64_t map_id, std::int64_t limit,
+                                             std::int64_t offset) const {
+  return impl_->read([&](Connection& c) {
     std::vector<RouteInfo> routes;
-    Statement rows =
-        c.prepare(std::string(kSelectRoute) + " FROM routes WHERE map_id = ?1 ORDER BY id");
-    rows.bind(1, map_id);
+    Statement rows = c.prepare(std::string(kSelectRoute) +
+                               " FROM routes WHERE map_id = ?1 ORDER BY id LIMIT ?2 OFFSET ?3");
+    rows.bind_all(map_id, limit, offset);
     while (rows.step())
       routes.push_back(route_info_of(rows));
     return routes;
+  });
+}
+
+std::int64_t Database::count_routes(std::int64_t map_id) const {
+  return impl_->read([map_id](Connection& c) {
+    Statement row = c.prepare("SELECT count(*) FROM routes WHERE map_id = ?1");
+    row.bind(1, map_id).step();
+    return row.int64(0);
   });
 }
 

@@ -248,7 +248,10 @@ class Database {
   std::int64_t insert_route(std::int64_t map_id, const std::string& request_json,
                             const std::string& geojson, const std::string& totals_json);
   std::optional<StoredRoute> load_route(std::int64_t id) const;
-  std::vector<RouteInfo> list_routes(std::int64_t map_id) const;  // by id; empty if no map
+  // By id, `limit` of them (-1: all) from `offset`; empty if no map.
+  std::vector<RouteInfo> list_routes(std::int64_t map_id, std::int64_t limit = -1,
+                                     std::int64_t offset = 0) const;
+  std::int64_t count_routes(std::int64_t map_id) const;
   // A page of a map's route layer, by route id and then in each route's order; counted and
   // filtered in SQL.
   FeaturePage route_features(const RouteFeatureFilter& filter, std::size_t limit,

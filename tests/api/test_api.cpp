@@ -174,6 +174,32 @@ TEST_CASE("routes: plan, store, download every format, compare") {
       CHECK(exact <= result["totals"]["total_min"].get<double>() + 1e-6);
 }
 
+TEST_CASE("the route list is paged: limit, offset and total") {
+  const Fixture f;
+  const std::string static_route =
+      R"({"from":"S01","to":"P0250","depart":"2026-06-21T08:00:00","charging":"static"})";
+  for (int i = 0; i < 5; ++i)
+    REQUIRE(f.call(http::verb::post, f.maps("/routes"), static_route).result_int() == 201);
+  const auto ids = [](const json& page) {
+    std::vector<int> out;
+    for (const json& r : page["routes"])
+      out.push_back(r["id"].get<int>());
+    return out;
+  };
+  const json all = body_of(f.call(http::verb::get, f.maps("/routes")));
+  CHECK(all["total"] == 5);
+  CHECK(all["offset"] == 0);
+  CHECK(ids(all) == std::vector<int>{1, 2, 3, 4, 5});
+  const json page = body_of(f.call(http::verb::get, f.maps("/routes?limit=2&offset=1")));
+  CHECK(page["total"] == 5);
+  CHECK(page["offset"] == 1);
+  CHECK(ids(page) == std::vector<int>{2, 3});
+  CHECK(body_of(f.call(http::verb::get, f.maps("/routes?offset=9")))["routes"].empty());
+  for (const char* bad : {"limit=-1", "limit=10001", "limit=two", "offset=1.5"})
+    require_problem(f.call(http::verb::get, f.maps(std::string("/routes?") + bad)), 400,
+                    "InvalidOptions", std::string(bad).substr(0, std::string(bad).find('=')));
+}
+
 TEST_CASE("route requests are checked field by field") {
   const Fixture f;
   auto post = [&f](const std::string& body) {
