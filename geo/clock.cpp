@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -56,13 +57,36 @@ bool offset_in_range(const std::string& text) {
   return hours <= 23 && minutes <= 59;
 }
 
-// The shape of every time this reads: digits where date::parse reads numbers, so that it never
-// sees what it misreads (fuzzing found "08:'0:00" read as NaN seconds, then cast to an integer,
-// and an offset "-0-17:00" negated past the smallest minute count: undefined behaviour).
-bool well_formed(const std::string& text) {
+// The shape of every time this reads, and from it the one date::parse format that reads it:
+// digits where date::parse reads numbers, so that it never sees what it misreads. Fuzzing found
+// "08:'0:00" read as NaN seconds, then cast to an integer, and an offset "-0-17:00" negated past
+// the smallest minute count; and, trying formats in turn, "%FT%T" on a time without seconds
+// ("2025-07-20T08:00") read NaN seconds too: undefined behaviour, every one.
+struct Shape {
+  std::string format;  // for date::parse
+  enum Zone { local, utc, offset } zone = local;
+  std::string body;  // the text without a trailing Z
+};
+std::optional<Shape> shape_of(const std::string& text) {
   static const std::regex kShape(
-      R"(\d{4}-\d{1,2}-\d{1,2}T\d{1,2}:\d{2}(:\d{2}(\.\d{1,9})?)?([Zz]|[+-]\d{1,2}(:?\d{2})?)?)");
-  return std::regex_match(text, kShape);
+      R"(\d{4}-\d{1,2}-\d{1,2}T\d{1,2}:\d{2}(:\d{2}(\.\d{1,9})?)?([Zz]|[+-]\d{1,2}(:?)(\d{2})?)?)");
+  std::smatch match;
+  if (!std::regex_match(text, match, kShape)) return std::nullopt;
+  Shape shape;
+  shape.format = match[1].matched ? "%FT%T" : "%FT%R";
+  shape.body = text;
+  if (match[3].matched) {
+    const std::string zone = match[3].str();
+    if (zone == "Z" || zone == "z") {
+      shape.zone = Shape::utc;
+      shape.body.pop_back();
+    } else {
+      shape.zone = Shape::offset;
+      // "+hh:mm", "+h" and "+hh" are %Ez's; "+hhmm" is %z's.
+      shape.format += match[5].matched && match[4].length() == 0 ? "%z" : "%Ez";
+    }
+  }
+  return shape;
 }
 
 }  // namespace
@@ -80,24 +104,21 @@ UtcSeconds parse_iso8601(std::string_view text_view, const std::string& time_zon
   };
   date::sys_time<Millis> utc;
   std::chrono::minutes offset{0};
-  if (!well_formed(text)) {
-    // (falls through to the error below)
-  } else if (!text.empty() && (text.back() == 'Z' || text.back() == 'z')) {
-    const std::string body = text.substr(0, text.size() - 1);
-    if (parse_exactly(body, "%FT%T", utc) || parse_exactly(body, "%FT%R", utc)) return seconds(utc);
-  } else if ((parse_exactly(text, "%FT%T%Ez", utc, &offset) ||
-              parse_exactly(text, "%FT%R%Ez", utc, &offset) ||
-              parse_exactly(text, "%FT%T%z", utc, &offset) ||
-              parse_exactly(text, "%FT%R%z", utc, &offset)) &&
-             offset_in_range(text)) {
-    return seconds(utc);  // date::parse already subtracted the offset
-  } else {
-    date::local_time<Millis> local;
-    if (parse_exactly(text, "%FT%T", local) || parse_exactly(text, "%FT%R", local)) {
-      // A wall time that occurs twice (autumn) takes the earlier; one that does not exist
-      // (spring forward) the instant of the gap.
-      const auto* tz = zone(time_zone);
-      return seconds(date::zoned_time<Millis>(tz, local, date::choose::earliest).get_sys_time());
+  if (const auto shape = shape_of(text)) {
+    const char* format = shape->format.c_str();
+    if (shape->zone == Shape::utc) {
+      if (parse_exactly(shape->body, format, utc)) return seconds(utc);
+    } else if (shape->zone == Shape::offset) {
+      if (parse_exactly(text, format, utc, &offset) && offset_in_range(text))
+        return seconds(utc);  // date::parse already subtracted the offset
+    } else {
+      date::local_time<Millis> local;
+      if (parse_exactly(text, format, local)) {
+        // A wall time that occurs twice (autumn) takes the earlier; one that does not exist
+        // (spring forward) the instant of the gap.
+        const auto* tz = zone(time_zone);
+        return seconds(date::zoned_time<Millis>(tz, local, date::choose::earliest).get_sys_time());
+      }
     }
   }
   throw GeoError(ErrorCode::invalid_argument, {},
