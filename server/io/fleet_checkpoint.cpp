@@ -138,15 +138,10 @@ MissionResult read_row(const json& j) {
 }
 
 ordered_json slot_json(const Slot& s) {
-  ordered_json mission{{"id", s.mission.id},
-                       {"destination", s.mission.destination},
-                       {"release_min", num(s.mission.release_min)},
-                       {"weight", num(s.mission.weight)}};
-  if (s.mission.store) mission["store"] = *s.mission.store;
   ordered_json blocks = ordered_json::array();
   for (const PlaceBlock& b : s.own_blocks)
     blocks.push_back({b.place, num(b.window.from_min), num(b.window.to_min)});
-  return {{"mission", std::move(mission)},
+  return {{"mission", core_mission_json(s.mission)},
           {"row", row_json(s.row)},
           {"placed", s.placed},
           {"done", s.done},
@@ -157,12 +152,7 @@ ordered_json slot_json(const Slot& s) {
 }
 Slot read_slot(const json& j) {
   Slot s;
-  const json& mission = j.at("mission");
-  s.mission.id = mission.at("id");
-  s.mission.destination = mission.at("destination");
-  s.mission.release_min = read_num(mission.at("release_min"));
-  s.mission.weight = read_num(mission.at("weight"));
-  if (mission.contains("store")) s.mission.store = mission["store"].get<StoreIndex>();
+  s.mission = read_core_mission_json(j.at("mission"));  // the caller's: finite numbers
   s.row = read_row(j.at("row"));
   s.placed = j.at("placed");
   s.done = j.at("done");
