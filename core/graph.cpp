@@ -57,8 +57,12 @@ std::uint64_t Graph::edges_upper_bound() const {
 
 Graph::Cell Graph::cell_of(PlaceIndex p) const {
   const Place& place = instance_.places[p];
-  return {static_cast<std::int64_t>(std::floor(place.x_km / cell_km_)),
-          static_cast<std::int64_t>(std::floor(place.y_km / cell_km_))};
+  // Clamped so that no coordinate can overflow the index (the readers refuse coordinates
+  // beyond kMaxCoordinateKm; a library caller may not have).
+  auto index = [this](Km km) {
+    return static_cast<std::int64_t>(std::clamp(std::floor(km / cell_km_), -4e18, 4e18));
+  };
+  return {index(place.x_km), index(place.y_km)};
 }
 
 Km Graph::axis_position(PlaceIndex p) const {

@@ -50,6 +50,13 @@ inline constexpr bool rho_in_range(double rho) {
 // day at one place is then at most 1.44 million labels (35 MB), which the memory bound counts;
 // at 1e-9 a single one-minute flight spans a billion steps.
 inline constexpr Minutes kMinTimeStepMin = 1e-3;
+// Coordinates of the local frame (km from its origin): no city, nor the Earth (40,000 km round),
+// is wider. The graph's grid cells are whole numbers of ranges, so a coordinate must stay far
+// inside what an int64 cell index holds (a 1e98 km place was undefined behaviour there).
+inline constexpr Km kMaxCoordinateKm = 40'000;
+inline constexpr bool coordinate_in_range(Km km) {
+  return km >= -kMaxCoordinateKm && km <= kMaxCoordinateKm;
+}
 inline constexpr Minutes kMaxTimeStepMin = 10;
 
 struct Place {

@@ -113,7 +113,7 @@ std::vector<geo::WeatherArea> read_weather(const json& document, const Where& wh
   for (std::size_t i = 0; i < features.size(); ++i) {
     const json& feature = *features[i].first;
     const Where at = feature_where(where, features[i].second, i, collection);
-    if (!feature.is_object() || feature.value("type", "") != "Feature")
+    if (!feature.is_object() || !feature.contains("type") || feature["type"] != "Feature")
       fail(syntax_code(where, ErrorCode::wrong_type), "each feature is a GeoJSON Feature",
            at.here());
     if (!feature.contains("geometry"))

@@ -17,6 +17,13 @@
 namespace sunroute::io {
 namespace {
 
+// A number as a person reads it: 1e-308, not 0.000000.
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
 using nlohmann::json;
 
 std::string type_name(const json& value) {
@@ -150,6 +157,13 @@ void read_constraints(ObjectReader& top, Syntax& syntax) {
                "a ring vertex must be an array [x_km, y_km], not " + type_name(ring[j]), vertex);
         value.ring.emplace_back(ObjectReader::as_number(ring[j][0], vertex + "/0"),
                                 ObjectReader::as_number(ring[j][1], vertex + "/1"));
+        for (int axis = 0; axis < 2; ++axis) {
+          const Km km = axis == 0 ? value.ring.back().first : value.ring.back().second;
+          if (!coordinate_in_range(km))
+            fail(ErrorCode::invalid_value,
+                 "coordinates are km of the local frame, within +-40000, not " + number_text(km),
+                 vertex + "/" + std::to_string(axis));
+        }
       }
       value.window = read_window(zone);
       zone.finish();
@@ -237,13 +251,6 @@ Syntax read_syntax(const json& document) {
   return syntax;
 }
 
-// A number as a person reads it: 1e-308, not 0.000000.
-std::string number_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
 void require(bool ok, const std::string& pointer, const std::string& message) {
   if (!ok) fail(ErrorCode::invalid_value, message, pointer);
 }
@@ -328,6 +335,9 @@ SolveRequest check_meaning(Syntax syntax) {
     const std::string at = "/nodes/" + std::to_string(i);
     require(!place.id.empty(), at + "/id", "id must not be empty");
     // The smallest rho the solvers honour (core/model.hpp says why).
+    for (const auto& [field, km] : {std::pair{"/x_km", place.x_km}, std::pair{"/y_km", place.y_km}})
+      require(coordinate_in_range(km), at + field,
+              "coordinates are km of the local frame, within +-40000, not " + number_text(km));
     require(rho_in_range(place.rho), at + "/rho",
             "rho of " + place.id + " must be in " + kRhoRange + ", not " + number_text(place.rho));
     if (!index.emplace(place.id, static_cast<PlaceIndex>(i)).second)

@@ -162,6 +162,9 @@ TEST_CASE("weather reports from GeoJSON: kinds, windows, factors, and the errors
                               R"({"type":"Point","coordinates":[-112.07,33.45]})")) ==
         "weather.geojson, field geometry/type | a weather area is a Polygon or MultiPolygon, "
         "not Point");
+  // Fuzz finding F6: a feature whose "type" is an object threw nlohmann's type_error.
+  CHECK(weather_error(R"({"type":"FeatureCollection","features":[{"type":{"kind":"cloud"}}]})") ==
+        "weather.geojson, feature 0 | each feature is a GeoJSON Feature");
   CHECK(weather_error(R"({"type":"Topology"})") ==
         "weather.geojson, field type | a weather report is a GeoJSON Feature or FeatureCollection");
   // In a request body, the same errors carry JSON pointers.

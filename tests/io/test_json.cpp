@@ -142,6 +142,17 @@ TEST_CASE("each bad field gives its code and pointer", "[json][errors]") {
     document["nodes"][2]["x_km"] = "2.0";
     CHECK(error_of(document) == Failure{"wrong_type", "/nodes/2/x_km"});
   }
+  SECTION("coordinates beyond the local frame") {
+    // Fuzz finding F5: x_km 2.5e98 overflowed the graph's int64 cell index (undefined
+    // behaviour); coordinates are km of a local frame, no wider than the Earth.
+    document["nodes"][2]["x_km"] = 2.5e98;
+    CHECK(error_of(document) == Failure{"invalid_value", "/nodes/2/x_km"});
+    document["nodes"][2]["x_km"] = 2.0;
+    document["nodes"][1]["y_km"] = -40001;
+    CHECK(error_of(document) == Failure{"invalid_value", "/nodes/1/y_km"});
+    document["nodes"][1]["y_km"] = -40000;
+    CHECK(error_of(document) == Failure{"no error", ""});
+  }
   SECTION("the document is not an object") {
     CHECK(error_of(json::array()) == Failure{"wrong_type", ""});
   }
@@ -472,6 +483,8 @@ TEST_CASE("each bad fleet-dispatch field gives its code and pointer",
     CHECK(error_of(document) == Failure{"wrong_type", "/no_fly/0/ring/1"});
     document["no_fly"][0]["ring"][1] = json::array({1, "0"});
     CHECK(error_of(document) == Failure{"wrong_type", "/no_fly/0/ring/1/1"});
+    document["no_fly"][0]["ring"][1] = json::array({1, 1e300});
+    CHECK(error_of(document) == Failure{"invalid_value", "/no_fly/0/ring/1/1"});
     document["no_fly"][0]["ring"] = json::parse("[[0, 0], [1, 0]]");
     CHECK(error_of(document) == Failure{"invalid_value", "/no_fly/0/ring"});
     document["no_fly"][0]["ring"] = json::parse("[[0, 0], [1, 1], [1, 0], [0, 1]]");
