@@ -16,6 +16,7 @@ add_library(sunroute_core STATIC
   algorithms/exact_dynamic.cpp
   algorithms/time_grid_search.cpp
   algorithms/charge_bound.cpp
+  algorithms/sun_ladder.cpp
   algorithms/k_shortest.cpp
   algorithms/dg_cta.cpp
   algorithms/heuristic.cpp

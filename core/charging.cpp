@@ -99,6 +99,16 @@ Minutes KaplanisCharging::daylight_minutes(Minutes t0, Minutes t1) const {
   return t1 > t0 ? elapsed(t1) - elapsed(t0) : 0.0;
 }
 
+Daylight StaticCharging::daylight_run(Minutes) const {
+  return {-kInf, kInf};
+}
+
+Daylight KaplanisCharging::daylight_run(Minutes t) const {
+  const double day = std::floor(t / kDay);
+  const double first = t - day * kDay < kDaylight ? day : day + 1;
+  return {first * kDay, first * kDay + kDaylight};
+}
+
 Minutes KaplanisCharging::next_daylight_flight(Minutes t, Minutes flight) const {
   if (flight > kDaylight) return kInf;
   const double day = std::floor(t / kDay);

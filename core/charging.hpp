@@ -13,6 +13,11 @@
 
 namespace sunroute {
 
+// A maximal run of daylight on the instance's clock: the sun charges on (rise, set).
+struct Daylight {
+  Minutes rise, set;
+};
+
 class ChargingModel {
  public:
   virtual ~ChargingModel() = default;
@@ -31,6 +36,9 @@ class ChargingModel {
   // The earliest t' >= t such that a flight of `flight` minutes from t' lies in daylight; +inf if
   // no day is long enough. Used unless the instance allows night flight.
   virtual Minutes next_daylight_flight(Minutes t, Minutes flight) const = 0;
+  // The first run of daylight that ends after t (t may lie inside it); {-inf, +inf} when the sun
+  // never sets (static charging), {+inf, +inf} when no daylight is left.
+  virtual Daylight daylight_run(Minutes t) const = 0;
   // The highest rate this place ever reaches (for admissible bounds).
   virtual double peak_rate(PlaceIndex place) const = 0;
   // A lower bound on the time at which ANY place, charging from t, could have gained `energy`
@@ -53,6 +61,7 @@ class StaticCharging final : public ChargingModel {
   Minutes time_to_gain(PlaceIndex place, Minutes t0, Energy energy) const override;
   Minutes daylight_minutes(Minutes t0, Minutes t1) const override { return t1 - t0; }
   Minutes next_daylight_flight(Minutes t, Minutes) const override { return t; }
+  Daylight daylight_run(Minutes) const override;
   double peak_rate(PlaceIndex place) const override { return rate_[place]; }
   Minutes earliest_gain_bound(Minutes t, Energy energy) const override;
   bool is_static() const override { return true; }
@@ -82,6 +91,7 @@ class KaplanisCharging final : public ChargingModel {
   Minutes time_to_gain(PlaceIndex place, Minutes t0, Energy energy) const override;
   Minutes daylight_minutes(Minutes t0, Minutes t1) const override;
   Minutes next_daylight_flight(Minutes t, Minutes flight) const override;
+  Daylight daylight_run(Minutes t) const override;
   double peak_rate(PlaceIndex place) const override { return peak_rate_[place]; }
   Minutes earliest_gain_bound(Minutes t, Energy energy) const override;
   bool is_static() const override { return false; }
@@ -120,6 +130,7 @@ class FactoredCharging final : public ChargingModel {
   Minutes next_daylight_flight(Minutes t, Minutes flight) const override {
     return base_->next_daylight_flight(t, flight);
   }
+  Daylight daylight_run(Minutes t) const override { return base_->daylight_run(t); }
   double peak_rate(PlaceIndex place) const override { return base_->peak_rate(place); }
   Minutes earliest_gain_bound(Minutes t, Energy energy) const override {
     return base_->earliest_gain_bound(t, energy);

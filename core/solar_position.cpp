@@ -369,6 +369,12 @@ Minutes SolarPositionCharging::daylight_minutes(Minutes t0, Minutes t1) const {
   return t1 > t0 ? elapsed(t1) - elapsed(t0) : 0.0;
 }
 
+Daylight SolarPositionCharging::daylight_run(Minutes t) const {
+  const auto run = std::upper_bound(daylight_.begin(), daylight_.end(), t,
+                                    [](Minutes x, const Daylight& day) { return x < day.set; });
+  return run != daylight_.end() ? *run : Daylight{kInf, kInf};
+}
+
 Minutes SolarPositionCharging::next_daylight_flight(Minutes t, Minutes flight) const {
   if (flight > longest_daylight_ + kEpsilon) return kInf;
   // The first run that has not ended by t, then on until one holds the whole flight.

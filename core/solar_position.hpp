@@ -114,6 +114,7 @@ class SolarPositionCharging final : public ChargingModel {
   Minutes time_to_gain(PlaceIndex place, Minutes t0, Energy energy) const override;
   Minutes daylight_minutes(Minutes t0, Minutes t1) const override;
   Minutes next_daylight_flight(Minutes t, Minutes flight) const override;
+  Daylight daylight_run(Minutes t) const override;
   double peak_rate(PlaceIndex place) const override { return peak_rate_[place]; }
   Minutes earliest_gain_bound(Minutes t, Energy energy) const override;
   bool is_static() const override { return false; }
@@ -128,10 +129,7 @@ class SolarPositionCharging final : public ChargingModel {
   // the value is already reached there (sun is constant before it).
   Minutes sun_inverse(Minutes value) const;
 
-  // A maximal run of daylight on the instance's clock: the interpolant is > 0 on (rise, set).
-  struct Daylight {
-    Minutes rise, set;
-  };
+  // The runs of daylight: the interpolant is > 0 on each (rise, set).
   std::span<const Daylight> daylight() const { return daylight_; }
   // The precomputed clock span [horizon_begin, horizon_end]: local midnights.
   Minutes horizon_begin() const { return begin_; }

@@ -33,7 +33,11 @@ Plan solve_exact(const Graph& graph, const ChargingModel& charging);
 Plan solve_exact_static(const Graph& graph, const StaticCharging& charging);
 // Optimal up to instance.time_step_min over (place, time step) labels with the most battery,
 // replayed exactly, with a certified lower bound in stats.lower_bound_min.
+// The sun ladder (exact in continuous time) where it applies (sun_ladder_applies), else the
+// time grid.
 Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging);
+// The time grid alone, where the sun ladder would apply too (the tests compare the two).
+Plan solve_exact_time_grid(const Graph& graph, const ChargingModel& charging);
 
 // Algorithm 3 (Section 5.3): Algorithm 1's plan with peak efficiencies, then Operation 5.4 on each
 // pair of adjacent charging stops. On instance.path or the shortest-distance path.

@@ -14,6 +14,7 @@
 #include "core/algorithms/charge_bound.hpp"
 #include "core/algorithms/common.hpp"
 #include "core/algorithms/dg_cta.hpp"
+#include "core/algorithms/sun_ladder.hpp"
 #include "core/algorithms/time_grid_search.hpp"
 #include "core/schedule.hpp"
 
@@ -226,13 +227,36 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
   return plan;
 }
 
-}  // namespace
-
-Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
+// The sun ladder (sun_ladder.hpp): exact in continuous time, so its lower bound is the plan's
+// own total once it completes; stopped early, the least key it had left.
+Plan sun_ladder_plan(const Graph& graph, const ChargingModel& charging, const Plan& incumbent,
+                     SearchMeter& meter) {
   const Instance& instance = graph.instance();
-  // One meter for the whole query: W-Dij, the charge bound (every edge of the map), the window
-  // tables, the upper search and the relaxed ones share its time limit and memory bound.
-  SearchMeter meter(graph);
+  const Minutes incumbent_arrival =
+      incumbent.status == Status::ok ? instance.start_min + incumbent.total_min : kInf;
+  SunLadderResult found = sun_ladder_search(graph, charging, incumbent_arrival, meter);
+  Plan plan = found.found ? std::move(found.plan) : incumbent;
+  keep_better(plan, incumbent);
+  if (plan.status != Status::ok) {
+    if (!found.complete) return stopped_plan(meter);
+    return incumbent;  // no route, with W-Dij's reason
+  }
+  plan.stats.expansions = found.labels;
+  plan.stats.time_step_min = 0.0;  // no grid: exact in continuous time
+  if (instance.budget.certify)
+    plan.stats.lower_bound_min =
+        std::clamp(found.lower_bound - instance.start_min, 0.0, plan.total_min);
+  if (!found.complete) {
+    plan.status = Status::budget_exceeded;
+    plan.reason = meter.reason() + "; the plan is the best found, the bound may be loose";
+  }
+  meter.record(plan.stats);
+  return plan;
+}
+
+// The time grid: the charge bound, the window tables, the upper search and the relaxed ones.
+Plan time_grid_plan(const Graph& graph, const ChargingModel& charging, SearchMeter& meter) {
+  const Instance& instance = graph.instance();
   // The charge bound first: it asks the meter for the memory of every edge before it builds
   // anything, so a map too large for the bound is answered before W-Dij has cached its edges.
   const ChargeBound bound(graph, charging, meter);
@@ -247,6 +271,29 @@ Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
   if (limits.blocks || limits.zones)
     return search_and_bound<true>(graph, charging, bound, limits, incumbent, meter);
   return search_and_bound<false>(graph, charging, bound, limits, incumbent, meter);
+}
+
+}  // namespace
+
+Plan solve_exact_dynamic(const Graph& graph, const ChargingModel& charging) {
+  // One meter for the whole query: W-Dij, the charge bound (every edge of the map), the window
+  // tables, the upper search and the relaxed ones share its time limit and memory bound.
+  SearchMeter meter(graph);
+  if (sun_ladder_applies(graph, charging)) {
+    // W-Dij and the ladder cache the out-edges of the places they reach: on a map whose edges
+    // could outgrow the memory bound, ask for all of them first (answered before any is cached).
+    if (!meter.fits(graph.edges_upper_bound() * sizeof(Edge))) return stopped_plan(meter);
+    const Plan incumbent =
+        best_of_other_paths(graph, charging, w_dij_plan(graph, charging, meter), meter);
+    if (meter.stopped()) return stopped_plan(meter);
+    return sun_ladder_plan(graph, charging, incumbent, meter);
+  }
+  return time_grid_plan(graph, charging, meter);
+}
+
+Plan solve_exact_time_grid(const Graph& graph, const ChargingModel& charging) {
+  SearchMeter meter(graph);
+  return time_grid_plan(graph, charging, meter);
 }
 
 }  // namespace sunroute

@@ -10,9 +10,12 @@
 #include <optional>
 #include <sstream>
 
+#include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/registry.hpp"
+#include "core/charging.hpp"
 #include "core/dispatch/synthetic.hpp"
 #include "core/generator.hpp"
+#include "core/graph.hpp"
 #include "geo/geo_error.hpp"
 #include "server/cli/commands.hpp"
 #include "server/cli/options.hpp"
@@ -31,6 +34,7 @@ struct Row {
   bool dynamic;                         // Kaplanis charging from 06:00, else static
   std::vector<std::string> algorithms;  // the ones that finish on such maps
   std::uint32_t max_queries = 1000;     // fewer maps for the slowest rows
+  bool grid = false;  // dynamic: also the time grid (the exact solver before the sun ladder)
 };
 
 struct Timing {
@@ -119,19 +123,25 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
     if (!quick)
       rows.insert(rows.end(),
                   {{10000, true, false, polynomial}, {10000, false, false, polynomial}});
-    rows.insert(rows.end(), {{40, true, true, dynamics},
-                             {80, true, true, dynamics},
-                             {80, false, true, dynamics},
-                             {2000, false, true, {"d-dij", "w-dij", "cta", "dg-cta", "exact"}, 3}});
+    // Dynamic rows also time static exact on the same maps (the dynamic/static column) and, up
+    // to 2,000 places, the time grid that the sun ladder replaced (the grid/exact column).
+    const std::vector<std::string> dense_dynamics{"d-dij", "w-dij", "cta", "dg-cta", "exact"};
+    rows.insert(rows.end(), {{40, true, true, dynamics, 1000, true},
+                             {80, true, true, dynamics, 1000, true},
+                             {80, false, true, dynamics, 1000, true},
+                             {2000, true, true, dense_dynamics, 1000},
+                             {2000, false, true, dense_dynamics, 3, true}});
+    if (!quick) rows.push_back({10000, false, true, dense_dynamics, 5});
 
     out << "sunroute bench: median ms per query, " << queries
-        << " random maps per row (3 for dense dynamic maps; seed " << seed
-        << "), 7 km square, rho uniform in [" << mce << ", 1]\n\n"
+        << " random maps per row (3 where the grid runs on 2,000 places, 5 at 10,000 dynamic; seed "
+        << seed << "), 7 km square, rho uniform in [" << mce << ", 1]\n\n"
         << "| places | monotone | charging |";
     for (const std::string& column : kColumns)
       out << " " << column << " |";
-    out << " unpruned/goa | goa/exact | exact never worse |\n|---|---|---|";
-    for (std::size_t i = 0; i < kColumns.size() + 3; ++i)
+    out << " unpruned/goa | goa/exact | dynamic/static | grid/exact | exact never worse |\n"
+        << "|---|---|---|";
+    for (std::size_t i = 0; i < kColumns.size() + 5; ++i)
       out << "---|";
     out << "\n";
 
@@ -160,6 +170,32 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
           if (plan.status != Status::budget_exceeded) timing.finished_ms.push_back(ms);
           plans.emplace(name, std::move(plan));
         }
+        // The same map under static charging, and the time grid on it, timed the same way.
+        auto time_alone = [&](const std::string& column, const Instance& variant, auto&& run) {
+          const auto started = std::chrono::steady_clock::now();
+          const Plan plan = run(variant);
+          const double ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+                  .count();
+          timings[column].all_ms.push_back(ms);
+          if (plan.status != Status::budget_exceeded) timings[column].finished_ms.push_back(ms);
+          return plan;
+        };
+        if (row.dynamic) {
+          Instance still = instance;
+          still.charging_model = "static";
+          time_alone("static exact", still, [](const Instance& i) { return solve(i, "exact"); });
+        }
+        if (row.grid) {
+          const Plan grid = time_alone("grid", instance, [](const Instance& i) {
+            const Graph graph(i);
+            return solve_exact_time_grid(graph, *make_charging_model(i));
+          });
+          // The grid's plans are real plans: the ladder may never be slower than one.
+          if (grid.status == Status::ok && (plans.at("exact").status != Status::ok ||
+                                            plans.at("exact").total_min > grid.total_min + 1e-6))
+            exact_never_worse = false;
+        }
         const Plan& exact = plans.at("exact");
         for (const auto& [name, plan] : plans)
           if (plan.status == Status::ok &&
@@ -185,7 +221,9 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
           out << " " << format_ms(*all) << " (" << stopped << "/" << runs << " at budget) |";
       }
       out << " " << format_ratio(timings, "goa-unpruned", "goa") << " | "
-          << format_ratio(timings, "goa", "exact") << " | " << (exact_never_worse ? "yes" : "NO")
+          << format_ratio(timings, "goa", "exact") << " | "
+          << format_ratio(timings, "exact", "static exact") << " | "
+          << format_ratio(timings, "grid", "exact") << " | " << (exact_never_worse ? "yes" : "NO")
           << " |\n"
           << std::flush;
     }

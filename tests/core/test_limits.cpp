@@ -5,6 +5,7 @@
 
 #include <chrono>
 
+#include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/registry.hpp"
 #include "core/search_meter.hpp"
 #include "tests/core/core_fixtures.hpp"
@@ -75,8 +76,9 @@ TEST_CASE("a search on a large map returns within its limit plus a small bound",
 }
 
 TEST_CASE("a search over its memory bound stops before it allocates", "[limits]") {
-  SECTION("time-dependent: the charge bound asks for every edge's memory first") {
-    // 2.7 million edges need about 450 MB: refused after counting them, holding only the graph.
+  SECTION("time-dependent: the memory of every edge is asked for first") {
+    // 2.7 million edges need about 43 MB for the graph's cache alone (the time grid's charge
+    // bound about 450 MB): refused after counting them, holding only the graph's index.
     Instance instance = dense("kaplanis");
     instance.budget.max_bytes = 16 << 20;
     const Plan plan = solve(instance, "exact");
@@ -95,19 +97,25 @@ TEST_CASE("a search over its memory bound stops before it allocates", "[limits]"
     CHECK(plan.stats.peak_bytes <= instance.budget.max_bytes);
   }
   SECTION("labels: a fine step grows a column per step waited") {
-    // Two legs at the finest step the solver honours: the source waits 1,000 steps a minute, so
-    // its column alone outgrows 4 MiB within a morning. The search stops there and answers
-    // W-Dij's plan, flagged, never more than the bound held.
+    // Two legs at the finest step the time grid honours: the source waits 1,000 steps a minute,
+    // so its column alone outgrows 4 MiB within a morning. The grid stops there and answers
+    // W-Dij's plan, flagged, never more than the bound held. The sun ladder has no step: the
+    // same query is exact within the bound.
     Instance instance = two_legs(0.2);
     instance.charging_model = "kaplanis";
     instance.time_step_min = kMinTimeStepMin;
     instance.budget.max_bytes = 4 << 20;
-    const Plan plan = solve(instance, "exact");
+    const Graph graph(instance);
+    const Plan plan = solve_exact_time_grid(graph, *make_charging_model(instance));
     CHECK(plan.status == Status::budget_exceeded);
     CHECK(plan.stats.memory_exceeded);
     CHECK(plan.stats.peak_bytes <= instance.budget.max_bytes);
     REQUIRE_FALSE(plan.stops.empty());
     require_valid(instance, plan);
+    const Plan ladder = solve(instance, "exact");
+    CHECK(ladder.status == Status::ok);
+    CHECK(ladder.stats.peak_bytes <= instance.budget.max_bytes);
+    CHECK(ladder.total_min <= plan.total_min + 1e-9);
   }
 }
 

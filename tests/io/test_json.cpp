@@ -304,7 +304,9 @@ TEST_CASE("a dynamic exact result carries its lower bound and gap", "[json][dyna
   CHECK(result.at("lower_bound_min").get<double>() <= result.at("total_min").get<double>());
   CHECK(result.at("optimality_gap_min").get<double>() ==
         Approx(result.at("total_min").get<double>() - result.at("lower_bound_min").get<double>()));
-  CHECK(result.at("time_step_min") == 0.1);
+  // The sun ladder answers the Kaplanis sun in continuous time: no step (0), no gap.
+  CHECK(result.at("time_step_min") == 0);
+  CHECK(result.at("optimality_gap_min") == 0);
   CHECK(result.at("stops")[1].contains("wait_min"));
   CHECK(result.contains("wait_min"));
 }
