@@ -267,15 +267,24 @@ SolarPositionCharging::SolarPositionCharging(const Instance& instance) {
   shape_.front() = 0;
   shape_.back() = 0;
 
+  // The interpolant is geometric between two positive nodes (log-linear: its log is the polyline
+  // of the nodes' logs) and 0 on an interval with a zero end, so the day begins at the first node
+  // above the horizon and ends at the last. Where the nodes' logs are concave, so is the log of
+  // the interpolant: the sun ladder needs that (core/algorithms/sun_ladder.hpp).
   sun_.resize(nodes);
   sun_[0] = 0;
   for (std::size_t i = 0; i + 1 < nodes; ++i)
-    sun_[i + 1] = sun_[i] + kNodeMin * (shape_[i] + shape_[i + 1]) / 2;
+    sun_[i + 1] = sun_[i] + piece_integral(i, kNodeMin);
   sun_at_zero_ = sun_from_begin(0);
+  // log s(i+1) + log s(i-1) <= 2 log s(i), without a logarithm per node.
+  for (std::size_t i = 1; i + 1 < nodes && log_concave_; ++i)
+    if (shape_[i - 1] > 0 && shape_[i] > 0 && shape_[i + 1] > 0)
+      log_concave_ =
+          shape_[i + 1] * shape_[i - 1] <= shape_[i] * shape_[i] * (1 + kLogConcaveTolerance);
 
-  // Daylight: the node intervals with a positive end, merged into runs.
+  // Daylight: the node intervals with two positive ends, merged into runs.
   for (std::size_t i = 0; i + 1 < nodes; ++i) {
-    if (!(shape_[i] > 0 || shape_[i + 1] > 0)) continue;
+    if (!(shape_[i] > 0 && shape_[i + 1] > 0)) continue;
     const Minutes rise = begin_ + static_cast<double>(i) * kNodeMin;
     const Minutes set = begin_ + static_cast<double>(i + 1) * kNodeMin;
     if (!daylight_.empty() && daylight_.back().set == rise)
@@ -295,8 +304,20 @@ double SolarPositionCharging::shape(Minutes t) const {
   const double x = (t - begin_) / kNodeMin;
   if (!(x > 0) || x >= static_cast<double>(shape_.size() - 1)) return 0.0;
   const auto i = static_cast<std::size_t>(x);
-  const double u = x - static_cast<double>(i);
-  return shape_[i] + (shape_[i + 1] - shape_[i]) * u;
+  const double s0 = shape_[i], s1 = shape_[i + 1];
+  if (!(s0 > 0 && s1 > 0)) return 0.0;
+  return s0 * std::exp((x - static_cast<double>(i)) * std::log(s1 / s0));
+}
+
+// The integral of piece i from its start over u minutes (0 <= u <= kNodeMin): s0 h (r^(u/h) - 1)
+// / ln r for r = s1 / s0, the limit s0 u when r is 1. Monotone in u in floating point: expm1 is,
+// and the factors are of one sign.
+Minutes SolarPositionCharging::piece_integral(std::size_t i, Minutes u) const {
+  const double s0 = shape_[i], s1 = shape_[i + 1];
+  if (!(s0 > 0 && s1 > 0) || !(u > 0)) return 0.0;
+  const double log_ratio = std::log(s1 / s0);
+  if (std::abs(log_ratio) < 1e-9) return s0 * u * (1 + 0.5 * log_ratio * u / kNodeMin);
+  return s0 * kNodeMin * std::expm1(log_ratio * u / kNodeMin) / log_ratio;
 }
 
 Minutes SolarPositionCharging::sun_from_begin(Minutes t) const {
@@ -304,20 +325,10 @@ Minutes SolarPositionCharging::sun_from_begin(Minutes t) const {
   if (!(x > 0)) return 0.0;
   if (x >= static_cast<double>(shape_.size() - 1)) return sun_.back();
   const auto i = static_cast<std::size_t>(x);
-  const double s0 = shape_[i], s1 = shape_[i + 1];
   const Minutes u = t - (begin_ + static_cast<double>(i) * kNodeMin);
-  // The integral of the linear piece over [0, u], written so that every rounded operation is
-  // monotone in u (non-negative coefficients times non-decreasing terms), so the result never
-  // decreases as t grows: from the left end when the piece rises, from the right end when it
-  // falls. The clamp keeps it within the node values, so it is monotone across nodes too.
-  Minutes area;
-  if (s1 >= s0) {
-    area = sun_[i] + (s0 * u + (s1 - s0) / (2 * kNodeMin) * (u * u));
-  } else {
-    const Minutes v = kNodeMin - u;
-    area = sun_[i + 1] - (s1 * v + (s0 - s1) / (2 * kNodeMin) * (v * v));
-  }
-  return std::clamp(area, sun_[i], sun_[i + 1]);
+  // Monotone in u (piece_integral), and the clamp keeps it within the node values, so it never
+  // decreases as t grows, across nodes too.
+  return std::clamp(sun_[i] + piece_integral(i, u), sun_[i], sun_[i + 1]);
 }
 
 Minutes SolarPositionCharging::sun(Minutes t) const {
@@ -332,11 +343,13 @@ Minutes SolarPositionCharging::sun_inverse(Minutes value) const {
   const std::size_t j = first_at_least(sun_, 1, target);
   const std::size_t i = j - 1;
   const double s0 = shape_[i], s1 = shape_[i + 1];
-  const double need = target - sun_[i];  // in (0, sun_[j] - sun_[i]]
-  // s0 u + (s1 - s0) u^2 / (2 h) = need, the root in [0, h], in the form without cancellation.
-  const double root = std::sqrt(std::max(0.0, s0 * s0 + 2 * (s1 - s0) * need / kNodeMin));
-  const Minutes u = std::min(kNodeMin, 2 * need / (s0 + root));
-  return begin_ + static_cast<double>(i) * kNodeMin + u;
+  const double need = target - sun_[i];  // in (0, sun_[j] - sun_[i]]: the piece is positive
+  // piece_integral(i, u) = need: u = h ln(1 + need ln r / (s0 h)) / ln r, or need / s0 at r = 1.
+  const double log_ratio = std::log(s1 / s0);
+  const Minutes u = std::abs(log_ratio) < 1e-9
+                        ? need / s0
+                        : kNodeMin * std::log1p(need * log_ratio / (s0 * kNodeMin)) / log_ratio;
+  return begin_ + static_cast<double>(i) * kNodeMin + std::clamp(u, 0.0, kNodeMin);
 }
 
 Energy SolarPositionCharging::energy_gained(PlaceIndex place, Minutes t0, Minutes t1) const {

@@ -87,12 +87,14 @@ std::optional<SiteProblem> solar_site_problem(const SolarSite& site);
 //
 // The shape is precomputed on nodes kNodeMin apart over kHorizonDays local days: the day before
 // the start day (room for look-ups a step before the start), the start day and 30 more. Between
-// nodes the rate is the linear interpolant, cumulative energy its exact integral (so
-// energy_gained is exactly the difference of cumulative energies), time_to_gain solves the
-// quadratic within one node interval. Daylight is where the interpolant is > 0: it begins at the
-// last node before the geometric sunrise and ends at the first node after the geometric sunset,
-// at most kNodeMin early and late, where the sun is below 0.25 degrees (it rises at most 0.25
-// degrees a minute) and the Haurwitz irradiance below 1e-5 W/m^2.
+// two positive nodes the shape is the geometric interpolant (its log linear), so that the shape
+// is log-concave wherever the nodes' logs are (the sun ladder needs it); cumulative energy is its
+// exact integral (so energy_gained is exactly the difference of cumulative energies), and
+// time_to_gain solves it within one node interval in closed form. An interval with a node at or
+// below the horizon is dark, so daylight begins at the first node after the geometric sunrise
+// and ends at the last node before the geometric sunset, at most kNodeMin late and early, where
+// the sun is below 0.25 degrees (it rises at most 0.25 degrees a minute) and the Haurwitz
+// irradiance below 1e-5 W/m^2.
 // Outside the horizon the sun does not shine: the rate is 0, time_to_gain and
 // next_daylight_flight return +inf when the charge or the take-off would fall beyond its end, so
 // a trip that needs more than about 30 days of sun has no route.
@@ -129,6 +131,13 @@ class SolarPositionCharging final : public ChargingModel {
   // the value is already reached there (sun is constant before it).
   Minutes sun_inverse(Minutes value) const;
 
+  // Whether the log of the shape is concave over every run of daylight (the nodes' logs are, to
+  // kLogConcaveTolerance): true wherever the sun rises and sets every day, since the Haurwitz
+  // irradiance of a sun whose cos z is A + B cos(hour angle) with |A| < B is log-concave. The sun
+  // ladder relies on it.
+  bool log_concave() const { return log_concave_; }
+  static constexpr double kLogConcaveTolerance = 1e-12;
+
   // The runs of daylight: the interpolant is > 0 on each (rise, set).
   std::span<const Daylight> daylight() const { return daylight_; }
   // The precomputed clock span [horizon_begin, horizon_end]: local midnights.
@@ -138,6 +147,8 @@ class SolarPositionCharging final : public ChargingModel {
  private:
   // The integral of the interpolant from horizon_begin to t (clamped to the horizon).
   Minutes sun_from_begin(Minutes t) const;
+  // The integral of node interval i over its first u minutes.
+  Minutes piece_integral(std::size_t i, Minutes u) const;
 
   std::vector<double> peak_rate_;  // rho / full_charge_min
   double best_peak_rate_ = 0;
@@ -148,6 +159,7 @@ class SolarPositionCharging final : public ChargingModel {
   std::vector<Daylight> daylight_;        // sorted, disjoint
   std::vector<Minutes> daylight_before_;  // per run: daylight minutes of the runs before it
   Minutes longest_daylight_ = 0;
+  bool log_concave_ = true;
 };
 
 }  // namespace sunroute

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "core/schedule.hpp"
+#include "core/solar_position.hpp"
 
 namespace sunroute {
 namespace {
@@ -344,8 +345,10 @@ class SunLadder {
 
 bool sun_ladder_applies(const Graph& graph, const ChargingModel& charging) {
   const Instance& instance = graph.instance();
-  return dynamic_cast<const KaplanisCharging*>(&charging) != nullptr && instance.blocks.empty() &&
-         instance.no_fly.empty();
+  if (!instance.blocks.empty() || !instance.no_fly.empty()) return false;
+  if (dynamic_cast<const KaplanisCharging*>(&charging)) return true;
+  const auto* solar = dynamic_cast<const SolarPositionCharging*>(&charging);
+  return solar && solar->log_concave();
 }
 
 SunLadderResult sun_ladder_search(const Graph& graph, const ChargingModel& charging,

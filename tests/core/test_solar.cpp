@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -121,6 +122,40 @@ TEST_CASE("solar position: polar day and polar night have no sunrise", "[solar][
   for (Minutes t = 1440 - 360; t < 2 * 1440 - 360; t += 0.5)
     highest = std::max(highest, bright.rate(0, t));
   CHECK(highest == Approx(0.5 / kFull).epsilon(1e-12));
+  // The midnight sun's shape is not log-concave (it dips and rises again without setting, and the
+  // day's highest sun rescales it at local midnight): the sun ladder leaves it to the time grid.
+  CHECK_FALSE(bright.log_concave());
+}
+
+TEST_CASE("solar-position: the shape is log-concave over every run of daylight",
+          "[solar][model][ladder]") {
+  // What the sun ladder relies on (core/algorithms/sun_ladder.hpp), checked without the model's
+  // own flag: log s at the midpoint of two random instants of one run is at least the mean of
+  // their logs, and s(t + f) / s(t) never rises as t moves through a run.
+  for (const Scene& scene : kScenes) {
+    INFO(scene.name);
+    const SolarPositionCharging model(solar_instance(scene, {1.0, 1.0}));
+    CHECK(model.log_concave());
+    std::mt19937_64 bits(17);
+    for (const auto& run : model.daylight().first(6)) {
+      for (int i = 0; i < 2000; ++i) {
+        const Minutes a = uniform(bits, run.rise + 1e-6, run.set - 1e-6);
+        const Minutes b = uniform(bits, run.rise + 1e-6, run.set - 1e-6);
+        const double mid = std::log(model.shape((a + b) / 2));
+        CHECK(mid >= (std::log(model.shape(a)) + std::log(model.shape(b))) / 2 - 1e-9);
+      }
+      for (const Minutes flight : {0.7, 3.0, 17.0}) {
+        double previous = kInf;
+        bool falling = true;
+        for (Minutes t = run.rise + 0.01; t + flight < run.set; t += 0.13) {
+          const double ratio = model.shape(t + flight) / model.shape(t);
+          falling = falling && ratio <= previous * (1 + 1e-9);
+          previous = ratio;
+        }
+        CHECK(falling);
+      }
+    }
+  }
 }
 
 TEST_CASE("solar-position: the rate is zero at night and rho at each day's highest sun",
@@ -155,10 +190,11 @@ TEST_CASE("solar-position: the rate is zero at night and rho at each day's highe
           sunrise_sunset(scene.latitude_deg, scene.longitude_deg, date, scene.utc_offset_min, 0.0);
       const Minutes noon = events.noon_utc_min - scene.site().origin_utc_min;
       CHECK(model.rate(0, noon) == Approx(model.peak_rate(0)).epsilon(2e-5));
-      // Zero from a node after the geometric sunset to a node before the next sunrise.
+      // Zero from the last node before the geometric sunset (or the one before it, when the
+      // Haurwitz irradiance underflows within a second of the horizon) to the next sunrise.
       const Minutes set = *events.sunset_utc_min - scene.site().origin_utc_min;
-      CHECK(model.rate(0, set + 1.01) == 0.0);
-      CHECK(model.rate(0, set - 1.0) > 0.0);
+      CHECK(model.rate(0, set + 0.01) == 0.0);
+      CHECK(model.rate(0, set - 2.05) > 0.0);
     }
   }
 }
@@ -166,8 +202,9 @@ TEST_CASE("solar-position: the rate is zero at night and rho at each day's highe
 TEST_CASE("solar-position: the shape is the Haurwitz irradiance over the day's highest",
           "[solar][model]") {
   // Independent of the grid: GHI from the free functions at the instant, over GHI at solar noon.
-  // The grid interpolates linearly between 1-minute nodes: h^2 / 8 times the shape's curvature,
-  // largest a few degrees above the horizon, is under 3e-5.
+  // The grid interpolates geometrically between 1-minute nodes (log-linear): h^2 / 8 times the
+  // shape times the curvature of its log, largest a few degrees above the horizon, is under 1e-4
+  // (and an interval that reaches the horizon is dark: under 1e-5 W/m^2 there).
   for (const Scene& scene : kScenes) {
     INFO(scene.name);
     const SolarSite site = scene.site();
@@ -181,7 +218,7 @@ TEST_CASE("solar-position: the shape is the Haurwitz irradiance over the day's h
       const double ghi =
           haurwitz_ghi(solar_angles(site.latitude_deg, site.longitude_deg, utc).cos_zenith);
       INFO("local minute " << local);
-      CHECK(model.shape(local - 360) == Approx(ghi / at_noon).margin(5e-5));
+      CHECK(model.shape(local - 360) == Approx(ghi / at_noon).margin(1e-4));
     }
   }
   // Haurwitz itself: 1098 cos z exp(-0.059 / cos z), nothing below the horizon.
@@ -257,7 +294,7 @@ TEST_CASE("solar-position: daylight follows the geometric sunrise and sunset", "
     INFO(scene.name);
     const SolarSite site = scene.site();
     const SolarPositionCharging model(solar_instance(scene, {1.0, 1.0}));
-    // Day 0's run: from the last node before the geometric sunrise to the first after sunset.
+    // Day 0's run: from the first node after the geometric sunrise to the last before sunset.
     const SunEvents geometric = sunrise_sunset(scene.latitude_deg, scene.longitude_deg, scene.date,
                                                scene.utc_offset_min, 0.0);
     const Minutes rise = *geometric.sunrise_utc_min - site.origin_utc_min;
@@ -268,10 +305,10 @@ TEST_CASE("solar-position: daylight follows the geometric sunrise and sunset", "
     REQUIRE(today != runs.end());
     // (0.05 min of slack: within about a second of the horizon, at elevations below 0.005
     // degrees, exp(-0.059 / cos z) underflows to 0.)
-    CHECK(today->rise <= rise + 0.05);
-    CHECK(today->rise >= rise - SolarPositionCharging::kNodeMin);
-    CHECK(today->set >= set - 0.05);
-    CHECK(today->set <= set + SolarPositionCharging::kNodeMin);
+    CHECK(today->rise >= rise - 0.05);
+    CHECK(today->rise <= rise + SolarPositionCharging::kNodeMin + 0.05);
+    CHECK(today->set <= set + 0.05);
+    CHECK(today->set >= set - SolarPositionCharging::kNodeMin - 0.05);
     CHECK(model.daylight_minutes(-360, 1080) == Approx(set - rise).margin(2.0));
     CHECK(model.daylight_minutes(rise + 10, rise + 70) == Approx(60));
     CHECK(model.daylight_minutes(set + 5, set + 300) == 0.0);  // nights are over 7 h here

@@ -86,6 +86,33 @@ TEST_CASE("the sun ladder is never slower than the time grid, and never below it
   CHECK(nights >= 20);
 }
 
+TEST_CASE("under the solar-position sun the ladder is never slower than the time grid",
+          "[dynamic][ladder][random][solar]") {
+  int compared = 0;
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    Instance instance = varied_map(seed);
+    instance.charging_model = "solar-position";
+    instance.site = kScenes[seed % 4].site();
+    INFO("seed " << seed << ", " << kScenes[seed % 4].name << ", start " << instance.start_min
+                 << ", night flight " << instance.night_flight);
+    const Graph graph(instance);
+    const auto charging = make_charging_model(instance);
+    REQUIRE(sun_ladder_applies(graph, *charging));
+    const Plan ladder = solve(instance, "exact");
+    const Plan grid = solve_exact_time_grid(graph, *charging);
+    REQUIRE((ladder.status == Status::ok) == (grid.status == Status::ok));
+    if (ladder.status != Status::ok) continue;
+    require_valid(instance, ladder);
+    INFO("ladder " << ladder.total_min << ", grid " << grid.total_min << " (bound "
+                   << *grid.stats.lower_bound_min << ")");
+    CHECK(ladder.total_min <= grid.total_min + 1e-6);
+    CHECK(ladder.total_min >= *grid.stats.lower_bound_min - 1e-6);
+    CHECK(*ladder.stats.lower_bound_min == Approx(ladder.total_min).margin(1e-9));
+    ++compared;
+  }
+  CHECK(compared >= 35);
+}
+
 TEST_CASE("places at the same coordinates neither loosen the bound nor change the plan",
           "[dynamic][ladder]") {
   // Issue 15's third wrong answer: eight rooftops of one building gave the time grid a bound of
