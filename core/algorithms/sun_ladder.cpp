@@ -22,6 +22,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <span>
 #include <vector>
 
 #include "core/schedule.hpp"
@@ -58,8 +59,10 @@ class SunLadder {
         charging_(charging),
         best_arrival_(incumbent_arrival),
         ladder_begin_(graph.size(), kUnset) {
-    for (PlaceIndex p = 0; p < graph.size(); ++p)
+    for (PlaceIndex p = 0; p < graph.size(); ++p) {
       best_peak_rate_ = std::max(best_peak_rate_, charging.peak_rate(p));
+      to_target_[p] = graph.distance(p, instance_.target);
+    }
   }
   ~SunLadder() { meter_.hold(held_, 0); }
   SunLadder(const SunLadder&) = delete;
@@ -69,7 +72,8 @@ class SunLadder {
     SunLadderResult result;
     const LabelId start = add_label(
         {instance_.start_min, instance_.start_energy, kInf, kNoLabel, instance_.source, kLanding});
-    if (start != kNoLabel) land_at(start);
+    if (start != kNoLabel)
+      land_at(start, first_rung_above(instance_.source, instance_.start_energy));
     result.lower_bound = best_arrival_;
     while (!open_.empty()) {
       const Entry entry = open_.top();
@@ -109,8 +113,8 @@ class SunLadder {
     bool operator>(const Entry& other) const { return key > other.key; }
   };
 
-  Energy level(PlaceIndex place, std::uint32_t rung) const {
-    const auto edges = graph_.out_edges(place);
+  // The battery level of rung `rung` in a ladder whose place has these out-edges.
+  Energy level(std::span<const Edge> edges, std::uint32_t rung) const {
     if (rung >= edges.size()) return 1.0;
     return std::min(1.0, uav_.reserve + uav_.flight_energy(edges[rung].km));
   }
@@ -129,7 +133,7 @@ class SunLadder {
   // best place could gather it from t.
   // Without night flight both happen in daylight, so the daylight they need must have passed.
   Minutes key(PlaceIndex place, Minutes t, Energy energy) const {
-    const Km km = graph_.distance(place, instance_.target);
+    const Km km = to_target_[place];
     const Energy missing = std::max(0.0, uav_.reserve + uav_.flight_energy(km) - energy);
     const Minutes busy = uav_.flight_min(km) + missing / best_peak_rate_;
     const Minutes done = instance_.night_flight ? t + busy : daylight_passed(t, busy);
@@ -149,7 +153,9 @@ class SunLadder {
 
   LabelId add_label(const Label& label) {
     if (labels_.size() == labels_.capacity()) {
-      const std::size_t grown = std::max<std::size_t>(1024, 2 * labels_.capacity());
+      // A first block of 64 labels a place (what dense maps take) saves the copies of doubling.
+      const std::size_t grown = std::max<std::size_t>(labels_.empty() ? 64 * graph_.size() : 1024,
+                                                      2 * labels_.capacity());
       if (!meter_.fits((grown - labels_.capacity()) * sizeof(Label))) return kNoLabel;
       labels_.reserve(grown);
     }
@@ -160,7 +166,8 @@ class SunLadder {
   void count_memory() {
     meter_.hold(held_, labels_.capacity() * sizeof(Label) +
                            rung_best_.capacity() * (sizeof(LabelId) + sizeof(Minutes)) +
-                           open_.size() * sizeof(Entry));
+                           open_.size() * sizeof(Entry) +
+                           graph_.size() * (sizeof(Km) + sizeof(std::size_t)));
   }
   // The first index of the ladder of `place` in rung_best_ and rung_time_, made on first use.
   bool ensure_ladder(PlaceIndex place) {
@@ -188,7 +195,7 @@ class SunLadder {
     // Later labels at this rung are no better: remember the time even when this one is hopeless.
     rung_time_[slot] = t;
     rung_best_[slot] = kNoLabel;
-    const Energy energy = level(place, rung);
+    const Energy energy = level(graph_.out_edges(place), rung);
     const Minutes bound = key(place, t, energy);
     if (bound >= best_arrival_) return;
     const LabelId id = add_label({t, energy, kInf, parent, place, rung});
@@ -215,29 +222,40 @@ class SunLadder {
       }
       return;
     }
+    // A rung above the landing's battery reached no later than the landing is at least its
+    // battery from then on, with the same daylight take-offs: the landing adds nothing.
+    const std::uint32_t rung = first_rung_above(leg.to, landing);
+    if (ladder_begin_[leg.to] != kUnset && rung_time_[ladder_begin_[leg.to] + rung] <= arrival)
+      return;
     if (key(leg.to, arrival, landing) >= best_arrival_) return;
     const LabelId id = add_label({arrival, landing, takeoff, from, leg.to, kLanding});
-    if (id != kNoLabel) land_at(id);
+    if (id != kNoLabel) land_at(id, rung);
+  }
+
+  // The lowest rung of `place` above `energy` (the top when none is).
+  std::uint32_t first_rung_above(PlaceIndex place, Energy energy) const {
+    const auto edges = graph_.out_edges(place);
+    // The rungs ascend with the edges' lengths: the first rung above the battery is the first
+    // edge longer than what the battery covers (then corrected for the levels' rounding).
+    const Km covered = (energy + kLevelTolerance - uav_.reserve) * uav_.max_range_km;
+    auto rung = static_cast<std::uint32_t>(
+        std::upper_bound(edges.begin(), edges.end(), covered,
+                         [](Km km, const Edge& edge) { return km < edge.km; }) -
+        edges.begin());
+    while (rung > 0 && level(edges, rung - 1) > energy + kLevelTolerance)
+      --rung;
+    while (rung < edges.size() && level(edges, rung) <= energy + kLevelTolerance)
+      ++rung;
+    return rung;
   }
 
   // A landing (or the start): charge to the lowest rung above the battery, and the ground span's
   // daylight take-offs for the legs the battery already covers. The start may also take off at
   // once (a place landed at and left without charging is skipped by a straight leg instead).
-  void land_at(LabelId id) {
+  void land_at(LabelId id, std::uint32_t rung) {
     const Label label = labels_[id];
     const auto edges = graph_.out_edges(label.place);
-    // The rungs ascend with the edges' lengths: the first rung above the battery is the first
-    // edge longer than what the battery covers.
-    const Km covered = (label.energy + kLevelTolerance - uav_.reserve) * uav_.max_range_km;
-    auto rung = static_cast<std::uint32_t>(
-        std::upper_bound(edges.begin(), edges.end(), covered,
-                         [](Km km, const Edge& edge) { return km < edge.km; }) -
-        edges.begin());
-    while (rung > 0 && level(label.place, rung - 1) > label.energy + kLevelTolerance)
-      --rung;
-    while (rung < edges.size() && level(label.place, rung) <= label.energy + kLevelTolerance)
-      ++rung;
-    const Energy to = level(label.place, rung);
+    const Energy to = level(edges, rung);
     const Minutes reached =
         to <= label.energy + kLevelTolerance
             ? label.time
@@ -259,7 +277,7 @@ class SunLadder {
     }
     take_off(id, label.rung, takeoff_time(label.time, uav_.flight_min(edges[label.rung].km)));
     const std::uint32_t next = label.rung + 1;
-    const Energy to = level(label.place, next);
+    const Energy to = level(edges, next);
     const Minutes reached =
         to <= label.energy + kLevelTolerance
             ? label.time
@@ -332,6 +350,7 @@ class SunLadder {
   const Uav& uav_;
   const ChargingModel& charging_;
   double best_peak_rate_ = 0;
+  std::vector<Km> to_target_ = std::vector<Km>(graph_.size());  // straight, per place
   Minutes best_arrival_;
   LabelId best_ = kNoLabel;
   std::vector<Label> labels_;
