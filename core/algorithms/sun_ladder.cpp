@@ -80,14 +80,19 @@ class SunLadder {
       if (entry.key >= best_arrival_) break;  // nothing left can arrive earlier: exact
       open_.pop();
       const Label label = labels_[entry.id];
-      if (rung_best_[ladder_begin_[label.place] + label.rung] != entry.id) continue;  // stale
+      const bool landing = label.rung == kLanding;
+      if (!landing && rung_best_[ladder_begin_[label.place] + label.rung] != entry.id)
+        continue;  // stale
       const std::size_t degree = graph_.out_edges(label.place).size();
       if (meter_.out_of_time(1 + degree) || meter_.stopped()) {
         result.complete = false;
         result.lower_bound = entry.key;
         break;
       }
-      expand_rung(entry.id);
+      if (landing)
+        expand_landing_span(entry.id);
+      else
+        expand_rung(entry.id);
       if (meter_.stopped()) {
         result.complete = false;
         result.lower_bound = entry.key;
@@ -255,16 +260,57 @@ class SunLadder {
   void land_at(LabelId id, std::uint32_t rung) {
     const Label label = labels_[id];
     const auto edges = graph_.out_edges(label.place);
-    const Energy to = level(edges, rung);
-    const Minutes reached =
-        to <= label.energy + kLevelTolerance
-            ? label.time
-            : charging_.time_to_gain(label.place, label.time, to - label.energy);
-    reach_rung(label.place, rung, reached, id);
     if (label.parent == kNoLabel)
       for (std::uint32_t edge = 0; edge < rung; ++edge)
         take_off(id, edge, takeoff_time(label.time, uav_.flight_min(edges[edge].km)));
-    daylight_takeoffs(id, rung, reached, label.parent == kNoLabel);
+    charge_to(id, edges, rung);
+  }
+
+  // The time label `id` reaches rung `rung` of its place (out-edges `edges`) by charging.
+  Minutes time_to_reach(const Label& label, std::span<const Edge> edges, std::uint32_t rung) const {
+    const Energy to = level(edges, rung);
+    return to <= label.energy + kLevelTolerance
+               ? label.time
+               : charging_.time_to_gain(label.place, label.time, to - label.energy);
+  }
+
+  // Label `id` charges on to rung `rung` of its place (out-edges `edges`), and its ground span
+  // until then takes off at the ends of the daylight runs in it. A landing's take-offs wait in
+  // the queue (expand_landing_span): taken at once, each landing they make could take off again
+  // a day later, a recursion as deep as the days the search looks ahead.
+  void charge_to(LabelId id, std::span<const Edge> edges, std::uint32_t rung) {
+    const Label label = labels_[id];
+    const Minutes reached = time_to_reach(label, edges, rung);
+    reach_rung(label.place, rung, reached, id);
+    if (label.rung != kLanding) {
+      daylight_takeoffs(id, rung, reached, false);
+    } else if (spans_daylight_end(label, edges, rung, reached)) {
+      open_.push({key(label.place, label.time, label.energy), id});
+      count_memory();
+    }
+  }
+
+  // A landing's ground span, from the queue: its daylight take-offs, unless a rung at or above
+  // its battery was reached no later meanwhile (then that rung's own take-offs cover them).
+  void expand_landing_span(LabelId id) {
+    const Label label = labels_[id];
+    const auto edges = graph_.out_edges(label.place);
+    const std::uint32_t rung = first_rung_above(label.place, label.energy);
+    if (ladder_begin_[label.place] == kUnset ||
+        rung_time_[ladder_begin_[label.place] + rung] < label.time)
+      return;
+    daylight_takeoffs(id, rung, time_to_reach(label, edges, rung), label.parent == kNoLabel);
+  }
+
+  // Whether the span of `label` until `until` reaches the end (or starts before the beginning) of
+  // a daylight run, for its first `legs` legs: the common case is a span inside one run that ends
+  // before its last landing, with nothing to take off.
+  bool spans_daylight_end(const Label& label, std::span<const Edge> edges, std::uint32_t legs,
+                          Minutes until) const {
+    if (legs == 0) return false;
+    const Minutes longest = uav_.flight_min(edges[legs - 1].km);
+    const Daylight run = charging_.daylight_run(label.time);
+    return !(run.rise <= label.time && run.set - (instance_.night_flight ? 0 : longest) >= until);
   }
 
   void expand_rung(LabelId id) {
@@ -276,14 +322,7 @@ class SunLadder {
       return;
     }
     take_off(id, label.rung, takeoff_time(label.time, uav_.flight_min(edges[label.rung].km)));
-    const std::uint32_t next = label.rung + 1;
-    const Energy to = level(edges, next);
-    const Minutes reached =
-        to <= label.energy + kLevelTolerance
-            ? label.time
-            : charging_.time_to_gain(label.place, label.time, to - label.energy);
-    reach_rung(label.place, next, reached, id);
-    daylight_takeoffs(id, next, reached, false);
+    charge_to(id, edges, label.rung + 1);
   }
 
   // The ground span of label `id` until `until` (when it reaches its next rung): for each of the
@@ -291,13 +330,10 @@ class SunLadder {
   // runs inside the span. `skip_first_sunrise`: the start took off at once already, which at
   // night is the first sunrise.
   void daylight_takeoffs(LabelId id, std::uint32_t legs, Minutes until, bool skip_first_sunrise) {
-    if (legs == 0) return;
     const Label label = labels_[id];
     const auto edges = graph_.out_edges(label.place);
-    const Minutes longest = uav_.flight_min(edges[legs - 1].km);
+    if (!spans_daylight_end(label, edges, legs, until)) return;
     Daylight run = charging_.daylight_run(label.time);
-    // The common case: the span lies inside one run and ends before its last landing.
-    if (run.rise <= label.time && run.set - (instance_.night_flight ? 0 : longest) >= until) return;
     bool first = true;
     while (run.rise < until) {
       if (meter_.out_of_time(legs)) return;
