@@ -142,7 +142,8 @@ class SunLadder {
     const Energy missing = std::max(0.0, uav_.reserve + uav_.flight_energy(km) - energy);
     const Minutes busy = uav_.flight_min(km) + missing / best_peak_rate_;
     const Minutes done = instance_.night_flight ? t + busy : daylight_passed(t, busy);
-    if (missing <= 0) return done;
+    // The sun's bound costs a sine and an arcsine: not needed for a label pruned anyway.
+    if (missing <= 0 || done >= best_arrival_) return done;
     return std::max(done, charging_.earliest_gain_bound(t, missing));
   }
   // The earliest time by which `minutes` of daylight have passed since t.
@@ -229,10 +230,12 @@ class SunLadder {
     }
     // A rung above the landing's battery reached no later than the landing is at least its
     // battery from then on, with the same daylight take-offs: the landing adds nothing.
+    // (The key first: it needs no out-edges of the landing place, which a pruned landing would
+    // otherwise make the graph compute and sort.)
+    if (key(leg.to, arrival, landing) >= best_arrival_) return;
     const std::uint32_t rung = first_rung_above(leg.to, landing);
     if (ladder_begin_[leg.to] != kUnset && rung_time_[ladder_begin_[leg.to] + rung] <= arrival)
       return;
-    if (key(leg.to, arrival, landing) >= best_arrival_) return;
     const LabelId id = add_label({arrival, landing, takeoff, from, leg.to, kLanding});
     if (id != kNoLabel) land_at(id, rung);
   }
