@@ -124,18 +124,20 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
       rows.insert(rows.end(),
                   {{10000, true, false, polynomial}, {10000, false, false, polynomial}});
     // Dynamic rows also time static exact on the same maps (the dynamic/static column) and, up
-    // to 2,000 places, the time grid that the sun ladder replaced (the grid/exact column).
+    // to 2,000 places, the time grid that the sun ladder replaced (the grid/exact column; at
+    // 2,000 places in a row of its own on the first 3 maps, the grid taking half a minute each).
     const std::vector<std::string> dense_dynamics{"d-dij", "w-dij", "cta", "dg-cta", "exact"};
     rows.insert(rows.end(), {{40, true, true, dynamics, 1000, true},
                              {80, true, true, dynamics, 1000, true},
                              {80, false, true, dynamics, 1000, true},
                              {2000, true, true, dense_dynamics, 1000},
+                             {2000, false, true, dense_dynamics, 1000},
                              {2000, false, true, dense_dynamics, 3, true}});
     if (!quick) rows.push_back({10000, false, true, dense_dynamics, 5});
 
     out << "sunroute bench: median ms per query, " << queries
-        << " random maps per row (3 where the grid runs on 2,000 places, 5 at 10,000 dynamic; seed "
-        << seed << "), 7 km square, rho uniform in [" << mce << ", 1]\n\n"
+        << " random maps per row (the grid's 2,000-place row 3, 10,000 dynamic 5; seed " << seed
+        << "), 7 km square, rho uniform in [" << mce << ", 1]\n\n"
         << "| places | monotone | charging |";
     for (const std::string& column : kColumns)
       out << " " << column << " |";
