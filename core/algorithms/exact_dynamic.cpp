@@ -1,7 +1,8 @@
-// The exact time-dependent solver: the upper label search (time_grid_search.hpp) for the plan,
-// the polish that turns its grid plan into the plan flown, and relaxed searches for the
-// certificate. docs/ALGORITHMS.md ("exact for dynamic charging", and under fleet dispatch the
-// blocks, zones and the replay) says why it is exact. Times are minutes of the instance clock,
+// The exact time-dependent solver: the sun ladder (sun_ladder.hpp) where it applies; elsewhere
+// the upper label search of the time grid (time_grid_search.hpp) for the plan, the polish that
+// turns its grid plan into the plan flown, and relaxed searches for the certificate.
+// docs/ALGORITHMS.md ("the sun ladder", "the time grid", and under fleet dispatch the blocks,
+// zones and the replay) says why each is exact. Times are minutes of the instance clock,
 // batteries fractions of a full one.
 // Invariants: the plan is never later than the upper search's arrival and honours every block
 // and zone the search honoured; lower_bound_min (with budget.certify) is at most the plan's total

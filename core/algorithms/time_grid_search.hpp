@@ -1,6 +1,6 @@
 #pragma once
-// The label search of the exact time-dependent solver (exact_dynamic.cpp; docs/ALGORITHMS.md,
-// "exact for dynamic charging", says why it is exact). Internal to core/algorithms.
+// The label search of the exact time-dependent solver's time grid (exact_dynamic.cpp;
+// docs/ALGORITHMS.md, "The time grid", says why it is exact). Internal to core/algorithms.
 //
 // A label is (place, grid step) -> the most battery (a fraction of a full one) the UAV can have
 // on the ground there then; step k is at instance.start_min + k * step minutes. One class, two
