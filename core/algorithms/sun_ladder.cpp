@@ -74,7 +74,8 @@ class SunLadder {
         {instance_.start_min, instance_.start_energy, kInf, kNoLabel, instance_.source, kLanding});
     if (start != kNoLabel)
       land_at(start, first_rung_above(instance_.source, instance_.start_energy));
-    result.lower_bound = best_arrival_;
+    // Stopped by the meter, the least key left bounds every plan not yet found.
+    Minutes stopped_at = kInf;
     while (!open_.empty()) {
       const Entry entry = open_.top();
       if (entry.key >= best_arrival_) break;  // nothing left can arrive earlier: exact
@@ -84,23 +85,18 @@ class SunLadder {
       if (!landing && rung_best_[ladder_begin_[label.place] + label.rung] != entry.id)
         continue;  // stale
       const std::size_t degree = graph_.out_edges(label.place).size();
-      if (meter_.out_of_time(1 + degree) || meter_.stopped()) {
-        result.complete = false;
-        result.lower_bound = entry.key;
-        break;
+      if (!meter_.out_of_time(1 + degree) && !meter_.stopped()) {
+        if (landing)
+          expand_landing_span(entry.id);
+        else
+          expand_rung(entry.id);
+        if (!meter_.stopped()) continue;
       }
-      if (landing)
-        expand_landing_span(entry.id);
-      else
-        expand_rung(entry.id);
-      if (meter_.stopped()) {
-        result.complete = false;
-        result.lower_bound = entry.key;
-        break;
-      }
+      result.complete = false;
+      stopped_at = entry.key;
+      break;
     }
-    if (result.complete) result.lower_bound = best_arrival_;
-    result.lower_bound = std::min(result.lower_bound, best_arrival_);
+    result.lower_bound = std::min(stopped_at, best_arrival_);
     result.labels = labels_.size();
     if (best_ != kNoLabel) {
       result.plan = plan_of(best_);
