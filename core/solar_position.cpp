@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -83,6 +85,18 @@ std::size_t first_at_least(const std::vector<double>& values, std::size_t first,
   return static_cast<std::size_t>(
       std::lower_bound(values.begin() + static_cast<std::ptrdiff_t>(first), values.end(), value) -
       values.begin());
+}
+
+// The integral of piece i from its start over u minutes (0 <= u <= kNodeMin): s0 h (r^(u/h) - 1)
+// / ln r for r = s1 / s0, the limit s0 u when r is 1. Monotone in u in floating point: expm1 is,
+// and the factors are of one sign.
+Minutes piece_integral(const std::vector<double>& shape, std::size_t i, Minutes u) {
+  constexpr Minutes kNodeMin = SolarPositionCharging::kNodeMin;
+  const double s0 = shape[i], s1 = shape[i + 1];
+  if (!(s0 > 0 && s1 > 0) || !(u > 0)) return 0.0;
+  const double log_ratio = std::log(s1 / s0);
+  if (std::abs(log_ratio) < 1e-9) return s0 * u * (1 + 0.5 * log_ratio * u / kNodeMin);
+  return s0 * kNodeMin * std::expm1(log_ratio * u / kNodeMin) / log_ratio;
 }
 
 }  // namespace
@@ -219,16 +233,24 @@ SolarPositionCharging::SolarPositionCharging(const Instance& instance) {
   // Node 0 is the local midnight that begins the day before the start day.
   const Minutes local_start = site.origin_utc_min + site.utc_offset_min + instance.start_min;
   const double first_day = std::floor(local_start / kDay) - 1;  // local days since 1970-01-01
+  table_ = shared_table(site, first_day);
+  sun_at_zero_ = sun_from_begin(0);
+}
+
+std::shared_ptr<const SolarPositionCharging::SunTable> SolarPositionCharging::build_table(
+    const SolarSite& site, double first_day) {
+  auto table = std::make_shared<SunTable>();
+  std::vector<double>& shape = table->shape;
   const Minutes utc_begin = first_day * kDay - site.utc_offset_min;
-  begin_ = utc_begin - site.origin_utc_min;
+  table->begin = utc_begin - site.origin_utc_min;
 
   const auto per_day = static_cast<std::size_t>(kDay / kNodeMin);
   const std::size_t nodes = per_day * kHorizonDays + 1;
-  shape_.resize(nodes);
+  shape.resize(nodes);
   // GHI per node. The declination and the equation of time change by under 0.01 degrees and 0.02
   // minutes an hour, smoothly: they are evaluated every kTermsEvery nodes and interpolated
   // linearly (error under 1e-5 degrees and 1e-5 minutes), so a node costs one cosine and one
-  // exponential and the constructor about a millisecond.
+  // exponential and the table about a millisecond.
   constexpr std::size_t kTermsEvery = 60;
   struct Terms {
     double sin_declination, cos_declination;
@@ -252,83 +274,110 @@ SolarPositionCharging::SolarPositionCharging(const Instance& instance) {
     const Minutes utc = utc_begin + static_cast<double>(i) * kNodeMin;
     const double hour_angle = hour_angle_deg(site.longitude_deg, utc, eqtime) * kRadPerDeg;
     const double cos_zenith = lat.sin * sin_decl + lat.cos * cos_decl * std::cos(hour_angle);
-    shape_[i] = haurwitz_ghi(std::min(1.0, cos_zenith));
+    shape[i] = haurwitz_ghi(std::min(1.0, cos_zenith));
   }
   // GHI / GHI_max of the node's local day (a polar night's day stays 0). Node `per_day * d`, the
   // midnight that begins day d, belongs to day d. The first and the last node are set to 0, so
   // that the rate is continuous where the horizon cuts a midnight sun.
   for (std::size_t day = 0; day < static_cast<std::size_t>(kHorizonDays); ++day) {
-    const auto first = shape_.begin() + static_cast<std::ptrdiff_t>(day * per_day);
+    const auto first = shape.begin() + static_cast<std::ptrdiff_t>(day * per_day);
     const auto last = first + static_cast<std::ptrdiff_t>(per_day);
     const double highest = *std::max_element(first, last);
     for (auto node = first; node != last; ++node)
       *node = highest > 0 ? *node / highest : 0.0;
   }
-  shape_.front() = 0;
-  shape_.back() = 0;
+  shape.front() = 0;
+  shape.back() = 0;
 
   // The interpolant is geometric between two positive nodes (log-linear: its log is the polyline
   // of the nodes' logs) and 0 on an interval with a zero end, so the day begins at the first node
   // above the horizon and ends at the last. Where the nodes' logs are concave, so is the log of
   // the interpolant: the sun ladder needs that (core/algorithms/sun_ladder.hpp).
-  sun_.resize(nodes);
-  sun_[0] = 0;
+  std::vector<double>& cumulative = table->cumulative;
+  cumulative.resize(nodes);
+  cumulative[0] = 0;
   for (std::size_t i = 0; i + 1 < nodes; ++i)
-    sun_[i + 1] = sun_[i] + piece_integral(i, kNodeMin);
-  sun_at_zero_ = sun_from_begin(0);
+    cumulative[i + 1] = cumulative[i] + piece_integral(shape, i, kNodeMin);
   // log s(i+1) + log s(i-1) <= 2 log s(i), without a logarithm per node.
-  for (std::size_t i = 1; i + 1 < nodes && log_concave_; ++i)
-    if (shape_[i - 1] > 0 && shape_[i] > 0 && shape_[i + 1] > 0)
-      log_concave_ =
-          shape_[i + 1] * shape_[i - 1] <= shape_[i] * shape_[i] * (1 + kLogConcaveTolerance);
+  for (std::size_t i = 1; i + 1 < nodes && table->log_concave; ++i)
+    if (shape[i - 1] > 0 && shape[i] > 0 && shape[i + 1] > 0)
+      table->log_concave =
+          shape[i + 1] * shape[i - 1] <= shape[i] * shape[i] * (1 + kLogConcaveTolerance);
 
   // Daylight: the node intervals with two positive ends, merged into runs.
   for (std::size_t i = 0; i + 1 < nodes; ++i) {
-    if (!(shape_[i] > 0 && shape_[i + 1] > 0)) continue;
-    const Minutes rise = begin_ + static_cast<double>(i) * kNodeMin;
-    const Minutes set = begin_ + static_cast<double>(i + 1) * kNodeMin;
-    if (!daylight_.empty() && daylight_.back().set == rise)
-      daylight_.back().set = set;
+    if (!(shape[i] > 0 && shape[i + 1] > 0)) continue;
+    const Minutes rise = table->begin + static_cast<double>(i) * kNodeMin;
+    const Minutes set = table->begin + static_cast<double>(i + 1) * kNodeMin;
+    if (!table->daylight.empty() && table->daylight.back().set == rise)
+      table->daylight.back().set = set;
     else
-      daylight_.push_back({rise, set});
+      table->daylight.push_back({rise, set});
   }
   Minutes total = 0;
-  for (const Daylight& run : daylight_) {
-    daylight_before_.push_back(total);
+  for (const Daylight& run : table->daylight) {
+    table->daylight_before.push_back(total);
     total += run.set - run.rise;
-    longest_daylight_ = std::max(longest_daylight_, run.set - run.rise);
+    table->longest_daylight = std::max(table->longest_daylight, run.set - run.rise);
   }
+  return table;
+}
+
+// The last few tables, most recently used first. A table is about 0.75 MB; eight cover a city's
+// routes over a week of departure dates, or several sites.
+std::shared_ptr<const SolarPositionCharging::SunTable> SolarPositionCharging::shared_table(
+    const SolarSite& site, double first_day) {
+  struct Entry {
+    double latitude_deg, longitude_deg, origin_utc_min, utc_offset_min, first_day;
+    std::shared_ptr<const SunTable> table;
+    bool same(const SolarSite& s, double day) const {
+      return latitude_deg == s.latitude_deg && longitude_deg == s.longitude_deg &&
+             origin_utc_min == s.origin_utc_min && utc_offset_min == s.utc_offset_min &&
+             first_day == day;
+    }
+  };
+  constexpr std::size_t kCached = 8;
+  static std::mutex mutex;
+  static std::vector<Entry> cache;  // most recently used first
+  {
+    const std::lock_guard lock(mutex);
+    for (auto entry = cache.begin(); entry != cache.end(); ++entry)
+      if (entry->same(site, first_day)) {
+        std::rotate(cache.begin(), entry, entry + 1);
+        return cache.front().table;
+      }
+  }
+  // Built outside the lock: two threads that miss at once both build, and the second insert
+  // finds the first's entry.
+  std::shared_ptr<const SunTable> table = build_table(site, first_day);
+  const std::lock_guard lock(mutex);
+  for (const Entry& entry : cache)
+    if (entry.same(site, first_day)) return entry.table;
+  cache.insert(cache.begin(), Entry{site.latitude_deg, site.longitude_deg, site.origin_utc_min,
+                                    site.utc_offset_min, first_day, table});
+  if (cache.size() > kCached) cache.pop_back();
+  return table;
 }
 
 double SolarPositionCharging::shape(Minutes t) const {
-  const double x = (t - begin_) / kNodeMin;
-  if (!(x > 0) || x >= static_cast<double>(shape_.size() - 1)) return 0.0;
+  const double x = (t - table_->begin) / kNodeMin;
+  if (!(x > 0) || x >= static_cast<double>(table_->shape.size() - 1)) return 0.0;
   const auto i = static_cast<std::size_t>(x);
-  const double s0 = shape_[i], s1 = shape_[i + 1];
+  const double s0 = table_->shape[i], s1 = table_->shape[i + 1];
   if (!(s0 > 0 && s1 > 0)) return 0.0;
   return s0 * std::exp((x - static_cast<double>(i)) * std::log(s1 / s0));
 }
 
-// The integral of piece i from its start over u minutes (0 <= u <= kNodeMin): s0 h (r^(u/h) - 1)
-// / ln r for r = s1 / s0, the limit s0 u when r is 1. Monotone in u in floating point: expm1 is,
-// and the factors are of one sign.
-Minutes SolarPositionCharging::piece_integral(std::size_t i, Minutes u) const {
-  const double s0 = shape_[i], s1 = shape_[i + 1];
-  if (!(s0 > 0 && s1 > 0) || !(u > 0)) return 0.0;
-  const double log_ratio = std::log(s1 / s0);
-  if (std::abs(log_ratio) < 1e-9) return s0 * u * (1 + 0.5 * log_ratio * u / kNodeMin);
-  return s0 * kNodeMin * std::expm1(log_ratio * u / kNodeMin) / log_ratio;
-}
-
 Minutes SolarPositionCharging::sun_from_begin(Minutes t) const {
-  const double x = (t - begin_) / kNodeMin;
+  const double x = (t - table_->begin) / kNodeMin;
   if (!(x > 0)) return 0.0;
-  if (x >= static_cast<double>(shape_.size() - 1)) return sun_.back();
+  if (x >= static_cast<double>(table_->shape.size() - 1)) return table_->cumulative.back();
   const auto i = static_cast<std::size_t>(x);
-  const Minutes u = t - (begin_ + static_cast<double>(i) * kNodeMin);
+  const Minutes u = t - (table_->begin + static_cast<double>(i) * kNodeMin);
   // Monotone in u (piece_integral), and the clamp keeps it within the node values, so it never
   // decreases as t grows, across nodes too.
-  return std::clamp(sun_[i] + piece_integral(i, u), sun_[i], sun_[i + 1]);
+  return std::clamp(table_->cumulative[i] + piece_integral(table_->shape, i, u),
+                    table_->cumulative[i], table_->cumulative[i + 1]);
 }
 
 Minutes SolarPositionCharging::sun(Minutes t) const {
@@ -337,19 +386,22 @@ Minutes SolarPositionCharging::sun(Minutes t) const {
 
 Minutes SolarPositionCharging::sun_inverse(Minutes value) const {
   const Minutes target = value + sun_at_zero_;  // from node 0
-  if (!(target > 0)) return begin_;             // reached before the sun ever shines
-  if (target > sun_.back()) return kInf;
+  if (!(target > 0)) return table_->begin;      // reached before the sun ever shines
+  if (target > table_->cumulative.back()) return kInf;
   // The first node at or past the target; the target is reached in the interval before it.
-  const std::size_t j = first_at_least(sun_, 1, target);
+  const std::size_t j = first_at_least(table_->cumulative, 1, target);
   const std::size_t i = j - 1;
-  const double s0 = shape_[i], s1 = shape_[i + 1];
-  const double need = target - sun_[i];  // in (0, sun_[j] - sun_[i]]: the piece is positive
-  // piece_integral(i, u) = need: u = h ln(1 + need ln r / (s0 h)) / ln r, or need / s0 at r = 1.
+  const double s0 = table_->shape[i], s1 = table_->shape[i + 1];
+  const double need =
+      target - table_->cumulative[i];  // in (0, table_->cumulative[j] - table_->cumulative[i]]: the
+                                       // piece is positive
+  // piece_integral(table_->shape, i, u) = need: u = h ln(1 + need ln r / (s0 h)) / ln r, or need /
+  // s0 at r = 1.
   const double log_ratio = std::log(s1 / s0);
   const Minutes u = std::abs(log_ratio) < 1e-9
                         ? need / s0
                         : kNodeMin * std::log1p(need * log_ratio / (s0 * kNodeMin)) / log_ratio;
-  return begin_ + static_cast<double>(i) * kNodeMin + std::clamp(u, 0.0, kNodeMin);
+  return table_->begin + static_cast<double>(i) * kNodeMin + std::clamp(u, 0.0, kNodeMin);
 }
 
 Energy SolarPositionCharging::energy_gained(PlaceIndex place, Minutes t0, Minutes t1) const {
@@ -373,27 +425,28 @@ Minutes SolarPositionCharging::daylight_minutes(Minutes t0, Minutes t1) const {
   // Daylight minutes from the horizon's start to t.
   auto elapsed = [&](Minutes t) {
     const auto after =
-        std::upper_bound(daylight_.begin(), daylight_.end(), t,
+        std::upper_bound(table_->daylight.begin(), table_->daylight.end(), t,
                          [](Minutes x, const Daylight& run) { return x < run.rise; });
-    if (after == daylight_.begin()) return 0.0;
-    const auto k = static_cast<std::size_t>(after - daylight_.begin()) - 1;
-    return daylight_before_[k] + std::min(t, daylight_[k].set) - daylight_[k].rise;
+    if (after == table_->daylight.begin()) return 0.0;
+    const auto k = static_cast<std::size_t>(after - table_->daylight.begin()) - 1;
+    return table_->daylight_before[k] + std::min(t, table_->daylight[k].set) -
+           table_->daylight[k].rise;
   };
   return t1 > t0 ? elapsed(t1) - elapsed(t0) : 0.0;
 }
 
 Daylight SolarPositionCharging::daylight_run(Minutes t) const {
-  const auto run = std::upper_bound(daylight_.begin(), daylight_.end(), t,
+  const auto run = std::upper_bound(table_->daylight.begin(), table_->daylight.end(), t,
                                     [](Minutes x, const Daylight& day) { return x < day.set; });
-  return run != daylight_.end() ? *run : Daylight{kInf, kInf};
+  return run != table_->daylight.end() ? *run : Daylight{kInf, kInf};
 }
 
 Minutes SolarPositionCharging::next_daylight_flight(Minutes t, Minutes flight) const {
-  if (flight > longest_daylight_ + kEpsilon) return kInf;
+  if (flight > table_->longest_daylight + kEpsilon) return kInf;
   // The first run that has not ended by t, then on until one holds the whole flight.
-  auto run = std::lower_bound(daylight_.begin(), daylight_.end(), t,
+  auto run = std::lower_bound(table_->daylight.begin(), table_->daylight.end(), t,
                               [](const Daylight& day, Minutes x) { return day.set < x; });
-  for (; run != daylight_.end(); ++run) {
+  for (; run != table_->daylight.end(); ++run) {
     const Minutes take_off = std::max(t, run->rise);
     if (take_off + flight <= run->set + kEpsilon) return take_off;
   }

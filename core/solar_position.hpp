@@ -10,6 +10,7 @@
 // Times are minutes: instants as minutes since 1970-01-01T00:00Z ("UTC minutes"), or minutes on
 // the instance's clock (0 = 06:00 local time of day 0); angles are degrees.
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -135,31 +136,40 @@ class SolarPositionCharging final : public ChargingModel {
   // kLogConcaveTolerance): true wherever the sun rises and sets every day, since the Haurwitz
   // irradiance of a sun whose cos z is A + B cos(hour angle) with |A| < B is log-concave. The sun
   // ladder relies on it.
-  bool log_concave() const { return log_concave_; }
+  bool log_concave() const { return table_->log_concave; }
   static constexpr double kLogConcaveTolerance = 1e-12;
 
   // The runs of daylight: the interpolant is > 0 on each (rise, set).
-  std::span<const Daylight> daylight() const { return daylight_; }
+  std::span<const Daylight> daylight() const { return table_->daylight; }
   // The precomputed clock span [horizon_begin, horizon_end]: local midnights.
-  Minutes horizon_begin() const { return begin_; }
-  Minutes horizon_end() const { return begin_ + static_cast<double>(shape_.size() - 1) * kNodeMin; }
+  Minutes horizon_begin() const { return table_->begin; }
+  Minutes horizon_end() const {
+    return table_->begin + static_cast<double>(table_->shape.size() - 1) * kNodeMin;
+  }
 
  private:
+  // Everything that depends only on the site, its origin and the first local day, not on the
+  // places: built once and shared by every model of that site and day (a process-wide cache of
+  // the last few, since building one costs 1-3 ms, more than a city route's search).
+  struct SunTable {
+    Minutes begin = 0;                     // clock time of node 0
+    std::vector<double> shape;             // per node
+    std::vector<double> cumulative;        // per node: the integral of the interpolant from node 0
+    std::vector<Daylight> daylight;        // sorted, disjoint
+    std::vector<Minutes> daylight_before;  // per run: daylight minutes of the runs before it
+    Minutes longest_daylight = 0;
+    bool log_concave = true;
+  };
+  static std::shared_ptr<const SunTable> build_table(const SolarSite& site, double first_day);
+  static std::shared_ptr<const SunTable> shared_table(const SolarSite& site, double first_day);
+
   // The integral of the interpolant from horizon_begin to t (clamped to the horizon).
   Minutes sun_from_begin(Minutes t) const;
-  // The integral of node interval i over its first u minutes.
-  Minutes piece_integral(std::size_t i, Minutes u) const;
 
   std::vector<double> peak_rate_;  // rho / full_charge_min
   double best_peak_rate_ = 0;
-  Minutes begin_ = 0;                     // clock time of node 0
-  std::vector<double> shape_;             // per node
-  std::vector<double> sun_;               // per node: the integral of the interpolant from node 0
-  Minutes sun_at_zero_ = 0;               // sun_from_begin(0), so that sun(0) = 0
-  std::vector<Daylight> daylight_;        // sorted, disjoint
-  std::vector<Minutes> daylight_before_;  // per run: daylight minutes of the runs before it
-  Minutes longest_daylight_ = 0;
-  bool log_concave_ = true;
+  std::shared_ptr<const SunTable> table_;  // never null
+  Minutes sun_at_zero_ = 0;                // sun_from_begin(0), so that sun(0) = 0
 };
 
 }  // namespace sunroute

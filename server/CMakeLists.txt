@@ -87,6 +87,7 @@ add_library(sunroute_cli STATIC
   cli/serve_command.cpp
   cli/fleet_settings.cpp
   cli/fleet_commands.cpp
+  cli/load_command.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(sunroute_cli PUBLIC sunroute_io sunroute_api Boost::program_options

@@ -53,6 +53,10 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out, st
 // `sunroute serve [--db FILE] [--host H] [--port P] [--threads N]`: the HTTP API until a signal.
 int serve_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+// `sunroute load URL [--method M] [--body FILE] [-c N] [-d S] [--timeout S]`: closed-loop HTTP
+// load, one JSON line of accepted, refused (503) and timed-out requests (scripts/load.sh).
+int load_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 // `sunroute COMMAND ...`: dispatches to the commands above.
 int main_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
                  std::ostream& err);

@@ -18,7 +18,8 @@ constexpr const char* kUsage =
     "  export  export a map's layers, with service regions (sunroute export --help)\n"
     "  missions  generate a day of deliveries for a map (sunroute missions --help)\n"
     "  simulate  simulate a day of fleet dispatch (sunroute simulate --help)\n"
-    "  serve   the HTTP API and map page (sunroute serve --help)\n";
+    "  serve   the HTTP API and map page (sunroute serve --help)\n"
+    "  load    closed-loop HTTP load against a server (sunroute load --help)\n";
 
 }  // namespace
 
@@ -39,6 +40,7 @@ int main_command(const std::vector<std::string>& args, std::istream& in, std::os
   if (command == "missions") return missions_command(rest, out, err);
   if (command == "simulate") return simulate_command(rest, out, err);
   if (command == "serve") return serve_command(rest, out, err);
+  if (command == "load") return load_command(rest, out, err);
   if (command == "--help" || command == "-h" || command == "help") {
     out << kUsage;
     return 0;

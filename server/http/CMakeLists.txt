@@ -9,6 +9,7 @@ add_library(sunroute_http STATIC
   work_queue.cpp
   framing.cpp
   metrics.cpp
+  load_client.cpp
 )
 target_include_directories(sunroute_http PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sunroute_http PUBLIC Boost::headers Threads::Threads

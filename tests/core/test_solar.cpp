@@ -348,6 +348,46 @@ TEST_CASE("solar-position: beyond the horizon the sun does not shine", "[solar][
   CHECK(std::isfinite(later.time_to_gain(0, 50000, 5.0)));
 }
 
+TEST_CASE("solar-position: models of one site and day share a sun table, and no other's",
+          "[solar][model]") {
+  // The tables are cached process-wide by site, origin and first day (eight of them). Models
+  // built in any order, with more keys than the cache holds, must each see their own sun: the
+  // shape at every 7th minute of the first two days, and the first daylight run.
+  struct Key {
+    Scene scene;
+    Minutes start_min;
+  };
+  std::vector<Key> keys;
+  for (const Scene& scene : kScenes)
+    keys.push_back({scene, 0});
+  for (int day = 1; day <= 8; ++day)
+    keys.push_back({kPhoenixJune, day * 1440.0 + 90});
+  auto signature = [](const Key& key) {
+    Instance instance = solar_instance(key.scene, {1.0, 0.5});
+    instance.start_min = key.start_min;
+    const SolarPositionCharging model(instance);
+    std::vector<double> values;
+    for (Minutes t = key.start_min - 360; t < key.start_min + 2 * 1440; t += 7)
+      values.push_back(model.shape(t));
+    values.push_back(model.daylight_run(key.start_min).rise);
+    return values;
+  };
+  std::vector<std::vector<double>> first;
+  for (const Key& key : keys)
+    first.push_back(signature(key));
+  // Another site, date or start day is another sun.
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      CHECK(first[i] != first[j]);
+  // Again in reverse order (the first ones were evicted), then alternating ends.
+  for (std::size_t k = keys.size(); k-- > 0;)
+    CHECK(signature(keys[k]) == first[k]);
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const std::size_t i = k % 2 ? keys.size() - 1 - k / 2 : k / 2;
+    CHECK(signature(keys[i]) == first[i]);
+  }
+}
+
 TEST_CASE("solar-position: the model needs a valid site", "[solar][model]") {
   const auto& names = charging_model_names();
   CHECK(std::find(names.begin(), names.end(), "solar-position") != names.end());

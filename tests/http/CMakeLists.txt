@@ -7,6 +7,7 @@ add_executable(http_tests
   test_shutdown.cpp
   test_lanes.cpp
   test_metrics.cpp
+  test_load_client.cpp
 )
 target_link_libraries(http_tests PRIVATE sunroute_http sunroute_test_main sunroute_warnings)
 # A broken server fails a test instead of hanging the run: every wait in the tests is bounded,
