@@ -1,6 +1,7 @@
 # The routing core: pure C++20, standard library only (no Boost, GDAL, PROJ, SQLite, JSON).
 add_library(sunroute_core STATIC
   plan.cpp
+  uav_profile.cpp
   graph.cpp
   charging.cpp
   solar_position.cpp

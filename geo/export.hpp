@@ -2,9 +2,11 @@
 // Writing features through GDAL: GeoJSON (RFC 7946), GeoPackage, KML, GPX and zipped Shapefile.
 // A FeatureLayer is a plain table of WGS84 geometries and typed values, so that routes and map
 // layers are described once and every format is written by the same code.
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -60,11 +62,31 @@ std::string_view file_extension(ExportFormat format);  // ".geojson", ".gpkg", "
 // Throws GeoError(io_error) with GDAL's message if GDAL cannot write it.
 std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat format);
 
+// Where write_geojson wrote each feature: its text is [begin, end) of the output, and its
+// coordinates, as written (7 decimals), span `box` (west, south, east, north; none without any).
+struct WrittenFeature {
+  std::size_t begin = 0, end = 0;
+  std::optional<std::array<double, 4>> box;
+};
+
 // One layer as an RFC 7946 FeatureCollection (longitude, latitude in WGS84, at most 7
 // decimals, no crs member, exterior rings counterclockwise; date-times as ISO 8601 UTC).
 // `members` is extra JSON members for the collection, e.g. R"("totals":{...})", or "".
-// write_layers(..., ExportFormat::geojson) is this.
-std::string write_geojson(const FeatureLayer& layer, std::string_view members = "");
+// write_layers(..., ExportFormat::geojson) is this. With `written`, one entry per feature.
+std::string write_geojson(const FeatureLayer& layer, std::string_view members = "",
+                          std::vector<WrittenFeature>* written = nullptr);
+
+// A route's feature as the store indexes it for the OGC API's route layers (route_features):
+// the feature's own text, its kind ("leg", "stop") and seq, its box as written and its time
+// span as written (whole UTC seconds; none unless both start_time and end_time are set).
+struct IndexedFeature {
+  std::size_t position = 0;  // in the route's FeatureCollection
+  std::string kind;
+  long long seq = 0;
+  std::optional<std::array<double, 4>> box;
+  std::optional<std::pair<UtcSeconds, UtcSeconds>> span;
+  std::string json;
+};
 
 // The features of a GeoJSON FeatureCollection read back through GDAL, with GDAL's field types
 // (ISO 8601 strings become date_time). Throws GeoError(invalid_data) if GDAL cannot read it.

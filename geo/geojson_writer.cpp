@@ -2,6 +2,7 @@
 // every request, and GDAL's driver (a file in /vsimem/, json-c, then our own parse to add the
 // collection's members) took two thirds of a static route's time. Everything else goes
 // through GDAL (export.cpp); GDAL reads these files back in the tests.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -80,6 +81,46 @@ void append_coordinate(std::string& out, double value) {
   }
   if (trimmed == "-0") trimmed = "0";
   out.append(trimmed);
+}
+
+// A coordinate's value as append_coordinate writes it (rounded to 7 decimals), read back.
+double written_value(double value) {
+  char text[400];
+  const auto end = std::to_chars(text, text + sizeof text, value, std::chars_format::fixed, 7).ptr;
+  double back = 0;
+  std::from_chars(text, end, back);
+  return back == 0 ? 0.0 : back;  // "-0" is written "0"
+}
+
+// The box of a feature's coordinates as written.
+std::optional<std::array<double, 4>> written_box(const Feature& feature) {
+  std::optional<std::array<double, 4>> box;
+  auto add = [&box](LonLat p) {
+    if (!std::isfinite(p.lon) || !std::isfinite(p.lat)) return;  // written null
+    const double x = written_value(p.lon), y = written_value(p.lat);
+    if (!box) {
+      box = std::array<double, 4>{x, y, x, y};
+      return;
+    }
+    auto& b = *box;
+    b = {std::min(b[0], x), std::min(b[1], y), std::max(b[2], x), std::max(b[3], y)};
+  };
+  const Geometry& g = feature.geometry;
+  switch (feature.kind) {
+    case GeometryKind::point:
+      add(g.point);
+      break;
+    case GeometryKind::line:
+      for (const LonLat p : g.line)
+        add(p);
+      break;
+    default:
+      for (const Polygon& polygon : g.polygons)
+        for (const Ring& ring : polygon.rings)
+          for (const LonLat p : ring)
+            add(p);
+  }
+  return box;
 }
 
 void append_position(std::string& out, LonLat p) {
@@ -165,7 +206,8 @@ void append_value(std::string& out, const FieldValue& value) {
 
 }  // namespace
 
-std::string write_geojson(const FeatureLayer& layer, std::string_view members) {
+std::string write_geojson(const FeatureLayer& layer, std::string_view members,
+                          std::vector<WrittenFeature>* written) {
   std::string out = R"({"type":"FeatureCollection","name":)";
   append_string(out, layer.name);
   if (!members.empty()) {
@@ -176,6 +218,7 @@ std::string write_geojson(const FeatureLayer& layer, std::string_view members) {
   for (std::size_t f = 0; f < layer.features.size(); ++f) {
     const Feature& feature = layer.features[f];
     out += f ? ",\n" : "\n";
+    const std::size_t begin = out.size();
     out += R"({"type":"Feature","properties":{)";
     for (std::size_t i = 0; i < layer.fields.size(); ++i) {
       if (i) out += ',';
@@ -186,6 +229,7 @@ std::string write_geojson(const FeatureLayer& layer, std::string_view members) {
     out += R"(},"geometry":)";
     append_geometry(out, feature);
     out += '}';
+    if (written) written->push_back({begin, out.size(), written_box(feature)});
   }
   out += "\n]}\n";
   return out;

@@ -10,14 +10,25 @@ seconds=${2:-10}
 work=$(mktemp -d)
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 
-"$binary" serve --db "$work/load.db" --port 0 --max-connections 256 >/dev/null 2>"$work/serve.err" &
-server=$!
-for _ in $(seq 100); do
-  port=$(sed -n 's|.*serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.err")
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { cat "$work/serve.err" >&2; exit 1; }
+# start_server [SERVE OPTIONS]: a fresh `sunroute serve` on its own database; sets server, port.
+start_server() {
+  rm -f "$work"/load.db* "$work/serve.err"
+  "$binary" serve --db "$work/load.db" --port 0 --max-connections 1024 "$@" >/dev/null \
+    2>"$work/serve.err" &
+  server=$!
+  port=
+  for _ in $(seq 100); do
+    port=$(sed -n 's|.*serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.err")
+    [ -n "$port" ] && break
+    sleep 0.1
+  done
+  [ -n "$port" ] || { cat "$work/serve.err" >&2; exit 1; }
+}
+stop_server() {
+  kill -TERM "$server"
+  wait "$server"
+}
+start_server
 
 printf '%s' '{"from":"S01","to":"P0250","depart":"2026-06-21T08:00:00","charging":"static"}' > "$work/route.json"
 printf '%s' '{"from":"S01","to":"P0250","depart":"2026-06-21T08:00:00","charging":"dynamic"}' > "$work/dynamic.json"
@@ -38,5 +49,10 @@ run() {
 for connections in 1 16 64; do run "POST /api/v1/solve (sample instance)" /api/v1/solve data/sample-instance.json "$connections"; done
 for connections in 1 16 64; do run "POST routes, static" /api/v1/maps/1/routes "$work/route.json" "$connections"; done
 for connections in 1 16 64; do run "POST routes, dynamic (kaplanis)" /api/v1/maps/1/routes "$work/dynamic.json" "$connections"; done
-kill -TERM "$server"
-wait "$server"
+stop_server
+# Overload: more clients than the server answers within its queue time-out (here 0.25 s): the
+# ones it cannot start in time are refused at once with 503 Busy instead of waiting until their
+# client gives up.
+start_server --queue-timeout 0.25
+run "POST routes, dynamic, --queue-timeout 0.25" /api/v1/maps/1/routes "$work/dynamic.json" 512
+stop_server

@@ -19,6 +19,7 @@ add_library(sunroute_io STATIC
   io/fleet_results.cpp
   io/fleet_snapshot.cpp
   io/fleet_checkpoint.cpp
+  io/uav_profile_json.cpp
 )
 target_link_libraries(sunroute_io PUBLIC sunroute_core sunroute_geo nlohmann_json::nlohmann_json
                       PRIVATE sunroute_warnings)

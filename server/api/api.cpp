@@ -480,8 +480,8 @@ Response Api::plan_route(const Call& call) const {
   if (route.plan.status == Status::no_route)
     fail(ErrorCode::no_route, "no route: " + route.plan.reason);
   const io::RouteDocument document = io::route_document(route, route_body.request, routed.map);
-  const std::int64_t id =
-      database_.insert_route(map_id, body.dump(), document.geojson, document.totals.dump());
+  const std::int64_t id = database_.insert_route(map_id, body.dump(), document.geojson,
+                                                 document.totals.dump(), document.features);
   Response response =
       json_response(call.request, document.geojson, http::status::created, kGeoJson);
   response.set(http::field::location, "/api/v1/routes/" + std::to_string(id));

@@ -129,9 +129,9 @@ std::string Router::route_of(std::string_view target) const {
 
 Response Router::operator()(const Request& request) const {
   // Whatever the handler freed (a search's labels, an import's features), given back to the
-  // system once the answer is made, above a threshold (server/api/memory.hpp).
+  // system once the answer is made, above a threshold and now and then (server/api/memory.hpp).
   struct GiveBack {
-    ~GiveBack() { give_back_memory(); }
+    ~GiveBack() { give_back_memory_now_and_then(); }
   } give_back;
   const unsigned version = request.version();
   const bool keep_alive = request.keep_alive();

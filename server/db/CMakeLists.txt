@@ -8,6 +8,7 @@ add_library(sunroute_db STATIC
   schema.cpp
   database.cpp
   fleet_tables.cpp
+  uav_profiles.cpp
 )
 # The store uses geo/geo_map.hpp only, a header without GDAL: the include path is enough, and
 # the store does not pull GDAL into what links it.

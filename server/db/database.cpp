@@ -1,6 +1,7 @@
 #include "server/db/database.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -255,8 +256,19 @@ bool Database::update_place(std::int64_t map_id, const std::string& place_id,
   });
 }
 
+namespace {
+
+// A stored feature as the OGC API serves it: its id "route-seq", and the route's id. Rows
+// written by insert_route hold the feature as the GeoJSON writer wrote it; rows of migration 4's
+// backfill have them already (json_set replaces what is there).
+constexpr const char* kServedFeature =
+    "json_set(feature_json, '$.id', route_id || '-' || seq, '$.properties.route_id', route_id)";
+
+}  // namespace
+
 std::int64_t Database::insert_route(std::int64_t map_id, const std::string& request_json,
-                                    const std::string& geojson, const std::string& totals_json) {
+                                    const std::string& geojson, const std::string& totals_json,
+                                    const std::vector<geo::IndexedFeature>& features) {
   return impl_->write([&](Connection& c) {
     std::int64_t version = 0;
     {
@@ -271,9 +283,29 @@ std::int64_t Database::insert_route(std::int64_t map_id, const std::string& requ
         .bind_all(map_id, version, now_utc_s(), request_json, geojson, totals_json)
         .run();
     const std::int64_t id = c.last_insert_rowid();
-    c.prepare("INSERT INTO route_features SELECT * FROM route_feature_rows WHERE route_id = ?1")
-        .bind(1, id)
-        .run();
+    // The index the caller made while writing the GeoJSON (io::index_features): deriving it
+    // here in SQL (json_each, four json_trees a feature, migration 4's view) held the writer's
+    // serial section and halved the static routes' throughput.
+    Statement insert = c.prepare(
+        "INSERT INTO route_features (route_id, position, map_id, kind, seq, west, south, east,"
+        " north, start_utc_s, end_utc_s, feature_json)"
+        " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+    for (const geo::IndexedFeature& feature : features) {
+      insert.bind_all(id, static_cast<std::int64_t>(feature.position), map_id, feature.kind,
+                      static_cast<std::int64_t>(feature.seq));
+      for (int i = 0; i < 4; ++i)
+        if (feature.box)
+          insert.bind(6 + i, (*feature.box)[static_cast<std::size_t>(i)]);
+        else
+          insert.bind(6 + i, std::nullopt);
+      if (feature.span)
+        insert.bind(10, feature.span->first).bind(11, feature.span->second);
+      else
+        insert.bind(10, std::nullopt).bind(11, std::nullopt);
+      insert.bind(12, feature.json);
+      insert.run();
+      insert.reset();
+    }
     return id;
   });
 }
@@ -344,7 +376,7 @@ FeaturePage Database::route_features(const RouteFeatureFilter& filter, std::size
       count.step();
       page.matched = count.int64(0);
     }
-    Statement rows = c.prepare(std::string("SELECT feature_json") + kRouteLayerWhere +
+    Statement rows = c.prepare(std::string("SELECT ") + kServedFeature + kRouteLayerWhere +
                                " ORDER BY route_id, position LIMIT ?9 OFFSET ?10");
     bind_filter(rows, filter);
     // SQLite's integers are signed: an offset past every row is as good as the largest one.
@@ -360,9 +392,9 @@ FeaturePage Database::route_features(const RouteFeatureFilter& filter, std::size
 std::optional<std::string> Database::route_feature(std::int64_t map_id, const std::string& kind,
                                                    std::int64_t route_id, std::int64_t seq) const {
   return impl_->read([&](Connection& c) -> std::optional<std::string> {
-    Statement row = c.prepare(
-        "SELECT feature_json FROM route_features WHERE route_id = ?1 AND map_id = ?2"
-        " AND kind = ?3 AND seq = ?4 ORDER BY position LIMIT 1");
+    Statement row = c.prepare(std::string("SELECT ") + kServedFeature +
+                              " FROM route_features WHERE route_id = ?1 AND map_id = ?2"
+                              " AND kind = ?3 AND seq = ?4 ORDER BY position LIMIT 1");
     if (!row.bind_all(route_id, map_id, kind, seq).step()) return std::nullopt;
     return row.text(0);
   });

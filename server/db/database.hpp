@@ -16,17 +16,22 @@
 #include <utility>
 #include <vector>
 
+#include "geo/export.hpp"
 #include "geo/geo_map.hpp"
 #include "server/db/db_error.hpp"
 
 namespace sunroute::db {
 
 struct DatabaseOptions {
-  int busy_timeout_ms = 5000;        // how long a write waits for another process's lock before
-                                     // failing with DbError(unavailable)
-  std::size_t max_idle_readers = 4;  // reader connections kept open between reads
-  std::int64_t max_size_bytes = 0;   // 0: no limit; else a write that would grow the file past
-                                     // it fails as on a full disk (SQLITE_FULL, unavailable)
+  int busy_timeout_ms = 5000;  // how long a write waits for another process's lock before
+                               // failing with DbError(unavailable)
+  // Reader connections kept open between reads. Enough for every thread that reads at once (the
+  // server's work and quick lanes: six per core), since a read beyond it opens a connection and
+  // closes it after (a file open, the schema read, the WAL index mapped): with 4, that churn
+  // cost a third of the static routes' throughput at 64 connections.
+  std::size_t max_idle_readers = 64;
+  std::int64_t max_size_bytes = 0;  // 0: no limit; else a write that would grow the file past
+                                    // it fails as on a full disk (SQLITE_FULL, unavailable)
 };
 
 struct MapInfo {
@@ -196,6 +201,12 @@ struct SimulationRecord {
   std::optional<std::int64_t> started_utc_s, finished_utc_s;
 };
 
+struct StoredUavProfile {
+  std::string id;
+  std::string profile_json;  // as written by io::write_uav_profile
+  std::int64_t created_utc_s = 0, updated_utc_s = 0;
+};
+
 // One connection's settings as SQLite reports them (for /health details and tests).
 struct ConnectionSettings {
   std::string journal_mode;  // "wal"
@@ -244,9 +255,12 @@ class Database {
   // changed) when the map or the place does not exist.
   bool update_place(std::int64_t map_id, const std::string& place_id, const PlacePatch& patch);
 
-  // Routes. insert_route throws DbError(not_found) for an unknown map.
+  // Routes. insert_route throws DbError(not_found) for an unknown map. `features` is the
+  // GeoJSON's index for the OGC API's route layers (io::index_features): the store does not
+  // parse the GeoJSON.
   std::int64_t insert_route(std::int64_t map_id, const std::string& request_json,
-                            const std::string& geojson, const std::string& totals_json);
+                            const std::string& geojson, const std::string& totals_json,
+                            const std::vector<geo::IndexedFeature>& features = {});
   std::optional<StoredRoute> load_route(std::int64_t id) const;
   // By id, `limit` of them (-1: all) from `offset`; empty if no map.
   std::vector<RouteInfo> list_routes(std::int64_t map_id, std::int64_t limit = -1,
@@ -288,6 +302,14 @@ class Database {
   std::optional<SimulationRecord> load_simulation(std::int64_t id, bool with_result = true) const;
   // Queued and running ones, oldest first (to run again after a restart).
   std::vector<SimulationRecord> unfinished_simulations() const;
+
+  // Drone profiles (uav_profiles.cpp). insert_uav_profile throws DbError(conflict) when the id
+  // is taken; put_uav_profile creates or replaces and says whether it created.
+  std::vector<StoredUavProfile> list_uav_profiles() const;  // by id
+  std::optional<StoredUavProfile> load_uav_profile(const std::string& id) const;
+  void insert_uav_profile(const std::string& id, const std::string& profile_json);
+  bool put_uav_profile(const std::string& id, const std::string& profile_json);
+  bool delete_uav_profile(const std::string& id);  // false when there is none
 
   // A trivial query on a reader connection: false (never a throw) if it fails.
   bool healthy() const;

@@ -390,6 +390,17 @@ CREATE TABLE fleet_checkpoints (
 ) STRICT;
 )sql";
 
+// Drone profiles (issue 16): the operators' own UAV models, as the API's JSON (the io layer
+// reads and checks it; the store keeps it). The built-in paper-2022 is not stored.
+constexpr const char* kUavProfiles = R"sql(
+CREATE TABLE uav_profiles (
+  id            TEXT    PRIMARY KEY,
+  profile_json  TEXT    NOT NULL CHECK (json_valid(profile_json)),
+  created_utc_s INTEGER NOT NULL,
+  updated_utc_s INTEGER NOT NULL
+) STRICT;
+)sql";
+
 constexpr std::array kMigrations{
     Migration{1, "maps, places, closures, stores, regions, routes", kMapsAndRoutes},
     Migration{2, "fleet: UAVs, missions, reservations, weather reports", kFleet},
@@ -398,6 +409,7 @@ constexpr std::array kMigrations{
     Migration{4, "route features: the OGC API's route layers paged in SQL", kRouteFeatures},
     Migration{5, "fleet checkpoints: a restart replays only the log after the latest",
               kFleetCheckpoints},
+    Migration{6, "drone profiles", kUavProfiles},
 };
 
 // The version of `db`, after checking that it is a sunroute database this build can use.

@@ -1,5 +1,7 @@
 #include "server/db/sqlite.hpp"
 
+#include <mutex>
+
 namespace sunroute::db {
 
 ErrorCode kind_of(int sqlite_code) {
@@ -133,6 +135,12 @@ std::vector<unsigned char> Statement::blob(int column) const {
 // --- Connection
 
 Connection::Connection(const std::string& path, Role role, int busy_timeout_ms) {
+  // SQLite counts every allocation under one process-wide mutex for sqlite3_memory_used, which
+  // nothing here reads; with a dozen threads reading and writing that mutex was contended. Off
+  // before the library initialises (the first open); a later call is refused and changes
+  // nothing, so whoever opened SQLite first in the process decides.
+  static std::once_flag configured;
+  std::call_once(configured, [] { sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0); });
   // NOMUTEX (multi-thread mode): a connection is used by one thread at a time, which the
   // Database guarantees, so SQLite's per-connection mutex would only cost time.
   const int flags =

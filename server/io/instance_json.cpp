@@ -13,6 +13,7 @@
 #include "core/charging.hpp"
 #include "core/constraints.hpp"
 #include "core/solar_position.hpp"
+#include "server/io/object_reader.hpp"
 
 namespace sunroute::io {
 namespace {
@@ -25,82 +26,6 @@ std::string number_text(double value) {
 }
 
 using nlohmann::json;
-
-std::string type_name(const json& value) {
-  if (value.is_number()) return "a number";
-  if (value.is_string()) return "a string";
-  if (value.is_boolean()) return "a boolean";
-  if (value.is_array()) return "an array";
-  if (value.is_object()) return "an object";
-  return "null";
-}
-
-// Step 1: the syntax of one JSON object. Knows the pointer of every value it hands out and
-// rejects fields nobody asked for.
-class ObjectReader {
- public:
-  ObjectReader(const json& value, std::string pointer, std::string_view what)
-      : value_(value), pointer_(std::move(pointer)) {
-    if (!value.is_object())
-      fail(ErrorCode::wrong_type, std::string(what) + " must be an object, not " + type_name(value),
-           pointer_);
-  }
-
-  std::string pointer(std::string_view key) const { return pointer_ + "/" + std::string(key); }
-  bool has(std::string_view key) {
-    known_.insert(std::string(key));
-    return value_.contains(key);
-  }
-  const json& get(std::string_view key) {
-    if (!has(key))
-      fail(ErrorCode::missing_field, "missing required field \"" + std::string(key) + "\"",
-           pointer(key));
-    return value_.at(std::string(key));
-  }
-
-  double number(std::string_view key) { return as_number(get(key), pointer(key)); }
-  double number(std::string_view key, double fallback) { return has(key) ? number(key) : fallback; }
-  std::string string(std::string_view key) { return as_string(get(key), pointer(key)); }
-  std::string string(std::string_view key, std::string fallback) {
-    return has(key) ? string(key) : fallback;
-  }
-  bool boolean(std::string_view key, bool fallback) {
-    if (!has(key)) return fallback;
-    const json& value = get(key);
-    if (!value.is_boolean())
-      fail(ErrorCode::wrong_type,
-           "\"" + std::string(key) + "\" must be true or false, not " + type_name(value),
-           pointer(key));
-    return value.get<bool>();
-  }
-
-  // Call after reading every field: anything left is unknown.
-  void finish() const {
-    for (const auto& [key, value] : value_.items())
-      if (!known_.contains(key))
-        fail(ErrorCode::unknown_field,
-             "unknown field \"" + key + "\" (see docs/CLI.md for the instance format)",
-             pointer(key));
-  }
-
-  static double as_number(const json& value, const std::string& pointer) {
-    if (!value.is_number())
-      fail(ErrorCode::wrong_type, "must be a number, not " + type_name(value), pointer);
-    const double number = value.get<double>();
-    if (!std::isfinite(number)) fail(ErrorCode::invalid_value, "must be a finite number", pointer);
-    return number;
-  }
-  static std::string as_string(const json& value, const std::string& pointer) {
-    if (!value.is_string())
-      fail(ErrorCode::wrong_type, "must be a string, not " + type_name(value), pointer);
-    return value.get<std::string>();
-  }
-
- private:
-  const json& value_;
-  std::string pointer_;
-  std::set<std::string> known_;
-};
 
 const json& array_at(ObjectReader& reader, std::string_view key) {
   const json& value = reader.get(key);

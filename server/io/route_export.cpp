@@ -68,9 +68,50 @@ RouteDocument route_document(const geo::PlannedRoute& route, const geo::RouteReq
   document.totals = route_totals_json(route, request);
   const std::string members = "\"request\":" + json_text(route_request_json(request, map)) +
                               ",\"totals\":" + json_text(document.totals);
-  document.geojson =
-      geo::write_geojson(geo::merge_layers(geo::route_layers(route), "route"), members);
+  const geo::FeatureLayer layer = geo::merge_layers(geo::route_layers(route), "route");
+  std::vector<geo::WrittenFeature> written;
+  document.geojson = geo::write_geojson(layer, members, &written);
+  document.features = index_features(layer, document.geojson, written);
   return document;
+}
+
+std::vector<geo::IndexedFeature> index_features(const geo::FeatureLayer& layer,
+                                                std::string_view geojson,
+                                                const std::vector<geo::WrittenFeature>& written) {
+  auto field = [&layer](std::string_view name) {
+    for (std::size_t i = 0; i < layer.fields.size(); ++i)
+      if (layer.fields[i].name == name) return i;
+    return layer.fields.size();
+  };
+  const std::size_t kind = field("kind"), seq = field("seq"), start = field("start_time"),
+                    end = field("end_time");
+  auto value = [](const geo::Feature& feature, std::size_t i) -> const geo::FieldValue* {
+    return i < feature.values.size() ? &feature.values[i] : nullptr;
+  };
+  std::vector<geo::IndexedFeature> features;
+  features.reserve(written.size());
+  for (std::size_t f = 0; f < written.size(); ++f) {
+    const geo::Feature& feature = layer.features[f];
+    geo::IndexedFeature& row = features.emplace_back();
+    row.position = f;
+    if (const auto* text = value(feature, kind)) {
+      if (const auto* name = std::get_if<std::string>(text)) row.kind = *name;
+    }
+    if (const auto* number = value(feature, seq)) {
+      if (const auto* integer = std::get_if<long long>(number)) row.seq = *integer;
+    }
+    const auto* from = value(feature, start);
+    const auto* to = value(feature, end);
+    const auto* from_time = from ? std::get_if<geo::UtcTime>(from) : nullptr;
+    const auto* to_time = to ? std::get_if<geo::UtcTime>(to) : nullptr;
+    // As written: the GeoJSON's times are whole seconds (format_iso8601_utc rounds).
+    if (from_time && to_time)
+      row.span = std::pair{static_cast<geo::UtcSeconds>(std::llround(from_time->seconds)),
+                           static_cast<geo::UtcSeconds>(std::llround(to_time->seconds))};
+    row.box = written[f].box;
+    row.json = std::string(geojson.substr(written[f].begin, written[f].end - written[f].begin));
+  }
+  return features;
 }
 
 namespace {

@@ -35,9 +35,17 @@ nlohmann::ordered_json route_totals_json(const geo::PlannedRoute& route,
 struct RouteDocument {
   nlohmann::ordered_json totals;
   std::string geojson;
+  std::vector<geo::IndexedFeature> features;  // the store's index of geojson's features
 };
 RouteDocument route_document(const geo::PlannedRoute& route, const geo::RouteRequest& request,
                              const geo::GeoMap& map);
+
+// The store's index of a written route layer (what migration 4's SQL view route_feature_rows
+// derives from the stored text, without parsing it again): the fields kind, seq, start_time and
+// end_time, and what write_geojson reported of each feature.
+std::vector<geo::IndexedFeature> index_features(const geo::FeatureLayer& layer,
+                                                std::string_view geojson,
+                                                const std::vector<geo::WrittenFeature>& written);
 
 // A QGroundControl plan file (fileType Plan, mission version 2) for the route in `collection`
 // (a RouteDocument's geojson): a takeoff at the source, and for each charging stop a waypoint above

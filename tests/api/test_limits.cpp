@@ -5,10 +5,13 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <memory>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -185,6 +188,31 @@ TEST_CASE("freed heap above the threshold is given back to the system", "[limits
   CAPTURE(before, after);
   CHECK(after + (100u << 20) < before);
   CHECK(api::give_back_memory(1u << 30) == 0);  // below the threshold: nothing to do
+}
+
+TEST_CASE("the give-back check runs once per period, for one thread of many", "[limits][memory]") {
+  using namespace std::chrono_literals;
+  api::Pacer pacer(250ms);
+  const auto t0 = std::chrono::steady_clock::time_point{} + 1000h;
+  CHECK(pacer.due(t0));  // the first call
+  CHECK_FALSE(pacer.due(t0));
+  CHECK_FALSE(pacer.due(t0 + 249ms));
+  CHECK(pacer.due(t0 + 250ms));
+  CHECK_FALSE(pacer.due(t0 + 300ms));
+  CHECK(pacer.due(t0 + 10s));  // long after: due at once, and the period starts from there
+  CHECK_FALSE(pacer.due(t0 + 10s + 100ms));
+  // Eight threads asking at the same instant: exactly one is told to check.
+  api::Pacer shared(1h);
+  std::atomic<int> told{0};
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 8; ++i)
+    threads.emplace_back([&] {
+      for (int k = 0; k < 1000; ++k)
+        told += shared.due(t0 + std::chrono::milliseconds(k)) ? 1 : 0;
+    });
+  for (auto& thread : threads)
+    thread.join();
+  CHECK(told == 1);
 }
 
 }  // namespace sunroute::test

@@ -178,7 +178,8 @@ TEST_CASE("routes stored before the route_features table are backfilled by the m
     REQUIRE(sqlite3_open(path.c_str(), &raw) == SQLITE_OK);
     REQUIRE(sqlite3_exec(raw,
                          "DROP VIEW route_feature_rows; DROP TABLE route_features;"
-                         " DROP TABLE fleet_checkpoints; PRAGMA user_version = 3;",
+                         " DROP TABLE fleet_checkpoints; DROP TABLE uav_profiles;"
+                         " PRAGMA user_version = 3;",
                          nullptr, nullptr, nullptr) == SQLITE_OK);
     sqlite3_close(raw);
   }
@@ -190,6 +191,47 @@ TEST_CASE("routes stored before the route_features table are backfilled by the m
   CHECK(page["numberMatched"] == original["numberMatched"]);
   CHECK(page["numberMatched"].get<int>() > 4);
   CHECK(page["features"] == original["features"]);
+}
+
+TEST_CASE("a route's index rows are what migration 4's view derives from its stored GeoJSON") {
+  // The server indexes a route's features as it writes them (io::index_features); the view
+  // route_feature_rows derives the same rows from the stored text in SQL. Column by column,
+  // within rounding (the view's times go through julianday, its boxes through SQLite's atof).
+  const ApiFixture f;
+  plan_routes(f);
+  sqlite3* raw = nullptr;
+  REQUIRE(sqlite3_open(f.dir.path("api.db").c_str(), &raw) == SQLITE_OK);
+  auto scalar = [raw](const std::string& sql) {
+    sqlite3_stmt* statement = nullptr;
+    REQUIRE(sqlite3_prepare_v2(raw, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK);
+    REQUIRE(sqlite3_step(statement) == SQLITE_ROW);
+    const auto value = sqlite3_column_int64(statement, 0);
+    sqlite3_finalize(statement);
+    return value;
+  };
+  const auto rows = scalar("SELECT count(*) FROM route_features");
+  CHECK(rows > 20);
+  CHECK(scalar("SELECT count(*) FROM route_feature_rows") == rows);
+  const char* close = "(a.{0} IS b.{0} OR abs(a.{0} - b.{0}) < {1})";
+  auto near = [close](const std::string& column, const std::string& tolerance) {
+    std::string text = close;
+    for (std::size_t at; (at = text.find("{0}")) != std::string::npos;)
+      text.replace(at, 3, column);
+    text.replace(text.find("{1}"), 3, tolerance);
+    return text;
+  };
+  CHECK(scalar("SELECT count(*) FROM route_features AS a JOIN route_feature_rows AS b"
+               " USING (route_id, position)"
+               " WHERE a.map_id = b.map_id AND a.kind = b.kind AND a.seq = b.seq AND " +
+               near("west", "1e-12") + " AND " + near("south", "1e-12") + " AND " +
+               near("east", "1e-12") + " AND " + near("north", "1e-12") + " AND " +
+               near("start_utc_s", "1e-3") + " AND " + near("end_utc_s", "1e-3") +
+               " AND json(json_set(a.feature_json, '$.id', a.route_id || '-' || a.seq,"
+               "  '$.properties.route_id', a.route_id)) = json(b.feature_json)") == rows);
+  // Legs and stops with times, and boxes: not a table of NULLs agreeing with NULLs.
+  CHECK(scalar("SELECT count(*) FROM route_features WHERE west IS NULL OR start_utc_s IS NULL") ==
+        0);
+  sqlite3_close(raw);
 }
 
 }  // namespace sunroute::test

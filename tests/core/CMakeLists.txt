@@ -17,6 +17,7 @@ add_executable(core_tests
   test_constraints_exact.cpp
   test_limits.cpp
   test_sun_ladder.cpp
+  test_uav_profile.cpp
 )
 target_link_libraries(core_tests PRIVATE sunroute_test_core sunroute_warnings)
 catch_discover_tests(core_tests TEST_PREFIX "core: ")

@@ -271,6 +271,59 @@ TEST_CASE("routes round-trip with their map and map version, and list_routes lea
   }
 }
 
+TEST_CASE("a route's index rows are stored as given, and reads add the ids") {
+  test::TempDir dir;
+  const std::string file = dir.path("store.db");
+  Database db(file);
+  const auto map = db.insert_map(test::small_map(), "{}");
+  std::vector<geo::IndexedFeature> features(3);
+  features[0] = {0,
+                 "leg",
+                 1,
+                 std::array<double, 4>{-112.09, 33.44, -112.05, 33.47},
+                 std::pair{1782054000.0, 1782054750.0},
+                 R"({"type":"Feature","properties":{"kind":"leg","seq":1},"geometry":null})"};
+  features[1] = {1,
+                 "stop",
+                 2,
+                 std::array<double, 4>{-112.05, 33.47, -112.05, 33.47},
+                 std::nullopt,
+                 R"({"type":"Feature","properties":{"kind":"stop","seq":2}})"};
+  features[2] = {2,
+                 "stop",
+                 3,
+                 std::nullopt,
+                 std::nullopt,
+                 R"({"type":"Feature","properties":{"kind":"stop","seq":3}})"};
+  const auto id = db.insert_route(map, "{}", "{}", "{}", features);
+
+  test::RawDb raw(file);
+  const std::string where = " FROM route_features WHERE route_id = " + std::to_string(id);
+  CHECK(raw.scalar("SELECT count(*)" + where) == 3);
+  CHECK(raw.scalar("SELECT west = -112.09 AND south = 33.44 AND east = -112.05 AND north = 33.47"
+                   " AND start_utc_s = 1782054000 AND end_utc_s = 1782054750 AND kind = 'leg'"
+                   " AND seq = 1 AND map_id = " +
+                   std::to_string(map) + where + " AND position = 0") == 1);
+  CHECK(raw.scalar("SELECT start_utc_s IS NULL AND west = -112.05" + where + " AND position = 1") ==
+        1);
+  CHECK(raw.scalar("SELECT west IS NULL AND north IS NULL" + where + " AND position = 2") == 1);
+
+  db::RouteFeatureFilter filter;
+  filter.map_id = map;
+  filter.kind = "stop";
+  const auto page = db.route_features(filter, 10, 0);
+  CHECK(page.matched == 2);
+  REQUIRE(page.features.size() == 2);
+  CHECK(page.features[0] == R"({"type":"Feature","properties":{"kind":"stop","seq":2,"route_id":)" +
+                                std::to_string(id) + R"(},"id":")" + std::to_string(id) + "-2\"}");
+  const auto one = db.route_feature(map, "stop", id, 3);
+  REQUIRE(one);
+  CHECK(*one == page.features[1]);
+  // The box filter uses the stored boxes: only the stop at (-112.05, 33.47) is in this one.
+  filter.bbox = std::array<double, 4>{-112.06, 33.46, -112.04, 33.48};
+  CHECK(db.route_features(filter, 10, 0).matched == 1);
+}
+
 TEST_CASE("delete_map removes the map and every row that belongs to it, and nothing else") {
   test::TempDir dir;
   const std::string path = dir.path("store.db");

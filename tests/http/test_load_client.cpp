@@ -16,16 +16,18 @@ using namespace sunroute::test;
 
 TEST_CASE("the load client ties each answer to its status and counts time-outs apart") {
   struct Counts {
-    std::atomic<int> calls{0};
+    std::atomic<int> calls{0}, returned{0};
     std::array<std::atomic<int>, 3> by_class{};  // 200, 503, 404
   };
   auto counts = std::make_shared<Counts>();
-  constexpr int kHeld = 7;  // the 8th request is held 600 ms, past the 200 ms time-out
+  constexpr int kHeld =
+      8;  // the 9th request (a 404: 8 % 3 == 2) is held 600 ms, past the 200 ms time-out
   Handler handler = [counts](const Request& request) {
     const int n = counts->calls++;
     if (n == kHeld) std::this_thread::sleep_for(600ms);
     const int kind = n % 3;
     ++counts->by_class[kind];
+    ++counts->returned;
     const unsigned status = kind == 0 ? 200 : kind == 1 ? 503 : 404;
     return text_response(status, "n" + std::to_string(n), request.version());
   };
@@ -42,6 +44,11 @@ TEST_CASE("the load client ties each answer to its status and counts time-outs a
   spec.duration = 1000ms;
   spec.timeout = 200ms;
   const LoadResult result = run_load(spec);
+  // The held call (and any in flight at the end) may still be running on a busy machine.
+  const auto patience = std::chrono::steady_clock::now() + kPatience;
+  while (counts->returned < counts->calls && std::chrono::steady_clock::now() < patience)
+    std::this_thread::sleep_for(10ms);
+  REQUIRE(counts->returned == counts->calls);
 
   CHECK(result.seconds == Approx(1.0));
   CHECK(result.timeouts == 1);
