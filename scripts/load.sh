@@ -3,10 +3,13 @@
 # POST /api/v1/maps/1/routes on the sample city, at 1, 16 and 64 connections, against a fresh
 # `sunroute serve` with a temporary database. Needs jq (./dev installs it).
 #   scripts/load.sh [SUNROUTE_BINARY] [SECONDS]
+# The client is build/sunroute's `load` (LOAD_CLIENT=... for another), so that an older server
+# binary, without the command, is measured by the same client.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 binary=${1:-build/sunroute}
 seconds=${2:-10}
+client=${LOAD_CLIENT:-build/sunroute}
 work=$(mktemp -d)
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 
@@ -40,7 +43,7 @@ echo "| endpoint | connections | accepted/s | p50 ms | p99 ms | refused (503) | 
 echo "|---|---|---|---|---|---|---|---|"
 run() {
   local name=$1 path=$2 body=$3 connections=$4
-  "$binary" load "http://127.0.0.1:$port$path" --method POST --body "$body" \
+  "$client" load "http://127.0.0.1:$port$path" --method POST --body "$body" \
     --connections "$connections" --seconds "$seconds" --timeout 2 |
     jq -r --arg name "$name" '"| \($name) | \(.connections) | \(.accepted_per_second | round) |" +
       " \(.accepted_p50_ms * 100 | round / 100) | \(.accepted_p99_ms * 100 | round / 100) |" +
