@@ -11,6 +11,7 @@
 
 #include "core/model.hpp"
 #include "core/plan.hpp"
+#include "core/uav_profile.hpp"
 #include "geo/clock.hpp"
 #include "geo/geo_map.hpp"
 #include "geo/map_instance.hpp"
@@ -23,7 +24,10 @@ struct RouteRequest {
   UtcSeconds depart = 0;
   std::string charging_model = "static";  // "static", "kaplanis" or "solar-position"
   std::string algorithm = "exact";
-  Uav uav;
+  Uav uav;  // made from the drone profile for the payload (core/uav_profile.hpp)
+  std::string uav_profile = "paper-2022";  // the profile's id, for the answer ("inline": given)
+  std::string uav_name;                    // the profile's name
+  Kg payload_kg = 0;
   bool night_flight = false;
   Minutes time_step_min = 0.1;
   // Wall clock for the search, every algorithm, shared by all the rounds of one plan_route.

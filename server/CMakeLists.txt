@@ -39,6 +39,7 @@ add_library(sunroute_api STATIC
   api/fleet_writes.cpp
   api/simulations.cpp
   api/fleet_api.cpp
+  api/uav_profiles.cpp
 )
 target_link_libraries(sunroute_api PUBLIC sunroute_io sunroute_db sunroute_http
                       PRIVATE sunroute_warnings)

@@ -20,6 +20,7 @@
 #include "server/api/ogcapi.hpp"
 #include "server/api/openapi.hpp"
 #include "server/api/static_files.hpp"
+#include "server/api/uav_profiles.hpp"
 #include "server/db/db_error.hpp"
 #include "server/io/instance_json.hpp"
 #include "server/io/map_json.hpp"
@@ -151,6 +152,9 @@ Api::Api(db::Database& database, ApiConfig config)
   add(verb::post, "/api/v1/maps/{map}/routes/compare",
       [this](const Call& c) { return compare_routes(c); });
   add(verb::get, "/api/v1/routes/{route}", [this](const Call& c) { return get_route(c); });
+  add_uav_profile_routes([this](http::verb method, const std::string& pattern,
+                                RouteHandler handler) { add(method, pattern, std::move(handler)); },
+                         database_);
   fleet_ = std::make_unique<FleetApi>(
       database_, [this](std::int64_t id) { return routing_map(id); }, config_.fleet);
   fleet_->add_routes([this](http::verb method, const std::string& pattern, RouteHandler handler) {
@@ -235,6 +239,10 @@ void Api::observe(const Request& request, const Response& response,
 std::shared_ptr<const geo::GeoMap> Api::map(std::int64_t id) const {
   auto routing = routing_map(id);
   return {routing, &routing->map};  // shares ownership of the cache entry
+}
+
+io::ProfileLookup Api::profiles() const {
+  return [this](const std::string& id) { return find_uav_profile(database_, id); };
 }
 
 std::shared_ptr<const geo::RoutingMap> Api::routing_map(std::int64_t id) const {
@@ -467,7 +475,7 @@ Response Api::plan_route(const Call& call) const {
   const std::int64_t map_id = call.id("map");
   const auto loaded = routing_map(map_id);
   const json body = json_body(call);
-  io::RouteBody route_body = io::read_route_body(body, loaded->map);
+  io::RouteBody route_body = io::read_route_body(body, loaded->map, {}, profiles());
   route_body.request.time_limit_ms = config_.max_time_limit_ms;  // the per-request bounds
   route_body.request.max_search_bytes = config_.max_search_bytes;
   std::optional<geo::RoutingMap> extended;
@@ -490,8 +498,8 @@ Response Api::plan_route(const Call& call) const {
 
 Response Api::compare_routes(const Call& call) const {
   const auto loaded = routing_map(call.id("map"));
-  io::RouteBody route_body =
-      io::read_route_body(json_body(call), loaded->map, io::RouteLimits{.compare = true});
+  io::RouteBody route_body = io::read_route_body(json_body(call), loaded->map,
+                                                 io::RouteLimits{.compare = true}, profiles());
   // One request's bound, shared by the algorithms it compares.
   route_body.request.time_limit_ms =
       config_.max_time_limit_ms / static_cast<double>(route_body.algorithms.size());

@@ -19,6 +19,7 @@
 #include "server/db/database.hpp"
 #include "server/http/metrics.hpp"
 #include "server/http/server.hpp"
+#include "server/io/route_request.hpp"
 
 namespace sunroute::api {
 
@@ -68,6 +69,7 @@ class Api {
   void add(http::verb method, const std::string& pattern, RouteHandler handler);
   // The map's current version, projected for routing once per version; 404 if unknown.
   std::shared_ptr<const geo::RoutingMap> routing_map(std::int64_t id) const;
+  io::ProfileLookup profiles() const;  // the drone profiles a route may name
   std::shared_ptr<const geo::GeoMap> map(std::int64_t id) const;  // its GeoMap
 
   Response health(const Call& call) const;

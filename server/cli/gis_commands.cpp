@@ -1,5 +1,6 @@
 // `sunroute import`, `route` and `export`: the GIS layer on the command line (docs/CLI.md).
 #include <algorithm>
+#include <fstream>
 #include <iostream>
 #include <map>
 
@@ -34,12 +35,34 @@ io::RouteBody read_route_options(const po::variables_map& values, const geo::Geo
                                                             {"/algorithm", "--algorithm"},
                                                             {"/reserve", "--reserve"},
                                                             {"/night_flight", "--night-flight"},
-                                                            {"/time_step_min", "--time-step"}};
+                                                            {"/time_step_min", "--time-step"},
+                                                            {"/uav", "--uav"},
+                                                            {"/payload_kg", "--payload"}};
   nlohmann::json body = {{"charging", values["charging"].as<std::string>()},
                          {"algorithm", values["algorithm"].as<std::string>()},
-                         {"reserve", values["reserve"].as<double>()},
-                         {"night_flight", values.count("night-flight") > 0},
                          {"time_step_min", values["time-step"].as<double>()}};
+  // Given or the drone profile's defaults.
+  if (values.count("reserve")) body["reserve"] = values["reserve"].as<double>();
+  if (values.count("night-flight")) body["night_flight"] = true;
+  if (values.count("payload")) body["payload_kg"] = values["payload"].as<double>();
+  if (values.count("uav")) {
+    // paper-2022 by its id, or a profile as a JSON file (the command line has no database).
+    const std::string uav = values["uav"].as<std::string>();
+    if (uav == kPaperProfileId) {
+      body["uav"] = uav;
+    } else {
+      std::ifstream file(uav, std::ios::binary);
+      if (!file)
+        fail(ErrorCode::invalid_argument,
+             "--uav is paper-2022 or a drone profile's JSON file; cannot open \"" + uav + "\"",
+             "--uav");
+      try {
+        body["uav"] = nlohmann::json::parse(file);
+      } catch (const nlohmann::json::exception& error) {
+        fail(ErrorCode::invalid_json, uav + ": " + error.what(), "--uav");
+      }
+    }
+  }
   for (const char* key : {"from", "to", "depart"})
     if (values.count(key)) body[key] = values[key].as<std::string>();
   if (values.count("charging-model"))
@@ -49,9 +72,12 @@ io::RouteBody read_route_options(const po::variables_map& values, const geo::Geo
     return io::read_route_body(body, map,
                                io::RouteLimits{.min_time_step = 0.01, .max_time_step = 60});
   } catch (const Error& error) {
-    const auto option = kOptionOf.find(error.pointer());
-    throw Error(error.code(), error.what(),
-                option == kOptionOf.end() ? error.pointer() : option->second);
+    // A field of an inline profile is named by the option and its pointer in the file.
+    const std::string& pointer = error.pointer();
+    if (pointer.rfind("/uav/", 0) == 0)
+      throw Error(error.code(), error.what(), "--uav " + pointer.substr(4));
+    const auto option = kOptionOf.find(pointer);
+    throw Error(error.code(), error.what(), option == kOptionOf.end() ? pointer : option->second);
   }
 }
 
@@ -103,9 +129,13 @@ int route_command(const std::vector<std::string>& args, std::ostream& out, std::
       "geojson, gpkg, kml, gpx, shp (zipped) or plan (QGroundControl)")(
       "output,o", po::value<std::string>()->default_value("-"), "file, or - for standard output")(
       "altitude", po::value<double>()->default_value(60.0), "cruise altitude of the .plan, m")(
-      "reserve", po::value<double>()->default_value(0.0), "battery kept at every landing, 0..1")(
-      "night-flight", "allow flying at night")("time-step", po::value<double>()->default_value(0.1),
-                                               "exact dynamic solver resolution, min")(
+      "reserve", po::value<double>(),
+      "battery kept at every landing, 0..1 (default: the drone profile's, 0 for paper-2022)")(
+      "night-flight", "allow flying at night (default: the drone profile's)")(
+      "uav", po::value<std::string>(),
+      "the drone: paper-2022 (default) or a drone profile's JSON file (docs/API.md)")(
+      "payload", po::value<double>(), "the parcel's mass in kg (default 0)")(
+      "time-step", po::value<double>()->default_value(0.1), "exact dynamic solver resolution, min")(
       "time-limit", po::value<double>()->default_value(60),
       "seconds of search (then the best route found, status budget_exceeded)");
   options.add(import_options());

@@ -13,6 +13,7 @@
 #include "core/charging.hpp"
 #include "core/constraints.hpp"
 #include "core/solar_position.hpp"
+#include "core/uav_profile.hpp"
 #include "server/io/object_reader.hpp"
 
 namespace sunroute::io {
@@ -46,6 +47,10 @@ struct Syntax {
   std::optional<std::string> charging_model;  // a model by name
   // The place ids of instance.blocks and instance.charge_factors, resolved in step 2.
   std::vector<std::string> block_places, factor_places;
+  // The drone's payload model (core/uav_profile.hpp): instance.uav is for payload_kg once
+  // step 2 has checked it.
+  std::optional<double> max_payload_kg, range_at_max_payload_km;
+  double payload_kg = 0;
 };
 
 // {"from_min": a, "to_min": b} fields of a block, zone or factor object.
@@ -120,8 +125,12 @@ Syntax read_syntax(const json& document) {
     instance.uav.max_flight_min = uav.number("max_flight_min", instance.uav.max_flight_min);
     instance.uav.full_charge_min = uav.number("full_charge_min", instance.uav.full_charge_min);
     instance.uav.reserve = uav.number("reserve", instance.uav.reserve);
+    if (uav.has("max_payload_kg")) syntax.max_payload_kg = uav.number("max_payload_kg");
+    if (uav.has("range_at_max_payload_km"))
+      syntax.range_at_max_payload_km = uav.number("range_at_max_payload_km");
     uav.finish();
   }
+  syntax.payload_kg = top.number("payload_kg", 0.0);
   syntax.charging = top.string("charging", "static");
   if (top.has("charging_model")) syntax.charging_model = top.string("charging_model");
   instance.night_flight = top.boolean("night_flight", instance.night_flight);
@@ -188,6 +197,22 @@ SolveRequest check_meaning(Syntax syntax) {
   require(uav.max_flight_min > 0, "/uav/max_flight_min", "max_flight_min must be > 0");
   require(uav.full_charge_min > 0, "/uav/full_charge_min", "full_charge_min must be > 0");
   require(uav.reserve >= 0 && uav.reserve < 1, "/uav/reserve", "reserve must be in [0, 1)");
+  if (syntax.max_payload_kg || syntax.range_at_max_payload_km || syntax.payload_kg != 0) {
+    // The payload model of a drone profile; the uav's numbers are its empty ones.
+    UavProfile profile;
+    profile.id = "instance";
+    profile.max_range_km = uav.max_range_km;
+    profile.max_flight_min = uav.max_flight_min;
+    profile.full_charge_min = uav.full_charge_min;
+    profile.reserve = uav.reserve;
+    profile.max_payload_kg = syntax.max_payload_kg.value_or(0.0);
+    profile.range_at_max_payload_km = syntax.range_at_max_payload_km.value_or(uav.max_range_km);
+    if (const auto problem = profile_problem(profile))
+      fail(ErrorCode::invalid_value, problem->message, "/uav/" + problem->field);
+    if (const auto problem = payload_problem(profile, syntax.payload_kg))
+      fail(ErrorCode::invalid_value, *problem, "/payload_kg");
+    instance.uav = profile.uav(syntax.payload_kg);
+  }
   // Beyond about 19 years the clock's doubles are too coarse for a 0.1-minute step.
   require(instance.start_min >= 0 && instance.start_min <= 1e7, "/start_min",
           "start_min must be in [0, 10,000,000] minutes");

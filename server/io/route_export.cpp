@@ -39,8 +39,13 @@ ordered_json route_request_json(const geo::RouteRequest& request, const geo::Geo
           {"algorithm", request.algorithm},
           {"night_flight", request.night_flight},
           {"reserve", request.uav.reserve},
+          {"uav", request.uav_profile},
+          {"uav_name", request.uav_name},
+          {"payload_kg", request.payload_kg},
+          // The drone as flown with this payload: range and its flight time at the cruise speed.
           {"max_range_km", request.uav.max_range_km},
-          {"max_flight_min", request.uav.max_flight_min}};
+          {"max_flight_min", request.uav.max_flight_min},
+          {"full_charge_min", request.uav.full_charge_min}};
 }
 
 ordered_json route_totals_json(const geo::PlannedRoute& route, const geo::RouteRequest& request) {

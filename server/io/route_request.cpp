@@ -9,15 +9,17 @@
 #include "core/charging.hpp"
 #include "geo/clock.hpp"
 #include "geo/geo_error.hpp"
+#include "server/io/uav_profile_json.hpp"
 
 namespace sunroute::io {
 namespace {
 
 using nlohmann::json;
 
-const std::set<std::string> kFields{"from",           "to",           "depart",     "charging",
-                                    "charging_model", "algorithm",    "algorithms", "reserve",
-                                    "night_flight",   "time_step_min"};
+const std::set<std::string> kFields{
+    "from",      "to",         "depart",  "charging",     "charging_model",
+    "algorithm", "algorithms", "reserve", "night_flight", "time_step_min",
+    "uav",       "payload_kg"};
 
 // Step one: JSON types only.
 void check_syntax(const json& body, bool compare) {
@@ -53,6 +55,9 @@ void check_syntax(const json& body, bool compare) {
   expect("reserve", &json::is_number, "a number");
   expect("night_flight", &json::is_boolean, "true or false");
   expect("time_step_min", &json::is_number, "a number");
+  expect("payload_kg", &json::is_number, "a number");
+  if (body.contains("uav") && !body.at("uav").is_string() && !body.at("uav").is_object())
+    fail(ErrorCode::wrong_type, "\"uav\" must be a drone profile's id or a profile object", "/uav");
   if (body.contains("algorithms"))
     for (std::size_t i = 0; i < body.at("algorithms").size(); ++i)
       if (!body.at("algorithms")[i].is_string())
@@ -86,9 +91,23 @@ std::string number_text(double value) {
   return text.str();
 }
 
+// The drone of a route: a stored or built-in profile by id, or one given inline.
+UavProfile route_profile(const json& body, const ProfileLookup& profiles) {
+  if (!body.contains("uav")) return paper_2022_profile();
+  const json& value = body.at("uav");
+  if (value.is_object()) return read_uav_profile(value, "/uav", std::string("inline"));
+  const std::string id = value.get<std::string>();
+  if (id == kPaperProfileId) return paper_2022_profile();
+  if (profiles)
+    if (auto found = profiles(id)) return *found;
+  fail(ErrorCode::invalid_value,
+       "no drone profile \"" + id + "\" (GET /api/v1/uav-profiles lists them)", "/uav");
+}
+
 }  // namespace
 
-RouteBody read_route_body(const json& body, const geo::GeoMap& map, const RouteLimits& limits) {
+RouteBody read_route_body(const json& body, const geo::GeoMap& map, const RouteLimits& limits,
+                          const ProfileLookup& profiles) {
   const bool compare = limits.compare;
   check_syntax(body, compare);
   RouteBody out;
@@ -144,10 +163,18 @@ RouteBody read_route_body(const json& body, const geo::GeoMap& map, const RouteL
     request.algorithm = body.value("algorithm", "exact");
     check_algorithm(request.algorithm, dynamic, "/algorithm");
   }
-  request.uav.reserve = body.value("reserve", 0.0);
-  if (!(request.uav.reserve >= 0 && request.uav.reserve < 1))
+  const UavProfile profile = route_profile(body, profiles);
+  const Kg payload = body.value("payload_kg", 0.0);
+  if (const auto problem = payload_problem(profile, payload))
+    fail(ErrorCode::invalid_value, *problem, "/payload_kg");
+  const Energy reserve = body.value("reserve", profile.reserve);
+  if (!(reserve >= 0 && reserve < 1))
     fail(ErrorCode::invalid_value, "\"reserve\" is in [0, 1)", "/reserve");
-  request.night_flight = body.value("night_flight", false);
+  request.uav = profile.uav(payload, reserve);
+  request.uav_profile = profile.id;
+  request.uav_name = profile.name;
+  request.payload_kg = payload;
+  request.night_flight = body.value("night_flight", profile.night_flight);
   request.time_step_min = body.value("time_step_min", 0.1);
   if (!(request.time_step_min >= limits.min_time_step &&
         request.time_step_min <= limits.max_time_step))

@@ -2,6 +2,8 @@
 
 #include "server/io/object_reader.hpp"
 
+#include <cmath>
+
 namespace sunroute::io {
 
 UavProfile read_uav_profile(const json& value, const std::string& pointer,
@@ -53,7 +55,8 @@ json write_uav_profile(const UavProfile& profile, bool built_in) {
           {"name", profile.name},
           {"max_range_km", profile.max_range_km},
           {"max_flight_min", profile.max_flight_min},
-          {"cruise_speed_kmh", profile.cruise_km_per_min() * 60.0},
+          // Rounded to a billionth: 1.5 km in 25 min is 3.6 km/h, not 3.5999999999999996.
+          {"cruise_speed_kmh", std::round(profile.cruise_km_per_min() * 60.0 * 1e9) / 1e9},
           {"full_charge_min", profile.full_charge_min},
           {"reserve", profile.reserve},
           {"night_flight", profile.night_flight},

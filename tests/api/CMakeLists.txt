@@ -9,6 +9,7 @@ add_executable(api_tests
   test_errors.cpp
   test_ogcapi_routes.cpp
   test_limits.cpp
+  test_uav_profiles.cpp
 )
 target_link_libraries(api_tests PRIVATE sunroute_api sunroute_test_geo sunroute_warnings)
 catch_discover_tests(api_tests TEST_PREFIX "api: ")

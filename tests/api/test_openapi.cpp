@@ -210,7 +210,8 @@ TEST_CASE("every documented path and method answers as documented") {
       {"collection", "map-1-landing-places"},
       {"feature", "P0001"},
       {"mission", mission_location.substr(mission_location.rfind('/') + 1)},
-      {"simulation", simulation_location.substr(simulation_location.rfind('/') + 1)}};
+      {"simulation", simulation_location.substr(simulation_location.rfind('/') + 1)},
+      {"profile", "x6"}};  // POST /api/v1/uav-profiles's example stores it, before its path
 
   struct Operation {
     std::string method, path, target;
@@ -270,7 +271,7 @@ TEST_CASE("each path's methods are the router's: Allow lists exactly the documen
       {"map", "1"},         {"place", "P0250"},
       {"route", "1"},       {"collection", "map-1-landing-places"},
       {"feature", "P0001"}, {"mission", "1"},
-      {"simulation", "1"}};
+      {"simulation", "1"},  {"profile", "paper-2022"}};
   for (const auto& [path, item] : doc["paths"].items()) {
     INFO(path);
     std::set<std::string> methods{"OPTIONS"};

@@ -1,6 +1,7 @@
 // `sunroute import`, `route` and `export` as a user runs them (without a process).
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -92,6 +93,70 @@ TEST_CASE("sunroute route writes the route file, and nothing when it fails") {
                        {"message", "\"time_step_min\" is from 0.01 to 60 minutes"},
                        {"pointer", "--time-step"}});
   CHECK(!std::filesystem::exists(missing));
+}
+
+TEST_CASE("sunroute route flies a drone profile from a file with a payload") {
+  const TempDir dir;
+  const std::string profile = dir.path("x3.json");
+  {
+    std::ofstream file(profile);
+    file << R"({"id":"x3","max_range_km":3,"max_flight_min":50,"full_charge_min":120,)"
+            R"("max_payload_kg":2,"range_at_max_payload_km":2})";
+  }
+  auto route = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"route",  "--map",    sample_city("phoenix.gpkg"),
+                                  "--from", "S01",      "--to",
+                                  "P0250",  "--depart", "2026-06-21T08:00:00"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run(args);
+  };
+  const Run paper = route({});
+  const Run empty = route({"--uav", profile});
+  const Run heavy = route({"--uav", profile, "--payload", "1"});
+  REQUIRE(paper.status == 0);
+  REQUIRE(empty.status == 0);
+  REQUIRE(heavy.status == 0);
+  const auto p = nlohmann::json::parse(paper.out), e = nlohmann::json::parse(empty.out),
+             h = nlohmann::json::parse(heavy.out);
+  CHECK(p["request"]["uav"] == "paper-2022");
+  CHECK(e["request"]["uav"] == "x3");
+  CHECK(e["request"]["max_range_km"] == 3.0);
+  CHECK(h["request"]["payload_kg"] == 1.0);
+  CHECK(h["request"]["max_range_km"].get<double>() == Approx(2.5));  // halfway to 2 km
+  CHECK(h["request"]["max_flight_min"].get<double>() == Approx(2.5 / 3 * 50));
+  CHECK(e["totals"]["total_min"] < p["totals"]["total_min"]);
+  CHECK(h["totals"]["total_min"] >= e["totals"]["total_min"]);
+  // The .plan flies the profile's speed (MAV_CMD_DO_CHANGE_SPEED, param 2 in m/s): 3 km in 50
+  // min is 1 m/s; paper-2022's 1.5 km in 25 min too, so a 6 km, 50 min drone tells them apart.
+  {
+    std::ofstream file(profile);
+    file << R"({"id":"x6","max_range_km":6,"max_flight_min":50})";
+  }
+  const Run plan = route({"--uav", profile, "--format", "plan"});
+  REQUIRE(plan.status == 0);
+  std::vector<double> speeds;
+  const auto plan_file = nlohmann::json::parse(plan.out);
+  for (const auto& item : plan_file["mission"]["items"])
+    if (item["command"] == 178) speeds.push_back(item["params"][1].get<double>());
+  REQUIRE(!speeds.empty());
+  for (const double speed : speeds)
+    CHECK(speed == Approx(2.0));  // 6000 m / 3000 s
+  const Run over = route({"--uav", profile, "--payload", "2.5"});
+  CHECK(over.status == 2);
+  CHECK(nlohmann::json::parse(over.err)["pointer"] == "--payload");
+  const Run missing = route({"--uav", dir.path("none.json")});
+  CHECK(missing.status == 2);
+  CHECK(nlohmann::json::parse(missing.err)["pointer"] == "--uav");
+  const std::string bad = dir.path("bad.json");
+  {
+    std::ofstream file(bad);
+    file << R"({"max_range_km":2,"range_at_max_payload_km":2.5})";
+  }
+  const Run invalid = route({"--uav", bad});
+  CHECK(invalid.status == 2);
+  CHECK(nlohmann::json::parse(invalid.err)["pointer"] == "--uav /range_at_max_payload_km");
+  const Run paper_payload = route({"--payload", "0.5"});  // paper-2022 carries nothing
+  CHECK(paper_payload.status == 2);
 }
 
 TEST_CASE("sunroute export writes map layers that import again") {

@@ -102,6 +102,33 @@ TEST_CASE("a path and params are read and checked", "[json]") {
   CHECK(error_of(document) == Failure{"invalid_value", "/params/max_expansions"});
 }
 
+TEST_CASE("an instance's payload scales the drone's range and keeps its speed", "[json]") {
+  json document = json::parse(R"({"source": "S", "target": "D",
+    "uav": {"max_range_km": 3, "max_flight_min": 50, "max_payload_kg": 2,
+            "range_at_max_payload_km": 2},
+    "payload_kg": 1,
+    "nodes": [{"id": "S", "x_km": 0, "y_km": 0, "rho": 1},
+              {"id": "D", "x_km": 2.4, "y_km": 0, "rho": 1}]})");
+  const Uav uav = io::read_solve_request(document).instance.uav;
+  CHECK(uav.max_range_km == Approx(2.5));
+  CHECK(uav.max_flight_min == Approx(2.5 / 0.06));
+  // Without payload fields the uav is read as it is, bit for bit.
+  document["uav"].erase("max_payload_kg");
+  document["uav"].erase("range_at_max_payload_km");
+  document.erase("payload_kg");
+  CHECK(io::read_solve_request(document).instance.uav.max_range_km == 3.0);
+  document["payload_kg"] = 0.5;
+  CHECK(error_of(document) == Failure{"invalid_value", "/payload_kg"});  // no payload modelled
+  document["uav"]["max_payload_kg"] = 2;
+  document["uav"]["range_at_max_payload_km"] = 4;
+  CHECK(error_of(document) == Failure{"invalid_value", "/uav/range_at_max_payload_km"});
+  document["uav"]["range_at_max_payload_km"] = 2;
+  document["payload_kg"] = -1;
+  CHECK(error_of(document) == Failure{"invalid_value", "/payload_kg"});
+  document["payload_kg"] = "one";
+  CHECK(error_of(document) == Failure{"wrong_type", "/payload_kg"});
+}
+
 TEST_CASE("text that is not JSON is rejected as invalid_json", "[json][errors]") {
   CHECK(error_of_text("{\"source\": ") == Failure{"invalid_json", ""});
   CHECK(error_of_text("not json") == Failure{"invalid_json", ""});
