@@ -16,6 +16,7 @@ sunroute_web_test("the page loads with no console errors (laptop and phone width
 sunroute_web_test("planning by clicking draws the route, the schedule holds the API's numbers"
                   test_plan.mjs)
 sunroute_web_test("compare shows at least three algorithms" test_compare.mjs)
+sunroute_web_test("a stored drone profile plans with its parcel as through the API" test_drones.mjs)
 sunroute_web_test("a GeoJSON download is a valid FeatureCollection" test_download.mjs)
 sunroute_web_test("a bad upload shows its error" test_upload.mjs)
 sunroute_web_test("errors in words (no route, server gone); places closed at the departure grey"

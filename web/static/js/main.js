@@ -47,6 +47,8 @@ async function start() {
   try {
     state.info = await api.get('/api/v1/info');
     emit('info', state.info);
+    state.profiles = (await api.get('/api/v1/uav-profiles')).profiles;
+    emit('profiles', state.profiles);
     const maps = await listMaps();
     if (maps.length === 0) {
       mapNote.textContent = 'No maps yet: upload one in the Files tab.';

@@ -19,6 +19,9 @@ const model = document.getElementById('plan-model');
 const algorithm = document.getElementById('plan-algorithm');
 const reserve = document.getElementById('plan-reserve');
 const night = document.getElementById('plan-night');
+const uav = document.getElementById('plan-uav');
+const payload = document.getElementById('plan-payload');
+const uavNote = document.getElementById('plan-uav-note');
 const submit = document.getElementById('plan-submit');
 const result = document.getElementById('route-result');
 
@@ -36,11 +39,41 @@ export function routeRequest() {
     algorithm: algorithm.value,
   };
   if (charging.value === 'dynamic' && model.value) body.charging_model = model.value;
+  if (uav.value && uav.value !== 'paper-2022') body.uav = uav.value;
+  const parcel = Number(payload.value);
+  if (parcel > 0) body.payload_kg = parcel;
+  // The form shows the drone's defaults once it is chosen, so what it shows is what is sent.
   const reserveFraction = Number(reserve.value) / 100;
-  if (reserveFraction > 0) body.reserve = reserveFraction;
-  if (night.checked) body.night_flight = true;
+  if (reserveFraction > 0 || body.uav) body.reserve = reserveFraction;
+  if (night.checked || body.uav) body.night_flight = night.checked;
   return body;
 }
+
+function chosenProfile() {
+  return state.profiles.find((p) => p.id === uav.value) || state.profiles[0];
+}
+
+// A drone chosen: its reserve and night flight become the form's, its payload bounds the parcel.
+function refreshProfile() {
+  const profile = chosenProfile();
+  if (!profile) return;
+  reserve.value = String(Math.round(profile.reserve * 100));
+  night.checked = profile.night_flight;
+  payload.max = String(profile.max_payload_kg);
+  payload.disabled = !(profile.max_payload_kg > 0);
+  if (payload.disabled) payload.value = '0';
+  uavNote.textContent = `${profile.max_range_km} km at ${fixed(profile.cruise_speed_kmh)} km/h, `
+    + `${duration(profile.full_charge_min)} for a full charge`
+    + (profile.max_payload_kg > 0
+      ? `; up to ${profile.max_payload_kg} kg (${profile.range_at_max_payload_km} km with it)` : '; no parcel modelled');
+}
+
+on('profiles', (profiles) => {
+  const keep = uav.value || 'paper-2022';
+  fillOptions(uav, profiles.map((p) => ({ value: p.id, name: p.name })),
+    (p) => (p.name ? `${p.value} – ${p.name}` : p.value), profiles.some((p) => p.id === keep) ? keep : 'paper-2022');
+  refreshProfile();
+});
 
 // What the form lacks, in words, before anything is sent.
 export function missing() {
@@ -92,6 +125,7 @@ on('map', () => {
 
 on('info', refreshAlgorithms);
 charging.addEventListener('change', refreshAlgorithms);
+uav.addEventListener('change', refreshProfile);
 from.addEventListener('change', refreshSelection);
 to.addEventListener('change', refreshSelection);
 depart.addEventListener('change', () => {
@@ -187,6 +221,7 @@ function fillTotals(totals, request) {
     ['Distance', `${fixed(totals.distance_km, 2)} km`],
     ['Stops', String(totals.stops)],
     ['Algorithm', `${totals.algorithm} (${request.charging_model})`],
+    ['Drone', `${request.uav}${request.payload_kg > 0 ? `, ${request.payload_kg} kg parcel` : ''} (${fixed(request.max_range_km, 2)} km range)`],
     ['Search', `${fixed(totals.runtime_ms)} ms`],
   ];
   if (totals.optimality_gap_min !== undefined)

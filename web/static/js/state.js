@@ -9,6 +9,7 @@ export const state = {
   places: [], // properties of its landing places
   route: null, // {id, geojson} of the last planned route
   fleet: null, // GET /api/v1/maps/{id}/missions: the map's fleet ({clock, total, missions})
+  profiles: [], // GET /api/v1/uav-profiles: the drone profiles, paper-2022 first
 };
 
 const listeners = new Map();
