@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SIGKILL in the middle of a stream of writes loses no write that was answered 2xx. Repeated
 # ROUNDS times (default 20; scripts/crash.sh runs 1,000) on one database: start the server, run
-# four writers at once (PATCHes of one place's rho to increasing values, routes, small map
-# uploads, missions to the fleet of map 1), each recording what got a 2xx; kill -9 the server
+# five writers at once (PATCHes of one place's rho to increasing values, routes, small map
+# uploads, missions to the fleet of map 1, drone profiles), each recording what got a 2xx; kill -9 the server
 # mid-stream; PRAGMA integrity_check must be ok; start it again and every acknowledged write must
 # be there. The fleet is loaded again every round (its checkpoint restored, the log after it
 # replayed): the server must say neither that the replay differs from the store nor that it could
@@ -61,6 +61,20 @@ mission_writer() {
   done
 }
 
+# profile_writer FIRST LAST LOG: PUT drone profile p<v> with max_range_km 1 + v / 100000 for
+# v = FIRST..LAST; logs "V STATUS".
+profile_writer() {
+  local v code
+  for ((v = $1; v <= $2; v++)); do
+    code=$(curl -s -o /dev/null -w '%{http_code}' --max-time 20 -X PUT \
+      -H 'Content-Type: application/json' \
+      --data-binary "{\"max_range_km\":$(awk "BEGIN{printf \"%.5f\", 1 + $v / 100000}")}" \
+      "$BASE/api/v1/uav-profiles/p$v" 2>/dev/null) || true
+    echo "$v ${code:-000}" >>"$3"
+    case "$code" in 2??) ;; *) return 0 ;; esac
+  done
+}
+
 # check_acknowledged WHAT: every write acknowledged so far is in the server's answers.
 check_acknowledged() {
   # rho: at least the last acknowledged value, at most the last one tried.
@@ -101,6 +115,18 @@ check_acknowledged() {
       expect_json '.ref' "k$v" "$1: mission $mission"
     done < <(tail -n 3 "$WORK/missions.acked")
   fi
+  # drone profiles: every acknowledged one, with its range
+  http GET /api/v1/uav-profiles
+  expect_status 200 "$1: GET the drone profiles"
+  json '.profiles[].id' | sort >"$WORK/profiles.present"
+  missing=$(sed 's/^/p/' "$WORK/profiles.acked" | sort | comm -23 - "$WORK/profiles.present" | head -n 5 | tr '\n' ' ')
+  [ -z "$missing" ] || fail "$1: acknowledged drone profiles are gone: $missing"
+  local profile
+  for profile in $(tail -n 3 "$WORK/profiles.acked"); do
+    http GET "/api/v1/uav-profiles/p$profile"
+    expect_status 200 "$1: GET drone profile p$profile"
+    expect_json '.max_range_km' "$(awk "BEGIN{print 1 + $profile / 100000}")" "$1: drone profile p$profile"
+  done
   # ... whole: each acknowledged map has its 12 places
   local id
   for id in $(tail -n 3 "$WORK/maps.acked"); do
@@ -113,6 +139,8 @@ check_acknowledged() {
 : >"$WORK/routes.acked"
 : >"$WORK/maps.acked"
 : >"$WORK/missions.acked"
+: >"$WORK/profiles.acked"
+PROFILE_NEXT=1
 RHO_ACKED="" RHO_TRIED=""
 PER_ROUND=2000  # rho values per round
 MISSION_NEXT=1  # the next mission's number: after every one tried so far
@@ -131,10 +159,12 @@ for ((round = 1; round <= ROUNDS; round++)); do
   w3=$!
   mission_writer "$MISSION_NEXT" $((MISSION_NEXT + 999)) "$log.missions" &
   w4=$!
+  profile_writer "$PROFILE_NEXT" $((PROFILE_NEXT + 999)) "$log.profiles" &
+  w5=$!
   # Kill somewhere between 0.3 and 1.0 s into the stream.
   sleep "0.$((RANDOM % 8 + 3))"
   kill_server
-  wait "$w1" "$w2" "$w3" "$w4" || true
+  wait "$w1" "$w2" "$w3" "$w4" "$w5" || true
   if grep -E "replay differs from the store|checkpoint is not used" "$SERVER_LOG.err"; then
     fail "round $round: the fleet did not load as it was stored"
   fi
@@ -148,16 +178,22 @@ for ((round = 1; round <= ROUNDS; round++)); do
   awk '$2 ~ /^2/ {print $1}' "$log.maps" >>"$WORK/maps.acked"
   touch "$log.missions"
   awk '$3 ~ /^2/ {print $1, $2}' "$log.missions" >>"$WORK/missions.acked"
+  touch "$log.profiles"
+  awk '$2 ~ /^2/ {print $1}' "$log.profiles" >>"$WORK/profiles.acked"
+  last_profile=$(tail -n 1 "$log.profiles" | awk '{print $1}')
+  [ -n "$last_profile" ] && PROFILE_NEXT=$((last_profile + 1))
   last_mission=$(tail -n 1 "$log.missions" | awk '{print $1}')
   [ -n "$last_mission" ] && MISSION_NEXT=$((last_mission + 1))
   n_rho=$(awk '$2 ~ /^2/' "$log.rho" | wc -l)
   n_routes=$(awk '$2 ~ /^2/' "$log.routes" | wc -l)
   n_maps=$(awk '$2 ~ /^2/' "$log.maps" | wc -l)
   n_missions=$(awk '$3 ~ /^2/' "$log.missions" | wc -l)
+  n_profiles=$(awk '$2 ~ /^2/' "$log.profiles" | wc -l)
+  total_profiles=$((${total_profiles:-0} + n_profiles))
   total_rho=$((total_rho + n_rho)) total_routes=$((total_routes + n_routes)) total_maps=$((total_maps + n_maps))
   total_missions=$((total_missions + n_missions))
   # Every writer was cut off by the kill (its last request got no answer), not by its bound.
-  for kind in rho routes maps missions; do
+  for kind in rho routes maps missions profiles; do
     [ -s "$log.$kind" ] || continue  # killed before its first request was sent
     last=$(tail -n 1 "$log.$kind" | awk '{print $NF}')
     case "$last" in 2??) fail "round $round: the $kind writer finished before the kill" ;; esac
@@ -168,7 +204,7 @@ for ((round = 1; round <= ROUNDS; round++)); do
   [ "$integrity" = ok ] || fail "round $round: PRAGMA integrity_check says: $integrity"
   fk=$(sqlite3 "$DB" 'PRAGMA foreign_key_check' 2>&1) || true
   [ -z "$fk" ] || fail "round $round: PRAGMA foreign_key_check says: $fk"
-  note "round $round: killed after $n_rho PATCHes, $n_routes routes, $n_maps uploads, $n_missions missions acknowledged; integrity ok"
+  note "round $round: killed after $n_rho PATCHes, $n_routes routes, $n_maps uploads, $n_missions missions, $n_profiles profiles acknowledged; integrity ok"
 done
 
 start_server "$DB"
@@ -179,7 +215,8 @@ expect_status 201 "a mission after the last round (the fleet loads)"
 if grep -E "replay differs from the store|checkpoint is not used" "$SERVER_LOG.err"; then
   fail "after the last round: the fleet did not load as it was stored"
 fi
-[ "$total_rho" -gt 0 ] && [ "$total_routes" -gt 0 ] && [ "$total_maps" -gt 0 ] && [ "$total_missions" -gt 0 ] ||
-  fail "some writer was never acknowledged ($total_rho PATCHes, $total_routes routes, $total_maps uploads, $total_missions missions)"
+[ "$total_rho" -gt 0 ] && [ "$total_routes" -gt 0 ] && [ "$total_maps" -gt 0 ] && [ "$total_missions" -gt 0 ] &&
+  [ "$total_profiles" -gt 0 ] ||
+  fail "some writer was never acknowledged ($total_rho PATCHes, $total_routes routes, $total_maps uploads, $total_missions missions, $total_profiles profiles)"
 stop_server
-echo "sigkill: $ROUNDS kills, $total_rho PATCHes, $total_routes routes, $total_maps uploads and $total_missions missions acknowledged, none lost ($(elapsed) s)"
+echo "sigkill: $ROUNDS kills, $total_rho PATCHes, $total_routes routes, $total_maps uploads and $total_missions missions and $total_profiles drone profiles acknowledged, none lost ($(elapsed) s)"
