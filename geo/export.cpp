@@ -139,10 +139,12 @@ class MemoryDirectory {
 }
 
 void write_layer(GDALDataset& dataset, const FeatureLayer& layer, ExportFormat format,
-                 const detail::ErrorCapture& capture) {
+                 const DatasetInfo& info, const detail::ErrorCapture& capture) {
   OGRSpatialReference wgs84 = detail::wgs84();  // GDAL 3.6 takes it non-const
   std::vector<std::string> options;
   if (format == ExportFormat::shp) options = {"ENCODING=UTF-8"};
+  if (format == ExportFormat::gpkg && !info.description.empty())
+    options.push_back("DESCRIPTION=" + info.description);
   std::vector<const char*> pointers;
   for (const auto& option : options)
     pointers.push_back(option.c_str());
@@ -161,6 +163,8 @@ void write_layer(GDALDataset& dataset, const FeatureLayer& layer, ExportFormat f
   std::vector<FieldDef> fields = layer.fields;
   if (label >= 0) fields.push_back({"name", FieldType::string});
   if (time >= 0) fields.push_back({"time", FieldType::date_time});
+  const bool described = format == ExportFormat::gpx && !info.description.empty();
+  if (described) fields.push_back({"desc", FieldType::string});
   // Where each of `fields` is in the written layer: GPX layers come with fields of their own
   // (name, time, ...), and Shapefiles cut names to 10 characters, so look up after creating.
   std::vector<int> index;
@@ -182,6 +186,7 @@ void write_layer(GDALDataset& dataset, const FeatureLayer& layer, ExportFormat f
     std::size_t extra = layer.fields.size();
     if (label >= 0) set_value(*ogr, index[extra++], feature.values[label]);
     if (time >= 0) set_value(*ogr, index[extra++], feature.values[time]);
+    if (described) set_value(*ogr, index[extra++], FieldValue{info.description});
     ogr->SetGeometryDirectly(ogr_geometry(feature.geometry, feature.kind).release());
     if (out->CreateFeature(ogr.get()) != OGRERR_NONE)
       fail("cannot write a feature of layer " + layer.name, capture);
@@ -205,7 +210,8 @@ std::string_view file_extension(ExportFormat format) {
   return info(format).extension;
 }
 
-std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat format) {
+std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat format,
+                         const DatasetInfo& about) {
   if (format == ExportFormat::geojson) {
     if (layers.size() != 1)
       throw GeoError(ErrorCode::io_error, {}, "a GeoJSON file holds exactly one layer");
@@ -220,8 +226,15 @@ std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat f
   const std::string path = directory.path() + "/" +
                            (layers.empty() ? std::string("export") : layers.front().name) +
                            std::string(entry.extension);
+  std::vector<std::string> option_text;
+  if (format == ExportFormat::gpx) option_text.push_back("GPX_USE_EXTENSIONS=YES");
+  if (format == ExportFormat::kml) {
+    if (!about.name.empty()) option_text.push_back("NAME=" + about.name);
+    if (!about.description.empty()) option_text.push_back("DESCRIPTION=" + about.description);
+  }
   std::vector<const char*> options;
-  if (format == ExportFormat::gpx) options.push_back("GPX_USE_EXTENSIONS=YES");
+  for (const std::string& option : option_text)
+    options.push_back(option.c_str());
   options.push_back(nullptr);
   {
     GDALDatasetUniquePtr dataset(
@@ -236,7 +249,11 @@ std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat f
         return layer->kind == GeometryKind::point;
       });
     for (const FeatureLayer* layer : order)
-      write_layer(*dataset, *layer, format, capture);
+      write_layer(*dataset, *layer, format, about, capture);
+    if (format == ExportFormat::gpkg)
+      for (const auto& [key, value] : about.metadata)
+        if (dataset->SetMetadataItem(key.c_str(), value.c_str()) != CE_None)
+          fail("cannot write the metadata item " + key, capture);
     dataset.reset();  // closing flushes: its failures show up in the capture
     if (!capture.last_error().empty()) fail("cannot finish the file", capture);
   }

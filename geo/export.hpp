@@ -57,10 +57,21 @@ std::string_view media_type(ExportFormat format);
 std::string_view file_extension(ExportFormat format);  // ".geojson", ".gpkg", ".kml", ".gpx",
                                                        // ".shp.zip"
 
+// What a file says about itself, where its format has a place for it: KML's top container
+// (<name>, <description>), each GeoPackage layer's description in gpkg_contents and the
+// `metadata` as the dataset's metadata items (gpkg_metadata), GPX's <desc> of every route and
+// waypoint (GPX 1.1 has no file-level element GDAL 3.6 writes). GeoJSON and Shapefiles: nothing.
+struct DatasetInfo {
+  std::string name;
+  std::string description;
+  std::vector<std::pair<std::string, std::string>> metadata;  // key, value
+};
+
 // The bytes of a file holding `layers` in `format`. GeoJSON holds one FeatureCollection: give it
 // one layer (merge_layers makes one of several). GPX takes at most one point and one line layer.
 // Throws GeoError(io_error) with GDAL's message if GDAL cannot write it.
-std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat format);
+std::string write_layers(const std::vector<FeatureLayer>& layers, ExportFormat format,
+                         const DatasetInfo& info = {});
 
 // Where write_geojson wrote each feature: its text is [begin, end) of the output, and its
 // coordinates, as written (7 decimals), span `box` (west, south, east, north; none without any).

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 #include "geo/clock.hpp"
 #include "geo/layers.hpp"
@@ -212,7 +214,38 @@ std::string export_route(const std::string& geojson, const RouteFormat& format, 
   layers[0].label_field = layers[1].label_field = "name";
   layers[0].time_field = "start_time";
   layers[1].time_field = "arrival";
-  return geo::write_layers(layers, *format.gdal);
+  return geo::write_layers(layers, *format.gdal,
+                           route_dataset_info(nlohmann::json::parse(geojson).at("request")));
+}
+
+geo::DatasetInfo route_dataset_info(const nlohmann::json& request) {
+  // Strings as they are, numbers as people write them (4.889, not 4.888888888888888).
+  auto text = [&request](const char* key) {
+    const auto found = request.find(key);
+    if (found == request.end() || found->is_null()) return std::string();
+    if (found->is_string()) return found->get<std::string>();
+    if (!found->is_number()) return found->dump();
+    std::ostringstream number;
+    number << std::setprecision(4) << found->get<double>();
+    return number.str();
+  };
+  geo::DatasetInfo info;
+  info.name = "sunroute route " + text("from") + " to " + text("to");
+  const std::string drone = text("uav").empty() ? std::string(kPaperProfileId) : text("uav");
+  std::ostringstream description;
+  description << "Departs " << text("depart") << " (" << text("time_zone") << "), charging "
+              << text("charging_model") << ", algorithm " << text("algorithm") << ". Drone "
+              << drone;
+  if (!text("uav_name").empty()) description << " (" << text("uav_name") << ")";
+  description << ", payload " << (text("payload_kg").empty() ? "0" : text("payload_kg"))
+              << " kg: range " << text("max_range_km") << " km in " << text("max_flight_min")
+              << " min, reserve " << text("reserve") << ".";
+  info.description = description.str();
+  // Every member of the request, as the GeoJSON's (GPKG keeps them as metadata items).
+  for (const auto& [key, value] : request.items())
+    info.metadata.emplace_back("sunroute_" + key,
+                               value.is_string() ? value.get<std::string>() : value.dump());
+  return info;
 }
 
 std::string export_route(const geo::PlannedRoute& route, const geo::RouteRequest& request,

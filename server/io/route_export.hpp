@@ -40,6 +40,11 @@ struct RouteDocument {
 RouteDocument route_document(const geo::PlannedRoute& route, const geo::RouteRequest& request,
                              const geo::GeoMap& map);
 
+// What a route's GIS file says about itself (geo::DatasetInfo): its name, a description of the
+// request (departure, charging, the drone, its payload, range and speed) and the request's
+// members as metadata, from the GeoJSON's `request`.
+geo::DatasetInfo route_dataset_info(const nlohmann::json& request);
+
 // The store's index of a written route layer (what migration 4's SQL view route_feature_rows
 // derives from the stored text, without parsing it again): the fields kind, seq, start_time and
 // end_time, and what write_geojson reported of each feature.

@@ -8,6 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
+#include "core/uav_profile.hpp"
 #include "geo/route.hpp"
 #include "server/io/route_export.hpp"
 #include "tests/geo/geo_fixtures.hpp"
@@ -84,6 +88,50 @@ TEST_CASE("a route exports to every format and reads back with the right fields 
     CHECK(layer_named(layers, "stops").field_type("energy_out") == "Real");
     CHECK(layer_named(layers, "legs").field_type("start_time") == "String");
   }
+}
+
+TEST_CASE("the GIS files say which drone and payload the route was planned for") {
+  const TempDir dir;
+  geo::RouteRequest request = downtown_to("P0250");
+  UavProfile x6;
+  x6.id = "x6";
+  x6.name = "six km";
+  x6.max_range_km = 6;
+  x6.max_flight_min = 6.0 / 54 * 60;  // 54 km/h
+  x6.max_payload_kg = 2.5;
+  x6.range_at_max_payload_km = 4;
+  request.uav = x6.uav(2.0);
+  request.uav_profile = x6.id;
+  request.uav_name = x6.name;
+  request.payload_kg = 2.0;
+  const geo::PlannedRoute route = geo::plan_route(sample_city_map(), request);
+  REQUIRE(route.plan.status == Status::ok);
+  auto file = [&](const char* format) {
+    return io::export_route(route, request, sample_city_map(), io::route_format(format, ""), 60);
+  };
+  const std::string expected =
+      "Drone x6 (six km), payload 2 kg: range 4.4 km in 4.889 min, reserve 0.";
+  // GeoPackage: the request's members as dataset metadata, the description on each layer.
+  const std::string gpkg = dir.file("route.gpkg", file("gpkg"));
+  GDALDatasetUniquePtr dataset(GDALDataset::Open(gpkg.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY,
+                                                 nullptr, nullptr, nullptr));
+  REQUIRE(dataset);
+  CHECK(std::string(dataset->GetMetadataItem("sunroute_uav")) == "x6");
+  CHECK(std::string(dataset->GetMetadataItem("sunroute_payload_kg")) == "2.0");
+  CHECK(std::string(dataset->GetMetadataItem("sunroute_max_range_km")) == "4.4");
+  CHECK_THAT(std::string(dataset->GetLayerByName("legs")->GetMetadataItem("DESCRIPTION")),
+             Catch::Contains(expected));
+  // KML: the document's name and description; GPX: every route's and waypoint's <desc>.
+  const std::string kml = file("kml");
+  CHECK_THAT(kml, Catch::Contains("<name>sunroute route S01 to P0250</name>"));
+  CHECK_THAT(kml, Catch::Contains(expected));
+  const std::string gpx = file("gpx");
+  std::size_t descriptions = 0;
+  for (std::size_t at = gpx.find("<desc>"); at != std::string::npos;
+       at = gpx.find("<desc>", at + 1))
+    ++descriptions;
+  CHECK(descriptions == 2 * route.plan.stops.size() - 1);  // each stop and each leg
+  CHECK_THAT(gpx, Catch::Contains(expected));
 }
 
 TEST_CASE("the QGroundControl plan takes off, lands at every stop and waits there") {
