@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "core/algorithms/algorithms.hpp"
 #include "core/algorithms/charge_bound.hpp"
@@ -156,6 +158,81 @@ Plan best_of_other_paths(const Graph& graph, const ChargingModel& charging, cons
   return best;
 }
 
+// Places joined by legs shorter than `step` (a rooftop's pads, a store and the landing pad on it:
+// real data has them at one point) charge, in the relaxed searches, at their cluster's envelope:
+// at every moment the best rate any member has then (rho times its clouds' factors; the sun's
+// shape is shared). Nullopt when no leg is that short. The relaxed search lets each take-off
+// pick its own instant within its step, so a hop to a better place and back within a step
+// credited that place's step of sun on every round: the bound collapsed (issue 15's third wrong
+// answer: 46.63 min under a 409.97-min plan). With the envelope every member charges at least as
+// fast as any of them does at every moment, so each real plan flies in this instance at least as
+// early and the relaxed search over it is still a lower bound; and hops within a cluster gain
+// nothing, since its members' rates are equal.
+std::optional<Instance> cluster_relaxation(const Graph& graph, Minutes step) {
+  const Instance& instance = graph.instance();
+  const std::size_t n = graph.size();
+  std::vector<PlaceIndex> parent(n);
+  for (PlaceIndex p = 0; p < n; ++p)
+    parent[p] = p;
+  auto root = [&parent](PlaceIndex p) {
+    while (parent[p] != p)
+      p = parent[p] = parent[parent[p]];
+    return p;
+  };
+  bool joined = false;
+  for (PlaceIndex p = 0; p < n; ++p)
+    for (const Edge& edge : graph.out_edges(p)) {  // sorted by length
+      if (!(instance.uav.flight_min(edge.km) < step)) break;
+      const PlaceIndex a = root(p), b = root(edge.to);
+      if (a != b) parent[a] = b, joined = true;
+    }
+  if (!joined) return std::nullopt;
+  std::vector<std::vector<PlaceIndex>> members(n);
+  for (PlaceIndex p = 0; p < n; ++p)
+    members[root(p)].push_back(p);
+  std::vector<std::vector<const ChargeFactor*>> factors_of(n);
+  for (const ChargeFactor& factor : instance.charge_factors)
+    factors_of[factor.place].push_back(&factor);
+  Instance relaxed = instance;
+  std::vector<bool> clustered(n, false);
+  std::vector<ChargeFactor> envelope;
+  for (PlaceIndex r = 0; r < n; ++r) {
+    const std::vector<PlaceIndex>& cluster = members[r];
+    if (cluster.size() < 2) continue;
+    Efficiency best = 0;
+    std::vector<Minutes> cuts;
+    for (const PlaceIndex p : cluster) {
+      clustered[p] = true;
+      best = std::max(best, instance.places[p].rho);
+      for (const ChargeFactor* factor : factors_of[p])
+        cuts.insert(cuts.end(), {factor->window.from_min, factor->window.to_min});
+    }
+    for (const PlaceIndex p : cluster)
+      relaxed.places[p].rho = best;
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+    // Between two cuts every member's factor is constant: the best member's rate is the
+    // envelope's, as a factor of `best` on every member.
+    for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+      const Minutes mid = 0.5 * (cuts[i] + cuts[i + 1]);
+      double top = 0;
+      for (const PlaceIndex p : cluster) {
+        double rate = instance.places[p].rho;
+        for (const ChargeFactor* factor : factors_of[p])
+          if (factor->window.from_min <= mid && mid < factor->window.to_min) rate *= factor->factor;
+        top = std::max(top, rate);
+      }
+      if (top < best)
+        for (const PlaceIndex p : cluster)
+          envelope.push_back({p, {cuts[i], cuts[i + 1]}, top / best});
+    }
+  }
+  std::erase_if(relaxed.charge_factors,
+                [&clustered](const ChargeFactor& factor) { return clustered[factor.place]; });
+  relaxed.charge_factors.insert(relaxed.charge_factors.end(), envelope.begin(), envelope.end());
+  return relaxed;
+}
+
 // The upper search, its polish and the lower bound, with or without the window checks.
 template <bool kWindows>
 Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const ChargeBound& bound,
@@ -204,8 +281,30 @@ Plan search_and_bound(const Graph& graph, const ChargingModel& charging, const C
   // A refinement at a quarter of the step is only tried while the step stays one the solver
   // honours (kMinTimeStepMin).
   const int rounds = instance.budget.certify ? 3 : 0;
-  for (int round = 0; round < rounds && step >= kMinTimeStepMin - 1e-15; ++round, step /= 4) {
-    TimeGridSearch<kWindows> relaxed(graph, charging, true, bound, limits, step, meter);
+  // With legs shorter than the step, the relaxed searches run on the cluster relaxation (its own
+  // graph, model and charge bound; the same windows). Finer steps of the refinement keep it: it
+  // is a relaxation whatever the step.
+  std::optional<Instance> clusters;
+  std::optional<Graph> cluster_graph;
+  std::unique_ptr<ChargingModel> cluster_charging;
+  std::optional<ChargeBound> cluster_bound;
+  std::optional<Limits> cluster_limits;
+  if (rounds > 0) clusters = cluster_relaxation(graph, instance.time_step_min);
+  if (clusters) {
+    cluster_graph.emplace(*clusters);
+    cluster_charging = make_charging_model(*clusters);
+    cluster_bound.emplace(*cluster_graph, *cluster_charging, meter);
+    cluster_limits.emplace(time_grid::make_limits(*cluster_graph, meter));
+    if (!cluster_bound->complete() || meter.stopped()) lower_complete = false;
+  }
+  const Graph& relaxed_graph = clusters ? *cluster_graph : graph;
+  const ChargingModel& relaxed_charging = clusters ? *cluster_charging : charging;
+  const ChargeBound& relaxed_bound = clusters ? *cluster_bound : bound;
+  const Limits& relaxed_limits = clusters ? *cluster_limits : limits;
+  for (int round = 0; round < rounds && lower_complete && step >= kMinTimeStepMin - 1e-15;
+       ++round, step /= 4) {
+    TimeGridSearch<kWindows> relaxed(relaxed_graph, relaxed_charging, true, relaxed_bound,
+                                     relaxed_limits, step, meter);
     const SearchResult lower = relaxed.run(arrival + 1e-6);
     labels += lower.labels;
     lower_complete = lower.complete;

@@ -223,6 +223,83 @@ TEST_CASE("a coarse step's lower bound stays certified under blocks and zones",
   CHECK(compared >= 20);
 }
 
+TEST_CASE("places at one point keep the time grid's bound certified and tight",
+          "[constraints][exact][random][bound]") {
+  // Issue 15's third wrong answer under the time grid: places sharing coordinates (a building's
+  // rooftops) let the relaxed search hop between them within a step and collapse the bound (a
+  // gap of 250 min on the drawn map of the next test, and the search ran to its budget). The
+  // relaxed search now charges such a cluster at its envelope (the best member's rate at every
+  // moment): the bound must be below every plan the exhaustive search finds, and tight on most
+  // maps. Where blocks or zones keep the UAV from switching roofs when the envelope would, the
+  // bound is looser (at most 9.3 min here, on 3 of the 25 maps with a route), never wrong.
+  int compared = 0, tight = 0;
+  Minutes worst = 0;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    Instance instance = constrained_map(seed);
+    instance.charging_model = "kaplanis";
+    std::mt19937_64 bits(seed + 99);
+    // Copies of one landing place at its very point (and one 3 m off, under a step's flight),
+    // with their own rho and clouds.
+    const Place roof = instance.places[2];
+    for (int k = 0; k < 4; ++k) {
+      Place copy = roof;
+      copy.id = roof.id + "-" + std::to_string(k);
+      copy.rho = uniform(bits, 0.2, 1.0);
+      if (k == 3) copy.x_km += 0.003;
+      instance.places.push_back(copy);
+      const Minutes from = instance.start_min + uniform(bits, 0, 400);
+      instance.charge_factors.push_back({static_cast<PlaceIndex>(instance.places.size() - 1),
+                                         {from, from + uniform(bits, 30, 300)},
+                                         uniform(bits, 0.0, 0.8)});
+    }
+    INFO("seed " << seed);
+    const Plan exact = solve(instance, "exact");
+    require_valid(instance, exact);
+    if (exact.status != Status::ok) continue;
+    REQUIRE(exact.stats.lower_bound_min);
+    const Minutes bound = *exact.stats.lower_bound_min;
+    CHECK(bound <= exact.total_min);
+    const Minutes finer = brute_force_grid(instance, 0.05, exact.total_min + 1);
+    CHECK(bound <= finer + 1e-6);
+    // The plan is the grid's optimum: no plan taking off on its grid is faster.
+    CHECK(exact.total_min <=
+          brute_force_grid(instance, instance.time_step_min, exact.total_min + 1) + 1e-6);
+    const Minutes gap = exact.total_min - bound;
+    worst = std::max(worst, gap);
+    tight += gap <= 0.5;
+    ++compared;
+  }
+  CHECK(compared >= 20);
+  CHECK(tight >= compared - 4);
+  CHECK(worst < 10);
+}
+
+TEST_CASE("eight roofs at one point under clouds: the bound of the one best roof",
+          "[constraints][exact][drawn]") {
+  // The issue's instance, under the time grid (a cloud at the store sends it there): eight
+  // places at one point, rho 0.3 to 1.0. Alone, the best roof gives 290.42 min with a bound
+  // within 0.02; the eight together gave a bound of 39.95 min after 7 million labels.
+  auto building = [](const std::vector<Efficiency>& roofs) {
+    Instance instance;
+    instance.places = {{"S", 0, 0, 0.6}, {"D", 2.4, 0, 0.5}};
+    for (std::size_t i = 0; i < roofs.size(); ++i)
+      instance.places.push_back({"R" + std::to_string(i), 1.2, 0, roofs[i]});
+    instance.target = 1;
+    instance.charging_model = "kaplanis";
+    instance.charge_factors.push_back({0, {0, 30}, 0.9});
+    return instance;
+  };
+  const Instance eight = building({0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0});
+  const Plan together = run(eight, "exact");
+  const Plan alone = run(building({1.0}), "exact");
+  REQUIRE(together.status == Status::ok);
+  CHECK(together.total_min == Approx(alone.total_min).epsilon(1e-9));
+  CHECK(together.stats.time_step_min == 0.1);  // the grid, not the ladder
+  CHECK(*together.stats.lower_bound_min >= together.total_min - 0.5);
+  CHECK(*together.stats.lower_bound_min <= together.total_min);
+  CHECK(together.stats.expansions < 1'000'000);
+}
+
 TEST_CASE("the static algorithms honour blocks and zones through the schedule",
           "[constraints][static][random]") {
   // goa and goa-unpruned time complete paths with the schedule under windows: their plans are
