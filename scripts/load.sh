@@ -11,27 +11,11 @@ binary=${1:-build/sunroute}
 seconds=${2:-10}
 client=${LOAD_CLIENT:-build/sunroute}
 work=$(mktemp -d)
+server=""
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 
-# start_server [SERVE OPTIONS]: a fresh `sunroute serve` on its own database; sets server, port.
-start_server() {
-  rm -f "$work"/load.db* "$work/serve.err"
-  "$binary" serve --db "$work/load.db" --port 0 --max-connections 1024 "$@" >/dev/null \
-    2>"$work/serve.err" &
-  server=$!
-  port=
-  for _ in $(seq 100); do
-    port=$(sed -n 's|.*serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.err")
-    [ -n "$port" ] && break
-    sleep 0.1
-  done
-  [ -n "$port" ] || { cat "$work/serve.err" >&2; exit 1; }
-}
-stop_server() {
-  kill -TERM "$server"
-  wait "$server"
-}
-start_server
+. scripts/serve.sh
+start_server load --max-connections 1024
 
 printf '%s' '{"from":"S01","to":"P0250","depart":"2026-06-21T08:00:00","charging":"static"}' > "$work/route.json"
 printf '%s' '{"from":"S01","to":"P0250","depart":"2026-06-21T08:00:00","charging":"dynamic"}' > "$work/dynamic.json"
@@ -56,6 +40,6 @@ stop_server
 # Overload: more clients than the server answers within its queue time-out (here 0.25 s): the
 # ones it cannot start in time are refused at once with 503 Busy instead of waiting until their
 # client gives up.
-start_server --queue-timeout 0.25
+start_server load --max-connections 1024 --queue-timeout 0.25
 run "POST routes, dynamic, --queue-timeout 0.25" /api/v1/maps/1/routes "$work/dynamic.json" 512
 stop_server

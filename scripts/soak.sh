@@ -24,15 +24,8 @@ work=$(mktemp -d)
 server=""
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 
-"$binary" serve --db "$work/soak.db" --port 0 --max-connections 512 >/dev/null 2>"$work/serve.err" &
-server=$!
-port=""
-for _ in $(seq 100); do
-  port=$(sed -n 's|.*serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.err")
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { cat "$work/serve.err" >&2; exit 1; }
+. scripts/serve.sh
+start_server soak --max-connections 512
 
 # The mix, by weight: what a dispatch tool, a QGIS user and the map page do at once. Reads
 # (health, layers, OGC items, route lists), routes static and dynamic, solves, and PATCHes of

@@ -91,14 +91,7 @@ int import_command(const std::vector<std::string>& args, std::ostream& out, std:
   return guarded(err, [&] {
     po::positional_options_description positional;
     positional.add("file", -1);
-    po::variables_map values;
-    try {
-      po::store(po::command_line_parser(args).options(options).positional(positional).run(),
-                values);
-      po::notify(values);
-    } catch (const po::error& error) {
-      fail(ErrorCode::invalid_argument, error.what());
-    }
+    const po::variables_map values = parse_options(args, options, positional);
     if (values.count("help")) {
       out << options;
       return 0;

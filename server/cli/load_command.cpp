@@ -72,14 +72,7 @@ int load_command(const std::vector<std::string>& args, std::ostream& out, std::o
   po::positional_options_description positional;
   positional.add("url", 1);
   return guarded(err, [&]() -> int {
-    po::variables_map values;
-    try {
-      po::store(po::command_line_parser(args).options(options).positional(positional).run(),
-                values);
-      po::notify(values);
-    } catch (const po::error& error) {
-      fail(ErrorCode::invalid_argument, error.what());
-    }
+    const po::variables_map values = parse_options(args, options, positional);
     if (values.count("help")) {
       out << options;
       return 0;

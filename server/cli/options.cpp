@@ -13,10 +13,11 @@ namespace sunroute::cli {
 namespace po = boost::program_options;
 
 po::variables_map parse_options(const std::vector<std::string>& args,
-                                const po::options_description& options) {
+                                const po::options_description& options,
+                                const po::positional_options_description& positional) {
   po::variables_map values;
   try {
-    po::store(po::command_line_parser(args).options(options).run(), values);
+    po::store(po::command_line_parser(args).options(options).positional(positional).run(), values);
     po::notify(values);
   } catch (const po::error& error) {
     fail(ErrorCode::invalid_argument, error.what());

@@ -17,9 +17,11 @@ namespace sunroute::cli {
 
 // Parses `args` (without the subcommand name) against `options`; a bad option becomes an
 // Error(invalid_argument) naming it.
+// `positional` names the options given without a name (none by default).
 boost::program_options::variables_map parse_options(
     const std::vector<std::string>& args,
-    const boost::program_options::options_description& options);
+    const boost::program_options::options_description& options,
+    const boost::program_options::positional_options_description& positional = {});
 
 // The import options every GIS command takes (--mapping, --default-rho, --time-zone,
 // --source-crs, --reject-invalid, --epsg), and what they say.

@@ -275,4 +275,14 @@ Instance corridor(std::uint32_t places, Km length_km, std::uint64_t seed) {
   return instance;
 }
 
+Instance building_map(const std::vector<Efficiency>& roofs) {
+  Instance instance;
+  instance.places = {{"S", 0, 0, 0.6}, {"D", 2.4, 0, 0.5}};
+  for (std::size_t i = 0; i < roofs.size(); ++i)
+    instance.places.push_back({"R" + std::to_string(i), 1.2, 0, roofs[i]});
+  instance.target = 1;
+  instance.charging_model = "kaplanis";
+  return instance;
+}
+
 }  // namespace sunroute::test

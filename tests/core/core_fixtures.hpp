@@ -36,6 +36,11 @@ Instance ascii_map(const std::vector<std::string>& rows, Km km_per_cell,
 //   S ------ P ------ Q ------ D       S-P 0.72, P-Q 0.96, Q-D 0.72; S-Q, P-D 1.68, S-D 2.4
 Instance showcase_map();
 
+// Issue 15's building: S at (0, 0) with rho 0.6, D at (2.4, 0) with rho 0.5 (the target), and
+// one landing place R0, R1, ... at (1.2, 0) for each rho in `roofs`, all at that one point;
+// Kaplanis charging.
+Instance building_map(const std::vector<Efficiency>& roofs);
+
 // The index of the place with this id (one letter on drawn maps); throws when there is none.
 PlaceIndex index_of(const Instance& instance, const std::string& id);
 

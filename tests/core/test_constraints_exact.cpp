@@ -280,13 +280,8 @@ TEST_CASE("eight roofs at one point under clouds: the bound of the one best roof
   // places at one point, rho 0.3 to 1.0. Alone, the best roof gives 290.42 min with a bound
   // within 0.02; the eight together gave a bound of 39.95 min after 7 million labels.
   auto building = [](const std::vector<Efficiency>& roofs) {
-    Instance instance;
-    instance.places = {{"S", 0, 0, 0.6}, {"D", 2.4, 0, 0.5}};
-    for (std::size_t i = 0; i < roofs.size(); ++i)
-      instance.places.push_back({"R" + std::to_string(i), 1.2, 0, roofs[i]});
-    instance.target = 1;
-    instance.charging_model = "kaplanis";
-    instance.charge_factors.push_back({0, {0, 30}, 0.9});
+    Instance instance = building_map(roofs);
+    instance.charge_factors.push_back({0, {0, 30}, 0.9});  // a cloud at the store: the grid
     return instance;
   };
   const Instance eight = building({0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0});

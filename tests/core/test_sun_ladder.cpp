@@ -135,17 +135,8 @@ TEST_CASE("places at the same coordinates neither loosen the bound nor change th
   // 46.63 min under a 409.97-min plan (zero-length hops let its relaxed search gain charge within
   // a step). The sun ladder has no step: the eight places answer what the best of them alone
   // does (they share the sun, so the best rate is best at every moment), with no gap.
-  auto building = [](const std::vector<Efficiency>& roofs) {
-    Instance instance;
-    instance.places = {{"S", 0, 0, 0.6}, {"D", 2.4, 0, 0.5}};
-    for (std::size_t i = 0; i < roofs.size(); ++i)
-      instance.places.push_back({"R" + std::to_string(i), 1.2, 0, roofs[i]});
-    instance.target = 1;
-    instance.charging_model = "kaplanis";
-    return instance;
-  };
-  const Instance eight = building({0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0});
-  const Instance one = building({1.0});
+  const Instance eight = building_map({0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0});
+  const Instance one = building_map({1.0});
   const Plan together = run(eight, "exact");
   const Plan alone = run(one, "exact");
   REQUIRE(together.status == Status::ok);
