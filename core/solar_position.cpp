@@ -90,11 +90,10 @@ std::size_t first_at_least(const std::vector<double>& values, std::size_t first,
 // The integral of piece i from its start over u minutes (0 <= u <= kNodeMin): s0 h (r^(u/h) - 1)
 // / ln r for r = s1 / s0, the limit s0 u when r is 1. Monotone in u in floating point: expm1 is,
 // and the factors are of one sign.
-Minutes piece_integral(const std::vector<double>& shape, std::size_t i, Minutes u) {
+// `log_ratio` is log(s1 / s0), computed once per interval (SunTable::log_ratio).
+Minutes piece_integral(double s0, double s1, double log_ratio, Minutes u) {
   constexpr Minutes kNodeMin = SolarPositionCharging::kNodeMin;
-  const double s0 = shape[i], s1 = shape[i + 1];
   if (!(s0 > 0 && s1 > 0) || !(u > 0)) return 0.0;
-  const double log_ratio = std::log(s1 / s0);
   if (std::abs(log_ratio) < 1e-9) return s0 * u * (1 + 0.5 * log_ratio * u / kNodeMin);
   return s0 * kNodeMin * std::expm1(log_ratio * u / kNodeMin) / log_ratio;
 }
@@ -293,11 +292,16 @@ std::shared_ptr<const SolarPositionCharging::SunTable> SolarPositionCharging::bu
   // of the nodes' logs) and 0 on an interval with a zero end, so the day begins at the first node
   // above the horizon and ends at the last. Where the nodes' logs are concave, so is the log of
   // the interpolant: the sun ladder needs that (core/algorithms/sun_ladder.hpp).
+  std::vector<double>& log_ratio = table->log_ratio;
+  log_ratio.assign(nodes - 1, 0.0);
+  for (std::size_t i = 0; i + 1 < nodes; ++i)
+    if (shape[i] > 0 && shape[i + 1] > 0) log_ratio[i] = std::log(shape[i + 1] / shape[i]);
   std::vector<double>& cumulative = table->cumulative;
   cumulative.resize(nodes);
   cumulative[0] = 0;
   for (std::size_t i = 0; i + 1 < nodes; ++i)
-    cumulative[i + 1] = cumulative[i] + piece_integral(shape, i, kNodeMin);
+    cumulative[i + 1] =
+        cumulative[i] + piece_integral(shape[i], shape[i + 1], log_ratio[i], kNodeMin);
   // log s(i+1) + log s(i-1) <= 2 log s(i), without a logarithm per node.
   for (std::size_t i = 1; i + 1 < nodes && table->log_concave; ++i)
     if (shape[i - 1] > 0 && shape[i] > 0 && shape[i + 1] > 0)
@@ -365,7 +369,7 @@ double SolarPositionCharging::shape(Minutes t) const {
   const auto i = static_cast<std::size_t>(x);
   const double s0 = table_->shape[i], s1 = table_->shape[i + 1];
   if (!(s0 > 0 && s1 > 0)) return 0.0;
-  return s0 * std::exp((x - static_cast<double>(i)) * std::log(s1 / s0));
+  return s0 * std::exp((x - static_cast<double>(i)) * table_->log_ratio[i]);
 }
 
 Minutes SolarPositionCharging::sun_from_begin(Minutes t) const {
@@ -376,8 +380,10 @@ Minutes SolarPositionCharging::sun_from_begin(Minutes t) const {
   const Minutes u = t - (table_->begin + static_cast<double>(i) * kNodeMin);
   // Monotone in u (piece_integral), and the clamp keeps it within the node values, so it never
   // decreases as t grows, across nodes too.
-  return std::clamp(table_->cumulative[i] + piece_integral(table_->shape, i, u),
-                    table_->cumulative[i], table_->cumulative[i + 1]);
+  const SunTable& sun = *table_;
+  return std::clamp(
+      sun.cumulative[i] + piece_integral(sun.shape[i], sun.shape[i + 1], sun.log_ratio[i], u),
+      sun.cumulative[i], sun.cumulative[i + 1]);
 }
 
 Minutes SolarPositionCharging::sun(Minutes t) const {
@@ -391,13 +397,12 @@ Minutes SolarPositionCharging::sun_inverse(Minutes value) const {
   // The first node at or past the target; the target is reached in the interval before it.
   const std::size_t j = first_at_least(table_->cumulative, 1, target);
   const std::size_t i = j - 1;
-  const double s0 = table_->shape[i], s1 = table_->shape[i + 1];
-  const double need =
-      target - table_->cumulative[i];  // in (0, table_->cumulative[j] - table_->cumulative[i]]: the
-                                       // piece is positive
-  // piece_integral(table_->shape, i, u) = need: u = h ln(1 + need ln r / (s0 h)) / ln r, or need /
-  // s0 at r = 1.
-  const double log_ratio = std::log(s1 / s0);
+  const double s0 = table_->shape[i];
+  // In (0, cumulative[j] - cumulative[i]]: the piece is positive.
+  const double need = target - table_->cumulative[i];
+  // piece_integral(s0, s1, ln r, u) = need: u = h ln(1 + need ln r / (s0 h)) / ln r, or need / s0
+  // at r = 1.
+  const double log_ratio = table_->log_ratio[i];
   const Minutes u = std::abs(log_ratio) < 1e-9
                         ? need / s0
                         : kNodeMin * std::log1p(need * log_ratio / (s0 * kNodeMin)) / log_ratio;

@@ -154,6 +154,8 @@ class SolarPositionCharging final : public ChargingModel {
   struct SunTable {
     Minutes begin = 0;                     // clock time of node 0
     std::vector<double> shape;             // per node
+    std::vector<double> log_ratio;         // per interval: log(shape[i + 1] / shape[i]), or 0
+                                           // where either end is dark (so each is taken once)
     std::vector<double> cumulative;        // per node: the integral of the interpolant from node 0
     std::vector<Daylight> daylight;        // sorted, disjoint
     std::vector<Minutes> daylight_before;  // per run: daylight minutes of the runs before it

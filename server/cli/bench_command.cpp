@@ -16,6 +16,7 @@
 #include "core/dispatch/synthetic.hpp"
 #include "core/generator.hpp"
 #include "core/graph.hpp"
+#include "core/solar_position.hpp"
 #include "geo/geo_error.hpp"
 #include "server/cli/commands.hpp"
 #include "server/cli/options.hpp"
@@ -31,11 +32,21 @@ const std::vector<std::string> kColumns{"d-dij",     "w-dij",        "cta", "dg-
 struct Row {
   std::uint32_t places;
   bool monotone;
-  bool dynamic;                         // Kaplanis charging from 06:00, else static
+  // "static", or a sun from 06:00: "kaplanis", "solar-position" (Phoenix on 21 June 2026)
+  std::string charging;
   std::vector<std::string> algorithms;  // the ones that finish on such maps
   std::uint32_t max_queries = 1000;     // fewer maps for the slowest rows
   bool grid = false;  // dynamic: also the time grid (the exact solver before the sun ladder)
+  bool night_flight = false;
+  bool dynamic() const { return charging != "static"; }
 };
+
+// The solar-position rows' site: Phoenix, clock minute 0 at 06:00 local time (UTC-7) on the
+// summer solstice of 2026.
+SolarSite phoenix_solstice() {
+  using namespace std::chrono;
+  return SolarSite{33.4484, -112.0740, utc_minutes(year{2026} / June / 21, 13 * 60.0), -420};
+}
 
 struct Timing {
   std::vector<double> finished_ms;  // runs that completed (ok or no_route)
@@ -112,28 +123,37 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
     const std::vector<std::string> polynomial{"d-dij", "w-dij", "cta", "exact"};
     const std::vector<std::string> dynamics{"d-dij",  "w-dij",     "cta",
                                             "dg-cta", "heuristic", "exact"};
-    std::vector<Row> rows{{40, true, false, statics},
-                          {60, true, false, statics},
-                          {80, true, false, statics},
-                          {80, false, false, {"d-dij", "w-dij", "cta", "goa", "exact"}},
-                          {500, true, false, polynomial},
-                          {500, false, false, polynomial},
-                          {2000, true, false, polynomial},
-                          {2000, false, false, polynomial}};
+    const std::string flat = "static";
+    std::vector<Row> rows{{40, true, flat, statics},
+                          {60, true, flat, statics},
+                          {80, true, flat, statics},
+                          {80, false, flat, {"d-dij", "w-dij", "cta", "goa", "exact"}},
+                          {500, true, flat, polynomial},
+                          {500, false, flat, polynomial},
+                          {2000, true, flat, polynomial},
+                          {2000, false, flat, polynomial}};
     if (!quick)
-      rows.insert(rows.end(),
-                  {{10000, true, false, polynomial}, {10000, false, false, polynomial}});
+      rows.insert(rows.end(), {{10000, true, flat, polynomial}, {10000, false, flat, polynomial}});
     // Dynamic rows also time static exact on the same maps (the dynamic/static column) and, up
     // to 2,000 places, the time grid that the sun ladder replaced (the grid/exact column; at
     // 2,000 places in a row of its own on the first 3 maps, the grid taking half a minute each).
     const std::vector<std::string> dense_dynamics{"d-dij", "w-dij", "cta", "dg-cta", "exact"};
-    rows.insert(rows.end(), {{40, true, true, dynamics, 1000, true},
-                             {80, true, true, dynamics, 1000, true},
-                             {80, false, true, dynamics, 1000, true},
-                             {2000, true, true, dense_dynamics, 1000},
-                             {2000, false, true, dense_dynamics, 1000},
-                             {2000, false, true, dense_dynamics, 3, true}});
-    if (!quick) rows.push_back({10000, false, true, dense_dynamics, 5});
+    const std::string kaplanis = "kaplanis", solar = "solar-position";
+    rows.insert(rows.end(), {{40, true, kaplanis, dynamics, 1000, true},
+                             {80, true, kaplanis, dynamics, 1000, true},
+                             {80, false, kaplanis, dynamics, 1000, true},
+                             {2000, true, kaplanis, dense_dynamics, 1000},
+                             {2000, false, kaplanis, dense_dynamics, 1000},
+                             {2000, false, kaplanis, dense_dynamics, 3, true}});
+    if (!quick) rows.push_back({10000, false, kaplanis, dense_dynamics, 5});
+    // The other sun, and night flight, on the goal's sizes (issue 15).
+    rows.insert(rows.end(), {{80, true, solar, dynamics, 1000},
+                             {80, false, solar, dynamics, 1000},
+                             {2000, false, solar, dense_dynamics, 1000},
+                             {80, false, kaplanis, dynamics, 1000, false, true},
+                             {2000, false, kaplanis, dense_dynamics, 1000, false, true},
+                             {80, false, solar, dynamics, 1000, false, true},
+                             {2000, false, solar, dense_dynamics, 1000, false, true}});
 
     out << "sunroute bench: median ms per query, " << queries
         << " random maps per row (the grid's 2,000-place row 3, 10,000 dynamic 5; seed " << seed
@@ -156,7 +176,9 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
                                        .min_efficiency = mce,
                                        .seed = seed + q,
                                        .monotone = row.monotone});
-        if (row.dynamic) instance.charging_model = "kaplanis";
+        if (row.dynamic()) instance.charging_model = row.charging;
+        if (row.charging == "solar-position") instance.site = phoenix_solstice();
+        instance.night_flight = row.night_flight;
         // The exponential path searches stop at 2 s here (their default is a minute).
         Instance limited = instance;
         limited.budget.time_limit_ms = 2000;
@@ -183,7 +205,7 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
           if (plan.status != Status::budget_exceeded) timings[column].finished_ms.push_back(ms);
           return plan;
         };
-        if (row.dynamic) {
+        if (row.dynamic()) {
           Instance still = instance;
           still.charging_model = "static";
           time_alone("static exact", still, [](const Instance& i) { return solve(i, "exact"); });
@@ -204,8 +226,8 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out, std::
               (exact.status != Status::ok || exact.total_min > plan.total_min * (1 + 1e-9)))
             exact_never_worse = false;
       }
-      out << "| " << row.places << " | " << (row.monotone ? "yes" : "no") << " | "
-          << (row.dynamic ? "kaplanis" : "static") << " |";
+      out << "| " << row.places << " | " << (row.monotone ? "yes" : "no") << " | " << row.charging
+          << (row.night_flight ? ", night flight" : "") << " |";
       for (const std::string& column : kColumns) {
         const auto found = timings.find(column);
         if (found == timings.end()) {
