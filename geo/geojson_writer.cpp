@@ -56,7 +56,9 @@ void append_string(std::string& out, std::string_view text) {
   out += '"';
 }
 
-// A property value: the shortest text that reads back as the same double (std::to_chars).
+// A property value: the shortest text that reads back as the same double (std::to_chars), always
+// as a real number: a whole one is written 720.0, not 720, since GDAL and QGIS type a field
+// Integer from its first features and then truncate or drop the decimals of later ones.
 void append_number(std::string& out, double value) {
   if (!std::isfinite(value)) {
     out += "null";  // JSON has no NaN or infinity
@@ -64,7 +66,9 @@ void append_number(std::string& out, double value) {
   }
   char text[32];
   const auto end = std::to_chars(text, text + sizeof text, value).ptr;
-  out.append(text, end);
+  const std::string_view written(text, static_cast<std::size_t>(end - text));
+  out.append(written);
+  if (written.find_first_of(".e") == std::string_view::npos) out += ".0";
 }
 
 // A coordinate: at most 7 decimals (RFC 7946 section 11.2: about 1 cm), no trailing zeros.

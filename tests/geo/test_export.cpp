@@ -139,6 +139,24 @@ TEST_CASE("GeoJSON is written by RFC 7946: winding, precision, valid UTF-8, exac
   CHECK(layers[0].features == 2);
 }
 
+TEST_CASE("GeoJSON writes every real number as a real, so GIS clients type the field Real") {
+  // Issue 17: a stop's wait_min of 0 or 720 was written 0 and 720, so GDAL and QGIS typed the
+  // field Integer from the first features and truncated 585.9999999999995 to 585 later on.
+  geo::FeatureLayer layer{
+      "stops", geo::GeometryKind::point, {{"wait_min", geo::FieldType::real}}, {}, "", ""};
+  for (const double value : {0.0, 720.0, -3.0, 1e20, 585.9999999999995, 2.5e-12})
+    layer.features.push_back({geo::GeometryKind::point, {{1, 2}, {}, {}}, {value}});
+  const std::string text = geo::write_geojson(layer);
+  for (const char* written :
+       {"\"wait_min\":0.0}", "\"wait_min\":720.0}", "\"wait_min\":-3.0}", "\"wait_min\":1e+20}",
+        "\"wait_min\":585.9999999999995}", "\"wait_min\":2.5e-12}"})
+    CHECK_THAT(text, Catch::Contains(written));
+  const TempDir dir;
+  const auto layers = read_with_gdal(dir.file("stops.geojson", text));
+  REQUIRE(layers.size() == 1);
+  CHECK(layers[0].field_type("wait_min") == "Real");
+}
+
 TEST_CASE("GeoJSON coordinates are printf's %.7f without trailing zeros, for any position") {
   std::mt19937_64 random(7);
   std::uniform_real_distribution<double> lon(-180, 180), lat(-90, 90);
