@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -141,28 +142,46 @@ void extend(const json& coordinates, double box[4]) {
       extend(part, box);
 }
 
+// A bbox whose west is greater than its east crosses the antimeridian (OGC API - Features Part
+// 1, 7.15.3): it is [west, 180] and [-180, east], and a feature meets it when it meets either.
 bool intersects(const json& feature, const std::array<double, 4>& bbox) {
   double box[4] = {180, 90, -180, -90};
   extend(feature["geometry"]["coordinates"], box);
-  return box[0] <= bbox[2] && box[2] >= bbox[0] && box[1] <= bbox[3] && box[3] >= bbox[1];
+  if (!(box[1] <= bbox[3] && box[3] >= bbox[1])) return false;
+  if (bbox[0] <= bbox[2]) return box[0] <= bbox[2] && box[2] >= bbox[0];
+  return box[2] >= bbox[0] || box[0] <= bbox[2];
 }
 
+// bbox: west,south,east,north, or with heights west,south,min height,east,north,max height
+// (Part 1 allows both; the heights are not filtered on). Latitudes in [-90, 90] with south <=
+// north, longitudes in [-180, 180]; west > east crosses the antimeridian.
 std::array<double, 4> parse_bbox(const std::string& text) {
-  std::array<double, 4> out{};
-  std::size_t start = 0, count = 0;
-  while (count < 4) {
+  constexpr const char* kForm =
+      "bbox is west,south,east,north (or west,south,min height,east,north,max height) in degrees";
+  std::vector<double> numbers;
+  std::size_t start = 0;
+  for (;;) {
     const std::size_t comma = std::min(text.find(',', start), text.size());
     const std::string part = text.substr(start, comma - start);
     char* end = nullptr;
-    out[count++] = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !std::isfinite(out[count - 1]))
-      fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
-    start = comma + 1;
+    const double value = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(value) || numbers.size() == 6)
+      fail(ErrorCode::bad_request, kForm, "bbox");
+    numbers.push_back(value);
     if (comma == text.size()) break;
+    start = comma + 1;
   }
-  if (start <= text.size())  // a fifth part
-    fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
-  if (count != 4) fail(ErrorCode::bad_request, "bbox is west,south,east,north in degrees", "bbox");
+  if (numbers.size() != 4 && numbers.size() != 6) fail(ErrorCode::bad_request, kForm, "bbox");
+  const bool heights = numbers.size() == 6;
+  const std::array<double, 4> out{numbers[0], numbers[1], numbers[heights ? 3 : 2],
+                                  numbers[heights ? 4 : 3]};
+  for (const double lon : {out[0], out[2]})
+    if (!(lon >= -180 && lon <= 180))
+      fail(ErrorCode::bad_request, "bbox longitudes are within [-180, 180]", "bbox");
+  for (const double lat : {out[1], out[3]})
+    if (!(lat >= -90 && lat <= 90))
+      fail(ErrorCode::bad_request, "bbox latitudes are within [-90, 90]", "bbox");
+  if (out[1] > out[3]) fail(ErrorCode::bad_request, "bbox's south is above its north", "bbox");
   return out;
 }
 

@@ -344,7 +344,10 @@ namespace {
 // The rows of a route layer that `filter` keeps; ?1 map, ?2 kind, ?3..?6 the box, ?7 ?8 the span.
 constexpr const char* kRouteLayerWhere =
     " FROM route_features WHERE map_id = ?1 AND kind = ?2"
-    " AND (?3 IS NULL OR (west <= ?5 AND east >= ?3 AND south <= ?6 AND north >= ?4))"
+    // The box meets [west, east]; one whose west is above its east crosses the antimeridian and
+    // is [west, 180] with [-180, east].
+    " AND (?3 IS NULL OR (south <= ?6 AND north >= ?4 AND"
+    "      (CASE WHEN ?3 <= ?5 THEN west <= ?5 AND east >= ?3 ELSE east >= ?3 OR west <= ?5 END)))"
     " AND (?7 IS NULL OR start_utc_s IS NULL OR end_utc_s IS NULL"
     "      OR NOT (end_utc_s < ?7 OR start_utc_s > ?8))";
 

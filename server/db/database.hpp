@@ -220,7 +220,8 @@ struct ConnectionSettings {
 struct RouteFeatureFilter {
   std::int64_t map_id = 0;
   std::string kind;                               // "leg" or "stop"
-  std::optional<std::array<double, 4>> bbox;      // west, south, east, north (degrees): meets it
+  std::optional<std::array<double, 4>> bbox;      // west, south, east, north (degrees): meets it;
+                                                  // west > east crosses the antimeridian
   std::optional<std::pair<double, double>> span;  // UTC seconds: a time span that meets it (a
                                                   // feature without one always does)
 };

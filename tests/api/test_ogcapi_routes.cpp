@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -232,6 +233,47 @@ TEST_CASE("a route's index rows are what migration 4's view derives from its sto
   CHECK(scalar("SELECT count(*) FROM route_features WHERE west IS NULL OR start_utc_s IS NULL") ==
         0);
   sqlite3_close(raw);
+}
+
+TEST_CASE("bbox: heights, the antimeridian and bad boxes, in memory and in SQL") {
+  // OGC API - Features Part 1, 7.15.3: six numbers carry heights (not filtered on); a west
+  // greater than the east crosses the antimeridian: the box is [west, 180] and [-180, east], so
+  // it keeps exactly the features of the two halves together; south > north and longitudes
+  // outside [-180, 180] are errors.
+  const ApiFixture f;
+  plan_routes(f);
+  auto ids = [&f](const std::string& collection, const std::string& bbox) {
+    const api::Response answer = f.call(
+        http::verb::get, "/ogcapi/collections/" + collection + "/items?limit=10000&bbox=" + bbox);
+    INFO(collection << " bbox=" << bbox << ": " << answer.body().substr(0, 200));
+    REQUIRE(answer.result_int() == 200);
+    std::set<std::string> found;
+    const json page = body_of(answer);
+    for (const json& feature : page["features"])
+      found.insert(feature["id"].dump());
+    return found;
+  };
+  for (const std::string collection : {"map-1-landing-places", "map-1-route-stops"}) {
+    INFO(collection);
+    const auto flat = ids(collection, "-112.2,33.3,-111.9,33.6");
+    CHECK(!flat.empty());
+    CHECK(ids(collection, "-112.2,33.3,-100,-111.9,33.6,5000") == flat);
+    // Across the antimeridian, split at -112.05: everything west of -112.1 or east of -112.05.
+    const auto crossing = ids(collection, "-112.05,-90,-112.1,90");
+    std::set<std::string> halves = ids(collection, "-112.05,-90,180,90");
+    const auto west = ids(collection, "-180,-90,-112.1,90");
+    halves.insert(west.begin(), west.end());
+    CHECK(crossing == halves);
+    CHECK(!crossing.empty());
+    CHECK(crossing.size() < ids(collection, "-180,-90,180,90").size());
+    for (const std::string bad : {"-112,34,-111,33", "-200,33,-111,34", "-112,33,181,34",
+                                  "-112,-91,-111,34", "1,2,3", "1,2,3,4,5", "1,2,3,4,5,6,7"}) {
+      const api::Response refused =
+          f.call(http::verb::get, "/ogcapi/collections/" + collection + "/items?bbox=" + bad);
+      INFO("bbox=" << bad);
+      require_problem(refused, 400, "InvalidInput", "bbox");
+    }
+  }
 }
 
 }  // namespace sunroute::test
