@@ -369,10 +369,7 @@ Response Api::delete_map(const Call& call) const {
   if (!database_.delete_map(call.id("map")))
     fail(ErrorCode::not_found, "no map " + call.path.at("map"));
   fleet_->service().forget(call.id("map"));  // its dispatcher, held in memory
-  Response response{http::status::no_content, call.request.version()};
-  response.keep_alive(call.request.keep_alive());
-  response.prepare_payload();
-  return response;
+  return no_content(call.request);
 }
 
 Response Api::layer(const Call& call, const std::string& name) const {

@@ -200,4 +200,11 @@ Response json_response(const Request& request, const std::string& body, http::st
   return response;
 }
 
+Response no_content(const Request& request) {
+  Response response{http::status::no_content, request.version()};
+  response.keep_alive(request.keep_alive());
+  response.prepare_payload();
+  return response;
+}
+
 }  // namespace sunroute::api

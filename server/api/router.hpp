@@ -58,4 +58,7 @@ Response json_response(const Request& request, const std::string& body,
                        http::status status = http::status::ok,
                        std::string_view content_type = "application/json");
 
+// 204 No Content for `request` (a DELETE done).
+Response no_content(const Request& request);
+
 }  // namespace sunroute::api

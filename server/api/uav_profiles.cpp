@@ -27,13 +27,6 @@ void refuse_built_in(const std::string& id) {
          "");
 }
 
-Response no_content(const Call& call) {
-  Response response{http::status::no_content, call.request.version()};
-  response.keep_alive(call.request.keep_alive());
-  response.prepare_payload();
-  return response;
-}
-
 }  // namespace
 
 std::optional<UavProfile> find_uav_profile(const db::Database& database, const std::string& id) {
@@ -89,7 +82,7 @@ void add_uav_profile_routes(const AddRoute& add, db::Database& database) {
     refuse_built_in(id);
     if (!valid_profile_id(id) || !database.delete_uav_profile(id))
       fail(ErrorCode::not_found, "no drone profile \"" + id + "\"");
-    return no_content(call);
+    return no_content(call.request);
   });
 }
 
